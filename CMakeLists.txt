@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(strata VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenEXR 3 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+
+include(cmake/Shaders.cmake)
+add_subdirectory(shaders)
+add_subdirectory(engine)
+add_subdirectory(compositor)
+add_subdirectory(apps)
+
+enable_testing()
+add_subdirectory(tests)

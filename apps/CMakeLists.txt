@@ -1,0 +1,10 @@
+add_executable(strata
+  main.cpp
+  render_command.cpp
+  render_report.cpp
+  info_command.cpp
+  bench_command.cpp
+)
+target_link_libraries(strata PRIVATE strata_compositor strata_engine CLI11::CLI11)
+# The command is build/strata, as the README shows.
+set_target_properties(strata PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,45 @@
+// strata: render, inspect devices, benchmark. Only this folder prints and chooses exit codes.
+#include <iostream>
+
+#include "commands.hpp"
+#include "scene.hpp"
+#include "vulkan/instance.hpp"
+#include "vulkan/vk_check.hpp"
+
+namespace strata::app {
+
+int validation_exit_code(const vk::Instance& instance) {
+  if (instance.validation_messages() == 0) return 0;
+  std::cerr << "strata: the validation layer reported " << instance.validation_messages() << " message(s)\n";
+  return kExitValidation;
+}
+
+}  // namespace strata::app
+
+int main(int argc, char** argv) {
+  using namespace strata::app;
+  CLI::App app{"Strata: Vulkan compute volume rendering with a sort-last compositor"};
+  app.require_subcommand(1);
+  Command commands[] = {add_render_command(app), add_info_command(app), add_bench_command(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::cerr << "strata: " << e.what() << " (see strata --help)\n";
+    return kExitBadInput;
+  }
+  try {
+    for (const Command& command : commands)
+      if (command.subcommand->parsed()) return command.run();
+  } catch (const strata::InputError& e) {
+    std::cerr << "strata: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const strata::vk::VulkanError& e) {
+    std::cerr << "strata: Vulkan: " << e.what() << "\n";
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "strata: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return 0;
+}

@@ -1,0 +1,115 @@
+#include "render_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "image_files.hpp"
+#include "scene.hpp"
+
+namespace strata::app {
+namespace {
+
+std::vector<double> field(const RenderReport& report, double FrameRecord::*member) {
+  std::vector<double> values;
+  for (const FrameRecord& f : report.frames) values.push_back(f.*member);
+  return values;
+}
+
+std::string extension_of(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+}  // namespace
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+void write_stats_json(const RenderReport& report, const std::filesystem::path& path) {
+  std::vector<double> render = field(report, &FrameRecord::render_ms);
+  std::vector<double> readback = field(report, &FrameRecord::readback_ms);
+  std::vector<double> frame(render.size());
+  for (std::size_t i = 0; i < frame.size(); ++i) frame[i] = render[i] + readback[i];
+  uint64_t samples = report.frames.empty() ? 0 : report.frames.front().samples;
+  double frame_ms = median(frame);
+  nlohmann::json stats = {
+      {"renderer", report.renderer},
+      {"device", report.device},
+      {"devices", report.devices},
+      {"width", report.width},
+      {"height", report.height},
+      {"step", report.step},
+      {"frames", report.frames.size()},
+      {"frame_ms", frame_ms},
+      {"frame_ms_min", frame.empty() ? 0.0 : *std::min_element(frame.begin(), frame.end())},
+      {"frame_ms_max", frame.empty() ? 0.0 : *std::max_element(frame.begin(), frame.end())},
+      {"render_ms", median(render)},
+      {"readback_ms", median(readback)},
+      {"startup_ms", report.startup_ms},
+      {"samples", samples},
+      {"samples_per_second", frame_ms > 0.0 ? double(samples) / (frame_ms * 1e-3) : 0.0},
+  };
+  std::ofstream out(path);
+  if (!out) throw InputError(path.string() + ": cannot write the stats file");
+  out << stats.dump(2) << "\n";
+}
+
+std::string summary_line(const RenderReport& report) {
+  std::vector<double> frame;
+  for (const FrameRecord& f : report.frames) frame.push_back(f.render_ms + f.readback_ms);
+  double ms = median(frame);
+  uint64_t samples = report.frames.empty() ? 0 : report.frames.front().samples;
+  std::ostringstream line;
+  line.precision(4);
+  line << report.renderer << " on " << report.device << ": " << report.width << "x" << report.height << ", step "
+       << report.step << ", frame " << ms << " ms (median of " << frame.size() << "), " << samples / 1e6
+       << " M samples, " << (ms > 0 ? samples / (ms * 1e-3) / 1e9 : 0.0) << " G samples/s";
+  return line.str();
+}
+
+void check_output_paths(const std::vector<std::string>& outputs) {
+  for (const std::string& out : outputs) {
+    std::string ext = extension_of(out);
+    if (ext != ".exr" && ext != ".png")
+      throw InputError("--out " + out + ": unknown image format '" + ext + "' (use .exr or .png)");
+    std::filesystem::path folder = std::filesystem::path(out).parent_path();
+    std::error_code error;
+    if (!folder.empty()) std::filesystem::create_directories(folder, error);
+    if (error) throw InputError("--out " + out + ": cannot create folder " + folder.string() + ": " + error.message());
+  }
+}
+
+void write_outputs(const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs) {
+  for (const std::string& out : outputs) {
+    if (extension_of(out) == ".exr")
+      write_exr(image, out);
+    else
+      write_png(image, background, out);
+  }
+}
+
+Progress::Progress(std::string what, int total, bool quiet)
+    : what_(std::move(what)), total_(total), active_(!quiet && total > 1 && isatty(STDERR_FILENO)) {}
+
+void Progress::update(int done, const std::string& detail) {
+  if (!active_) return;
+  std::fprintf(stderr, "\r%s %d/%d %s   ", what_.c_str(), done, total_, detail.c_str());
+  std::fflush(stderr);
+}
+
+Progress::~Progress() {
+  if (active_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace strata::app

@@ -1,0 +1,52 @@
+#pragma once
+// What `strata render` reports: per-frame timings summarized (median, min, max), the --stats JSON,
+// progress on a terminal, and the image files.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "image.hpp"
+
+namespace strata::app {
+
+struct FrameRecord {
+  double render_ms = 0.0;
+  double readback_ms = 0.0;
+  uint64_t samples = 0;
+};
+
+struct RenderReport {
+  std::string renderer;  // "gpu" or "reference"
+  std::string device;
+  int devices = 1;
+  int width = 0, height = 0;
+  double step = 0.0;
+  double startup_ms = 0.0;  // volume upload and pipeline compilation, outside frame timings
+  std::vector<FrameRecord> frames;
+};
+
+double median(std::vector<double> values);
+void write_stats_json(const RenderReport& report, const std::filesystem::path& path);
+std::string summary_line(const RenderReport& report);
+
+// Checks every --out path before any work is done: .exr or .png, and a folder that can be made.
+void check_output_paths(const std::vector<std::string>& outputs);
+void write_outputs(const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs);
+
+// A one-line progress display on a terminal (stderr), silent otherwise or with --quiet.
+class Progress {
+ public:
+  Progress(std::string what, int total, bool quiet);
+  void update(int done, const std::string& detail);
+  ~Progress();
+
+ private:
+  std::string what_;
+  int total_;
+  bool active_;
+};
+
+}  // namespace strata::app

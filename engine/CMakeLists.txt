@@ -1,0 +1,23 @@
+# The engine: scene, volumes, the optical model's C++ side, the reference renderer, image files, and
+# the Vulkan layer (vulkan/) that ray casts on one logical device.
+add_library(strata_engine STATIC
+  camera.cpp
+  default_scene.cpp
+  image_files.cpp
+  ray_cast_setup.cpp
+  reference_renderer.cpp
+  raw_volume_file.cpp
+  scene_json.cpp
+  transfer_function.cpp
+  volume.cpp
+  volume_generators.cpp
+  vulkan/vk_check.cpp
+  vulkan/instance.cpp
+  vulkan/device.cpp
+  vulkan/gpu_resources.cpp
+  vulkan/ray_caster.cpp
+)
+target_include_directories(strata_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(strata_engine
+  PUBLIC strata_shaders glm::glm nlohmann_json::nlohmann_json Vulkan::Vulkan Threads::Threads
+  PRIVATE PNG::PNG OpenEXR::OpenEXR)

@@ -1,0 +1,153 @@
+#include "reference_renderer.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include "optics.h"
+#include "rays.h"
+#include "ray_cast_setup.hpp"
+
+namespace strata {
+namespace {
+
+// Fetches normalized voxel values without converting the whole volume to double first.
+template <class T>
+struct VoxelGrid {
+  const T* data;
+  glm::ivec3 dims;
+  double scale, offset;
+
+  double at(int x, int y, int z) const {
+    std::size_t index = (std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) + std::size_t(x);
+    return double(data[index]) * scale + offset;
+  }
+
+  // g is in voxel-centre coordinates (voxel i has its centre at g = i).
+  double trilinear(glm::dvec3 g) const {
+    int i[3], j[3];
+    double f[3];
+    for (int a = 0; a < 3; ++a) {
+      double c = std::clamp(g[a], 0.0, double(dims[a] - 1));
+      i[a] = std::min(int(c), std::max(dims[a] - 2, 0));
+      j[a] = std::min(i[a] + 1, dims[a] - 1);
+      f[a] = c - i[a];
+    }
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    double c00 = lerp(at(i[0], i[1], i[2]), at(j[0], i[1], i[2]), f[0]);
+    double c10 = lerp(at(i[0], j[1], i[2]), at(j[0], j[1], i[2]), f[0]);
+    double c01 = lerp(at(i[0], i[1], j[2]), at(j[0], i[1], j[2]), f[0]);
+    double c11 = lerp(at(i[0], j[1], j[2]), at(j[0], j[1], j[2]), f[0]);
+    return lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
+  }
+};
+
+// The integer types' full range maps to [0, 1] as UNORM does; int16 is offset by 32768.
+template <class T>
+VoxelGrid<T> grid_of(const Volume& volume) {
+  double scale = 1.0, offset = 0.0;
+  if constexpr (std::is_same_v<T, uint8_t>) scale = 1.0 / 255.0;
+  if constexpr (std::is_same_v<T, uint16_t>) scale = 1.0 / 65535.0;
+  if constexpr (std::is_same_v<T, int16_t>) scale = 1.0 / 65535.0, offset = 32768.0 / 65535.0;
+  if constexpr (std::is_same_v<T, float>) {
+    double range = volume.value_range.y - volume.value_range.x;
+    scale = 1.0 / range;
+    offset = -volume.value_range.x / range;
+  }
+  return {reinterpret_cast<const T*>(volume.data.data()), volume.dims, scale, offset};
+}
+
+template <class T>
+struct RayMarcher {
+  VoxelGrid<T> grid;
+  const TransferFunction& tf;
+  glm::dvec3 lo, hi, spacing;
+  double step, stop_depth;
+  int max_samples;
+
+  glm::dvec4 march(const Ray& ray, uint64_t& samples) const {
+    double t_enter, t_exit;
+    if (!shared::intersect_box(ray.origin, ray.direction, lo, hi, t_enter, t_exit)) return glm::dvec4(0.0);
+    glm::dvec3 radiance(0.0);
+    double depth = 0.0;
+    double transmittance = 1.0;
+    double k = shared::lattice_index_of(t_enter, step);
+    double segment_start = t_enter;
+    for (int i = 0; i < max_samples; ++i) {
+      double segment_end = std::clamp(shared::lattice_segment_end(k, step), segment_start, t_exit);
+      glm::dvec3 p = ray.origin + std::clamp(k * step, t_enter, t_exit) * ray.direction;
+      glm::dvec4 optical = tf.evaluate(grid.trilinear((p - lo) / spacing - 0.5));
+      shared::accumulate_segment(radiance, depth, transmittance, glm::dvec3(optical), optical.w, segment_end - segment_start);
+      ++samples;
+      if (segment_end >= t_exit || shared::ray_terminated(depth, stop_depth)) break;
+      segment_start = segment_end;
+      k += 1.0;
+    }
+    return glm::dvec4(radiance, shared::step_alpha(depth));
+  }
+};
+
+template <class T>
+Image render_typed(const Volume& volume, const TransferFunction& tf, const CameraRays& rays, int width, int height,
+                   const RenderSettings& settings, uint64_t& total_samples) {
+  shared::RayCastParams limits = make_ray_cast_params(volume, rays, width, height, settings);
+  RayMarcher<T> marcher{grid_of<T>(volume), tf, volume.box_lo(), volume.box_hi(), volume.spacing, settings.step,
+                        termination_depth(settings.ert_transmittance), limits.image.z};
+  Image image(width, height);
+  std::atomic<int> next_row{0};
+  std::atomic<uint64_t> samples{0};
+  auto worker = [&] {
+    uint64_t local = 0;
+    for (int y = next_row++; y < height; y = next_row++)
+      for (int x = 0; x < width; ++x)
+        image.at(x, y) = glm::vec4(marcher.march(pixel_ray(rays, x, y, width, height), local));
+    samples += local;
+  };
+  std::vector<std::jthread> threads(std::max(1u, std::thread::hardware_concurrency()));
+  for (auto& thread : threads) thread = std::jthread(worker);
+  threads.clear();
+  total_samples = samples;
+  return image;
+}
+
+}  // namespace
+
+Image render_reference(const Volume& volume, const TransferFunction& transfer_function, const CameraRays& rays,
+                       int width, int height, const RenderSettings& settings, ReferenceStats* stats) {
+  auto start = std::chrono::steady_clock::now();
+  uint64_t samples = 0;
+  Image image;
+  switch (volume.type) {
+    case VoxelType::uint8: image = render_typed<uint8_t>(volume, transfer_function, rays, width, height, settings, samples); break;
+    case VoxelType::uint16: image = render_typed<uint16_t>(volume, transfer_function, rays, width, height, settings, samples); break;
+    case VoxelType::int16: image = render_typed<int16_t>(volume, transfer_function, rays, width, height, settings, samples); break;
+    case VoxelType::float32: image = render_typed<float>(volume, transfer_function, rays, width, height, settings, samples); break;
+  }
+  if (stats != nullptr)
+    *stats = {samples, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()};
+  return image;
+}
+
+RenderSettings converged_settings(const Volume& volume, const RenderSettings& settings) {
+  RenderSettings converged = settings;
+  double finest = std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z}) / 8.0;
+  converged.step = std::min(settings.step, finest);
+  if (settings.ert_transmittance > 0.0) converged.ert_transmittance = std::min(settings.ert_transmittance, 1e-7);
+  return converged;
+}
+
+double sample_trilinear(const Volume& volume, glm::dvec3 p) {
+  glm::dvec3 g = (p - volume.box_lo()) / volume.spacing - 0.5;
+  switch (volume.type) {
+    case VoxelType::uint8: return grid_of<uint8_t>(volume).trilinear(g);
+    case VoxelType::uint16: return grid_of<uint16_t>(volume).trilinear(g);
+    case VoxelType::int16: return grid_of<int16_t>(volume).trilinear(g);
+    case VoxelType::float32: return grid_of<float>(volume).trilinear(g);
+  }
+  return 0.0;
+}
+
+}  // namespace strata

@@ -1,0 +1,66 @@
+#pragma once
+// A scene: the volume (or how to make it), the transfer function, the camera, the image and the
+// render settings. Parsed from JSON (docs/scene.md); every field has the default listed there.
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <glm/glm.hpp>
+#include <nlohmann/json_fwd.hpp>
+
+#include "camera.hpp"
+#include "transfer_function.hpp"
+#include "volume.hpp"
+
+namespace strata {
+
+// A bad scene or volume file: the message names the file (or key path) and what is wrong, in one line.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Generator { marschner_lobb, constant, sphere };
+
+struct VolumeSource {
+  // Exactly one of generator or file is set.
+  std::optional<Generator> generator;
+  std::filesystem::path file;  // absolute, resolved against the scene file's folder
+  glm::ivec3 dims{0};
+  VoxelType type = VoxelType::uint8;        // of the file, or the generator's output (default uint8)
+  std::optional<glm::dvec2> range;          // float data: the values that map to 0 and 1
+  double value = 0.5;                       // constant
+  double value_inside = 1.0;                // sphere
+  double value_outside = 0.0;               // sphere
+  double radius = 0.0;                      // sphere, world units; 0 means 0.4 of the smallest extent
+};
+
+struct RenderSettings {
+  double step = 0.5;                 // world units between lattice samples
+  double ert_transmittance = 1e-3;   // stop a ray once its transmittance falls below this; 0 disables
+  glm::dvec4 background{0.0};        // straight (not premultiplied) RGBA, used when writing PNG
+};
+
+struct Scene {
+  VolumeSource volume;
+  glm::dvec3 spacing{1.0};
+  TransferFunction transfer_function{{{0.0, glm::dvec3(0.0), 0.0}, {1.0, glm::dvec3(1.0), 1.0}}};
+  Camera camera;
+  int width = 512;
+  int height = 512;
+  RenderSettings render;
+};
+
+// Throws InputError naming `origin` (a file path, or "<built-in>") and the key path, e.g.
+// "scene.json: render.step: must be > 0, got -1".
+Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin);
+Scene load_scene_file(const std::filesystem::path& path);
+// The built-in default scene of `strata render` without --scene.
+Scene default_scene();
+
+// Generates or reads the scene's volume, with the scene's spacing. Throws InputError for a missing or
+// short file, NaN or Inf voxels in float data, or an absurd size.
+Volume make_volume(const Scene& scene);
+
+}  // namespace strata

@@ -1,0 +1,329 @@
+// The scene file format (docs/scene.md): strict parsing, so that a typo is an error that names its key
+// rather than a silently ignored setting.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "raw_volume_file.hpp"
+#include "scene.hpp"
+#include "volume_generators.hpp"
+
+namespace strata {
+
+namespace {
+
+using nlohmann::json;
+
+std::string join(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+// A range bound as a person writes it: 0, not 0.0.
+std::string bound(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+bool contains(std::initializer_list<std::string_view> keys, const std::string& key) {
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+// Reads typed values out of JSON, each error one line: "<origin>: <key path>: <what is wrong>".
+class Reader {
+ public:
+  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& message) const {
+    throw InputError(origin_ + ": " + (path.empty() ? "" : path + ": ") + message);
+  }
+
+  void expect_object(const json& j, const std::string& path) const {
+    if (!j.is_object()) fail(path, std::string("expected an object, got ") + j.type_name());
+  }
+
+  void allow_keys(const json& j, const std::string& path, std::initializer_list<std::string_view> keys) const {
+    expect_object(j, path);
+    for (const auto& item : j.items()) {
+      if (!contains(keys, item.key())) fail(join(path, item.key()), "unknown key");
+    }
+  }
+
+  double number(const json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, std::string("expected a number, got ") + j.type_name());
+    double x = j.get<double>();
+    if (!std::isfinite(x)) fail(path, "must be a finite number");
+    return x;
+  }
+
+  double positive(const json& j, const std::string& path) const {
+    double x = number(j, path);
+    if (!(x > 0.0)) fail(path, "must be > 0, got " + j.dump());
+    return x;
+  }
+
+  // [lo, hi], or [lo, hi) when open_hi.
+  double in_range(const json& j, const std::string& path, double lo, double hi, bool open_hi = false) const {
+    double x = number(j, path);
+    bool ok = x >= lo && (open_hi ? x < hi : x <= hi);
+    if (!ok) fail(path, "must be in [" + bound(lo) + ", " + bound(hi) + (open_hi ? ")" : "]") +
+                            ", got " + j.dump());
+    return x;
+  }
+
+  int integer(const json& j, const std::string& path, int lo, int hi) const {
+    if (!j.is_number_integer())
+      fail(path, "expected an integer, got " + (j.is_number() ? j.dump() : std::string(j.type_name())));
+    // Parsed non-negative integers are unsigned (and may exceed int64); integers built in code are signed.
+    bool fits = !j.is_number_unsigned() || j.get<std::uint64_t>() <= std::uint64_t(std::max(hi, 0));
+    std::int64_t value = fits ? j.get<std::int64_t>() : 0;
+    if (!fits || value < lo || value > hi) {
+      fail(path, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + j.dump());
+    }
+    return int(value);
+  }
+
+  std::string string(const json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, std::string("expected a string, got ") + j.type_name());
+    return j.get<std::string>();
+  }
+
+  const json& array(const json& j, const std::string& path, std::size_t size, const std::string& shape) const {
+    if (!j.is_array() || (size != 0 && j.size() != size)) fail(path, "expected " + shape);
+    return j;
+  }
+
+  glm::dvec3 vec3(const json& j, const std::string& path) const {
+    array(j, path, 3, "[x, y, z], three numbers");
+    return {number(j[0], index(path, 0)), number(j[1], index(path, 1)), number(j[2], index(path, 2))};
+  }
+
+ private:
+  std::string origin_;
+};
+
+VoxelType parse_voxel_type(const Reader& r, const json& j, const std::string& path) {
+  std::string name = r.string(j, path);
+  for (VoxelType t : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+    if (to_string(t) == name) return t;
+  }
+  r.fail(path, "unknown voxel type \"" + name + "\", expected uint8, uint16, int16 or float32");
+}
+
+Generator parse_generator(const Reader& r, const json& j, const std::string& path) {
+  std::string name = r.string(j, path);
+  if (name == "marschner-lobb") return Generator::marschner_lobb;
+  if (name == "constant") return Generator::constant;
+  if (name == "sphere") return Generator::sphere;
+  r.fail(path, "unknown generator \"" + name + "\", expected marschner-lobb, constant or sphere");
+}
+
+std::string dims_text(glm::ivec3 d) {
+  return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
+}
+
+glm::ivec3 parse_dims(const Reader& r, const json& j, const std::string& path, VoxelType type) {
+  r.array(j, path, 3, "[x, y, z], three integers");
+  glm::ivec3 dims;
+  for (int i = 0; i < 3; ++i) dims[i] = r.integer(j[std::size_t(i)], index(path, std::size_t(i)), 1, 65536);
+  std::uint64_t bytes = volume_bytes(dims, type);
+  if (bytes > max_volume_bytes) {
+    r.fail(path, dims_text(dims) + " voxels of " + to_string(type) + " need " + std::to_string(bytes) +
+                     " bytes, more than the 16 GiB limit");
+  }
+  return dims;
+}
+
+void check_volume_keys(const Reader& r, const json& j, const VolumeSource& source) {
+  r.allow_keys(j, "volume", {"generator", "file", "dims", "type", "range", "value", "value_inside",
+                             "value_outside", "radius"});
+  auto allowed = [&](const std::string& key) {
+    if (key == "generator" || key == "file" || key == "dims" || key == "type") return true;
+    if (!source.generator) return key == "range";
+    switch (*source.generator) {
+      case Generator::marschner_lobb: return false;
+      case Generator::constant: return key == "value";
+      case Generator::sphere: return key == "value_inside" || key == "value_outside" || key == "radius";
+    }
+    return false;
+  };
+  for (const auto& item : j.items()) {
+    if (allowed(item.key())) continue;
+    std::string owner = source.generator ? "the " + j["generator"].get<std::string>() + " generator" : "a file volume";
+    r.fail(join("volume", item.key()), "not a key of " + owner);
+  }
+}
+
+void parse_generator_values(const Reader& r, const json& j, VolumeSource& source) {
+  if (j.contains("value")) source.value = r.in_range(j["value"], "volume.value", 0.0, 1.0);
+  if (j.contains("value_inside")) source.value_inside = r.in_range(j["value_inside"], "volume.value_inside", 0.0, 1.0);
+  if (j.contains("value_outside"))
+    source.value_outside = r.in_range(j["value_outside"], "volume.value_outside", 0.0, 1.0);
+  if (j.contains("radius")) {
+    source.radius = r.number(j["radius"], "volume.radius");
+    if (source.radius < 0.0) r.fail("volume.radius", "must be >= 0, got " + j["radius"].dump());
+  }
+}
+
+glm::dvec2 parse_range(const Reader& r, const json& j, VoxelType type) {
+  if (type != VoxelType::float32) r.fail("volume.range", "only float32 data takes a range, this volume is " + to_string(type));
+  r.array(j, "volume.range", 2, "[lo, hi], two numbers");
+  glm::dvec2 range(r.number(j[0], "volume.range[0]"), r.number(j[1], "volume.range[1]"));
+  if (!(range.y > range.x)) r.fail("volume.range", "needs hi > lo, got " + j.dump());
+  return range;
+}
+
+std::filesystem::path resolve_file(const Reader& r, const json& j, const std::filesystem::path& origin) {
+  std::string name = r.string(j, "volume.file");
+  if (name.empty()) r.fail("volume.file", "must not be empty");
+  return std::filesystem::absolute(origin.parent_path() / std::filesystem::path(name)).lexically_normal();
+}
+
+VolumeSource parse_volume(const Reader& r, const json& j, const std::filesystem::path& origin) {
+  r.expect_object(j, "volume");
+  VolumeSource source;
+  bool has_generator = j.contains("generator"), has_file = j.contains("file");
+  if (has_generator == has_file) r.fail("volume", "needs exactly one of \"generator\" or \"file\"");
+  if (has_generator) source.generator = parse_generator(r, j["generator"], "volume.generator");
+  check_volume_keys(r, j, source);
+  if (j.contains("type")) source.type = parse_voxel_type(r, j["type"], "volume.type");
+  if (!j.contains("dims")) r.fail("volume.dims", "missing (required)");
+  source.dims = parse_dims(r, j["dims"], "volume.dims", source.type);
+  if (has_file) source.file = resolve_file(r, j["file"], origin);
+  if (j.contains("range")) source.range = parse_range(r, j["range"], source.type);
+  parse_generator_values(r, j, source);
+  return source;
+}
+
+ControlPoint parse_point(const Reader& r, const json& j, const std::string& path) {
+  if (!j.is_array() || j.size() != 5 || !std::all_of(j.begin(), j.end(), [](const json& x) { return x.is_number(); }))
+    r.fail(path, "expected [v, r, g, b, sigma]");
+  ControlPoint p;
+  p.value = r.number(j[0], index(path, 0));
+  p.color = {r.number(j[1], index(path, 1)), r.number(j[2], index(path, 2)), r.number(j[3], index(path, 3))};
+  p.sigma = r.number(j[4], index(path, 4));
+  return p;
+}
+
+TransferFunction parse_transfer_function(const Reader& r, const json& j, const TransferFunction& fallback) {
+  r.allow_keys(j, "transfer_function", {"points"});
+  if (!j.contains("points")) return fallback;
+  const std::string path = "transfer_function.points";
+  const json& rows = r.array(j["points"], path, 0, "an array of [v, r, g, b, sigma] rows");
+  if (rows.empty()) r.fail(path, "needs at least one point");
+  std::vector<ControlPoint> points;
+  for (std::size_t i = 0; i < rows.size(); ++i) points.push_back(parse_point(r, rows[i], index(path, i)));
+  try {
+    return TransferFunction(std::move(points));
+  } catch (const TransferFunctionError& e) {
+    r.fail(e.point() == TransferFunctionError::no_point ? path : index(path, e.point()), e.reason());
+  }
+}
+
+Projection parse_projection(const Reader& r, const json& j) {
+  std::string name = r.string(j, "camera.projection");
+  if (name == "perspective") return Projection::perspective;
+  if (name == "orthographic") return Projection::orthographic;
+  r.fail("camera.projection", "unknown projection \"" + name + "\", expected perspective or orthographic");
+}
+
+void check_camera_geometry(const Reader& r, const Camera& camera) {
+  glm::dvec3 forward = camera.target - camera.eye;
+  if (glm::length(forward) == 0.0) r.fail("camera", "eye and target are the same point");
+  if (glm::length(camera.up) == 0.0) r.fail("camera.up", "must not be the zero vector");
+  // A near-parallel up leaves the image's right vector undefined, as camera_rays would reject.
+  double sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(camera.up)));
+  if (sine < 1e-9) r.fail("camera", "up is parallel to the view direction");
+}
+
+Camera parse_camera(const Reader& r, const json& j) {
+  r.allow_keys(j, "camera", {"projection", "eye", "target", "up", "fov_y_deg", "height"});
+  Camera camera;
+  if (j.contains("projection")) camera.projection = parse_projection(r, j["projection"]);
+  bool perspective = camera.projection == Projection::perspective;
+  if (!perspective && j.contains("fov_y_deg")) r.fail("camera.fov_y_deg", "not a key of an orthographic camera");
+  if (perspective && j.contains("height")) r.fail("camera.height", "not a key of a perspective camera");
+  if (j.contains("eye")) camera.eye = r.vec3(j["eye"], "camera.eye");
+  if (j.contains("target")) camera.target = r.vec3(j["target"], "camera.target");
+  if (j.contains("up")) camera.up = r.vec3(j["up"], "camera.up");
+  if (j.contains("fov_y_deg")) {
+    camera.fov_y_deg = r.number(j["fov_y_deg"], "camera.fov_y_deg");
+    if (!(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0))
+      r.fail("camera.fov_y_deg", "must be in (0, 180), got " + j["fov_y_deg"].dump());
+  }
+  if (j.contains("height")) camera.ortho_height = r.positive(j["height"], "camera.height");
+  check_camera_geometry(r, camera);
+  return camera;
+}
+
+void parse_image(const Reader& r, const json& j, Scene& scene) {
+  r.allow_keys(j, "image", {"width", "height"});
+  if (j.contains("width")) scene.width = r.integer(j["width"], "image.width", 1, 16384);
+  if (j.contains("height")) scene.height = r.integer(j["height"], "image.height", 1, 16384);
+}
+
+RenderSettings parse_render(const Reader& r, const json& j) {
+  r.allow_keys(j, "render", {"step", "ert_transmittance", "background"});
+  RenderSettings render;
+  if (j.contains("step")) render.step = r.positive(j["step"], "render.step");
+  if (j.contains("ert_transmittance"))
+    render.ert_transmittance = r.in_range(j["ert_transmittance"], "render.ert_transmittance", 0.0, 1.0, true);
+  if (j.contains("background")) {
+    const json& b = r.array(j["background"], "render.background", 4, "[r, g, b, a], four numbers");
+    for (std::size_t i = 0; i < 4; ++i)
+      render.background[int(i)] = r.in_range(b[i], index("render.background", i), 0.0, 1.0);
+  }
+  return render;
+}
+
+glm::dvec3 parse_spacing(const Reader& r, const json& j) {
+  r.array(j, "spacing", 3, "[x, y, z], three positive numbers");
+  return {r.positive(j[0], "spacing[0]"), r.positive(j[1], "spacing[1]"), r.positive(j[2], "spacing[2]")};
+}
+
+}  // namespace
+
+Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin) {
+  Reader r(origin.string());
+  if (!json.is_object()) r.fail("", std::string("expected a JSON object, got ") + json.type_name());
+  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render"});
+  if (!json.contains("volume")) r.fail("volume", "missing (required)");
+  Scene scene;
+  scene.volume = parse_volume(r, json["volume"], origin);
+  if (json.contains("spacing")) scene.spacing = parse_spacing(r, json["spacing"]);
+  if (json.contains("transfer_function"))
+    scene.transfer_function = parse_transfer_function(r, json["transfer_function"], scene.transfer_function);
+  if (json.contains("camera")) scene.camera = parse_camera(r, json["camera"]);
+  if (json.contains("image")) parse_image(r, json["image"], scene);
+  if (json.contains("render")) scene.render = parse_render(r, json["render"]);
+  return scene;
+}
+
+Scene load_scene_file(const std::filesystem::path& path) {
+  std::error_code error;
+  std::ifstream in(path);
+  if (!in || std::filesystem::is_directory(path, error)) throw InputError(path.string() + ": cannot open scene file");
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for e.g. 1e400
+    throw InputError(path.string() + ": invalid JSON: " + e.what());
+  }
+  return parse_scene(json, path);
+}
+
+Volume make_volume(const Scene& scene) {
+  const VolumeSource& source = scene.volume;
+  if (source.generator) return generate_volume(source, scene.spacing);
+  return read_raw_volume(source.file, source.dims, source.type, source.range, scene.spacing);
+}
+
+}  // namespace strata

@@ -1,0 +1,77 @@
+#include "volume.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+namespace strata {
+
+namespace {
+
+template <class T>
+T load(const std::vector<std::byte>& data, std::size_t index) {
+  // memcpy, not a cast: the byte vector gives no alignment guarantee for T.
+  T value;
+  std::memcpy(&value, data.data() + index * sizeof(T), sizeof(T));
+  return value;
+}
+
+}  // namespace
+
+std::size_t voxel_size(VoxelType type) {
+  switch (type) {
+    case VoxelType::uint8: return 1;
+    case VoxelType::uint16: return 2;
+    case VoxelType::int16: return 2;
+    case VoxelType::float32: return 4;
+  }
+  throw std::invalid_argument("voxel_size: unknown VoxelType");
+}
+
+std::string to_string(VoxelType type) {
+  switch (type) {
+    case VoxelType::uint8: return "uint8";
+    case VoxelType::uint16: return "uint16";
+    case VoxelType::int16: return "int16";
+    case VoxelType::float32: return "float32";
+  }
+  throw std::invalid_argument("to_string: unknown VoxelType");
+}
+
+std::uint64_t volume_bytes(glm::ivec3 dims, VoxelType type) {
+  constexpr int max_dim = 65536;
+  for (int i = 0; i < 3; ++i) {
+    if (dims[i] < 1 || dims[i] > max_dim) return 0;
+  }
+  return std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * voxel_size(type);
+}
+
+std::size_t Volume::voxel_count() const {
+  if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) return 0;
+  return std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z);
+}
+
+double Volume::normalized(std::size_t x, std::size_t y, std::size_t z) const {
+  return normalized(x + std::size_t(dims.x) * (y + std::size_t(dims.y) * z));
+}
+
+double Volume::normalized(std::size_t index) const {
+  switch (type) {
+    case VoxelType::uint8: return double(load<std::uint8_t>(data, index)) / 255.0;
+    case VoxelType::uint16: return double(load<std::uint16_t>(data, index)) / 65535.0;
+    // The GPU samples int16 as R16_UNORM after flipping the sign bit, i.e. (x + 32768) / 65535.
+    case VoxelType::int16: return (double(load<std::int16_t>(data, index)) + 32768.0) / 65535.0;
+    case VoxelType::float32: {
+      double lo = value_range.x, hi = value_range.y;
+      return (double(load<float>(data, index)) - lo) / (hi - lo);
+    }
+  }
+  throw std::invalid_argument("Volume::normalized: unknown VoxelType");
+}
+
+glm::dvec2 Volume::texture_value_scale_offset() const {
+  if (type != VoxelType::float32) return {1.0, 0.0};
+  double width = value_range.y - value_range.x;
+  return {1.0 / width, -value_range.x / width};
+}
+
+}  // namespace strata

@@ -1,0 +1,46 @@
+#pragma once
+// A scalar volume on a regular grid, in host memory: what a reader or generator produces and what the
+// GPU and the reference renderer sample.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace strata {
+
+enum class VoxelType { uint8, uint16, int16, float32 };
+
+std::size_t voxel_size(VoxelType type);
+std::string to_string(VoxelType type);
+
+// The largest volume Strata accepts, in bytes of voxel data.
+inline constexpr std::uint64_t max_volume_bytes = std::uint64_t(16) << 30;
+// dims.x * dims.y * dims.z * voxel_size(type), computed without overflow (at most 2^50 for dims up
+// to 65536); 0 if any dimension is below 1 or above 65536.
+std::uint64_t volume_bytes(glm::ivec3 dims, VoxelType type);
+
+// Voxel values sit at cell centres; the volume's box is dims * spacing world units centred at the
+// origin. Integer data maps the type's full range to [0, 1] (as UNORM sampling does); float data maps
+// value_range to [0, 1] (the identity, [0, 1], unless a scene gives "range").
+struct Volume {
+  glm::ivec3 dims{0};
+  glm::dvec3 spacing{1.0};
+  VoxelType type = VoxelType::uint8;
+  glm::dvec2 value_range{0.0, 1.0};  // float32 only
+  std::vector<std::byte> data;       // x fastest, then y, then z; native byte order
+
+  std::size_t voxel_count() const;
+  glm::dvec3 extent() const { return glm::dvec3(dims) * spacing; }
+  glm::dvec3 box_lo() const { return -0.5 * extent(); }
+  glm::dvec3 box_hi() const { return 0.5 * extent(); }
+
+  // The normalized value v of voxel (x, y, z), as the transfer function sees it.
+  double normalized(std::size_t x, std::size_t y, std::size_t z) const;
+  double normalized(std::size_t index) const;
+  // The affine map from the value a GPU texture returns (UNORM in [0, 1], or the raw float) to v.
+  glm::dvec2 texture_value_scale_offset() const;
+};
+
+}  // namespace strata

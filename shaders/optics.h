@@ -1,0 +1,64 @@
+// The optical model: emission-absorption, integrated front to back along a fixed sample lattice.
+// docs/optics.md derives these formulas; this header is the only place they are written down, and
+// both the GLSL ray caster and the C++ reference renderer include it.
+#ifndef STRATA_OPTICS_H
+#define STRATA_OPTICS_H
+
+#include "shared_prelude.h"
+
+STRATA_NAMESPACE_BEGIN
+
+// Below this optical depth 1 - exp(-tau) loses digits to cancellation in float (relative error about
+// 6e-8 / tau), so a Taylor polynomial takes over. Its truncation error at the threshold is
+// tau^6 / 5040 relative, about 8e-10: far below float epsilon.
+#define STRATA_ALPHA_SERIES_LIMIT 0.125
+
+// Opacity of a segment of optical depth tau = sigma * length: alpha = 1 - exp(-tau), accurate to a
+// few ulps from tau = 1e-30 to tau = infinity, never 0 for tau > 0, never above 1, never NaN for
+// tau >= 0.
+STRATA_FN REAL step_alpha(REAL tau) {
+#ifdef __cplusplus
+  if constexpr (std::is_same_v<real, double>) return -std::expm1(-tau);
+#endif
+  if (tau < REAL(STRATA_ALPHA_SERIES_LIMIT)) {
+    // Horner form of tau - tau^2/2 + tau^3/6 - tau^4/24 + tau^5/120 - tau^6/720.
+    return tau * (REAL(1) - tau * (REAL(1) / REAL(2)) * (REAL(1) - tau * (REAL(1) / REAL(3)) *
+                 (REAL(1) - tau * (REAL(1) / REAL(4)) * (REAL(1) - tau * (REAL(1) / REAL(5)) *
+                 (REAL(1) - tau * (REAL(1) / REAL(6)))))));
+  }
+  return REAL(1) - exp(-tau);
+}
+
+// The ray's state is its premultiplied radiance, the optical depth tau accumulated so far, and the
+// transmittance exp(-tau). The depth is a sum, never a running product of (1 - alpha): a product of
+// many factors close to 1 drifts (each rounds by up to half an ulp of 1; over 1e5 steps of thin fog
+// that is a 0.3% error), while a sum keeps full relative precision. The transmittance is recomputed
+// from the depth, one exp per step (the costliest operation after the texture fetch on lavapipe).
+// A step's weight T_before * alpha is T_before - T_after, which cancels badly when alpha is small;
+// there the series of step_alpha takes over.
+STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL) optical_depth, INOUT(REAL) transmittance,
+                                  REAL3 emission, REAL sigma, REAL length) {
+  REAL tau = sigma * length;
+  optical_depth += tau;
+  REAL after = exp(-optical_depth);
+  REAL weight = tau < REAL(STRATA_ALPHA_SERIES_LIMIT) ? transmittance * step_alpha(tau) : transmittance - after;
+  radiance += emission * weight;
+  transmittance = after;
+}
+
+// Early ray termination: stop once the transmittance exp(-tau) falls below the threshold, compared
+// on the depth so no exp is needed.
+STRATA_FN bool ray_terminated(REAL optical_depth, REAL termination_depth) {
+  return optical_depth > termination_depth;
+}
+
+// The sample lattice: sample k lies at t_k = k * step from the ray origin and owns the segment
+// [(k - 1/2) step, (k + 1/2) step), clipped to the part of the ray inside the volume. The lattice
+// depends on the ray alone, never on the bounds of the volume or of a brick, so any split of the
+// volume samples the same points with the same segment lengths.
+STRATA_FN REAL lattice_index_of(REAL t, REAL step) { return floor(t / step + REAL(0.5)); }
+STRATA_FN REAL lattice_segment_end(REAL k, REAL step) { return (k + REAL(0.5)) * step; }
+
+STRATA_NAMESPACE_END
+
+#endif

@@ -1,0 +1,49 @@
+// Camera rays and the ray-box intersection, shared by the GLSL ray caster and the C++ reference.
+#ifndef STRATA_RAYS_H
+#define STRATA_RAYS_H
+
+#include "shared_prelude.h"
+
+STRATA_NAMESPACE_BEGIN
+
+// A camera as the shader sees it: for the pixel at normalized image coordinates (u, v) in [-1, 1]
+// (u to the right, v up) the ray starts at origin + u * origin_du + v * origin_dv and points along
+// normalize(direction + u * direction_du + v * direction_dv). A perspective camera has zero origin
+// offsets; an orthographic one has zero direction offsets; an off-axis stereo eye has both.
+STRATA_FN REAL2 pixel_to_image_plane(REAL2 pixel_center, REAL2 image_size) {
+  REAL2 uv = pixel_center / image_size * REAL(2) - REAL2(REAL(1));
+  return REAL2(uv.x, -uv.y);  // row 0 is the top of the image
+}
+
+STRATA_FN REAL3 ray_origin(REAL3 origin, REAL3 origin_du, REAL3 origin_dv, REAL2 uv) {
+  return origin + uv.x * origin_du + uv.y * origin_dv;
+}
+
+STRATA_FN REAL3 ray_direction(REAL3 direction, REAL3 direction_du, REAL3 direction_dv, REAL2 uv) {
+  return normalize(direction + uv.x * direction_du + uv.y * direction_dv);
+}
+
+// Slab test of the ray o + t d, t >= 0, against the box [lo, hi]. A zero direction component is
+// handled on its own, not through 1/0 = inf, because (lo - o) * inf is NaN when o lies on the slab's
+// plane. A ray that only touches an edge or face (t_enter == t_exit) misses: it has no length inside.
+// An origin inside the box gives t_enter = 0.
+STRATA_FN bool intersect_box(REAL3 o, REAL3 d, REAL3 lo, REAL3 hi, OUT(REAL) t_enter, OUT(REAL) t_exit) {
+  t_enter = REAL(0);
+  t_exit = REAL(3.0e38);
+  for (int axis = 0; axis < 3; ++axis) {
+    if (d[axis] == REAL(0)) {
+      if (o[axis] < lo[axis] || o[axis] > hi[axis]) return false;
+    } else {
+      REAL inverse = REAL(1) / d[axis];
+      REAL ta = (lo[axis] - o[axis]) * inverse;
+      REAL tb = (hi[axis] - o[axis]) * inverse;
+      t_enter = max(t_enter, min(ta, tb));
+      t_exit = min(t_exit, max(ta, tb));
+    }
+  }
+  return t_enter < t_exit;
+}
+
+STRATA_NAMESPACE_END
+
+#endif

@@ -1,0 +1,32 @@
+include(GoogleTest)
+
+# Pure-CPU tests: math, scenes, volumes, files, the reference renderer.
+add_executable(strata_unit_tests
+  test_optics.cpp
+  test_rays.cpp
+  test_transfer_function.cpp
+  test_scene.cpp
+  test_volume.cpp
+  test_image_files.cpp
+  test_reference.cpp
+  test_over.cpp
+)
+target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
+gtest_discover_tests(strata_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Vulkan tests on lavapipe. The validation layer (synchronization validation on) runs in every one and
+# any message fails the test (see vulkan_test_support.hpp); a missing device is a failure, not a skip.
+add_executable(strata_vulkan_tests
+  vulkan_test_support.cpp
+  test_vulkan_context.cpp
+  test_analytic_box.cpp
+  test_gpu_vs_reference.cpp
+)
+target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
+gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120
+  PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+
+# The command line, end to end.
+add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh $<TARGET_FILE:strata>
+         ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)

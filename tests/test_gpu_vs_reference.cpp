@@ -1,0 +1,76 @@
+// The GPU ray caster against the double-precision CPU reference. Two comparisons per scene:
+//  - on the same lattice (same step, same early termination): what is left is float arithmetic, the
+//    GPU's texture filtering and the 4096-texel transfer-function table, so the bound is tight;
+//  - against the converged reference (step / 8 or finer): the scene step's own discretization error,
+//    the number that speed is weighed against.
+// The bounds are the measured values on lavapipe with some headroom; docs/optics.md lists them.
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "reference_renderer.hpp"
+#include "test_scenes.hpp"
+#include "vulkan/ray_caster.hpp"
+#include "vulkan_test_support.hpp"
+
+namespace strata {
+namespace {
+
+using testing::compare;
+using testing::ImageDifference;
+
+struct Comparison {
+  ImageDifference same_lattice;
+  ImageDifference converged;
+};
+
+Comparison compare_with_reference(const Scene& scene) {
+  Volume volume = make_volume(scene);
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  RayCaster caster(testing::test_device(), volume, scene.transfer_function);
+  Image gpu = caster.render(rays, scene.width, scene.height, scene.render);
+  Image same = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height, scene.render);
+  Image truth = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
+                                 converged_settings(volume, scene.render));
+  Comparison c{compare(gpu, same), compare(gpu, truth)};
+  std::printf("same lattice: max %.3g rmse %.3g; converged: max %.3g rmse %.3g\n", c.same_lattice.max_abs,
+              c.same_lattice.rmse, c.converged.max_abs, c.converged.rmse);
+  return c;
+}
+
+using GpuVsReference = testing::VulkanTest;
+
+// Measured on lavapipe (Mesa 22.3): 8-bit volumes differ from the reference by up to about 1e-2 on
+// the same lattice because lavapipe filters UNORM8 textures with 8-bit interpolation weights; 16-bit
+// and float volumes are filtered in float and agree to about 5e-5.
+TEST_F(GpuVsReference, MarschnerLobb) {
+  Comparison c = compare_with_reference(testing::marschner_lobb_scene(64, 96));
+  EXPECT_LT(c.same_lattice.max_abs, 1.5e-2);  // measured 8.8e-3
+  EXPECT_LT(c.same_lattice.rmse, 1e-3);       // measured 5.2e-4
+  EXPECT_LT(c.converged.max_abs, 2.5e-2);     // measured 1.3e-2
+  EXPECT_LT(c.converged.rmse, 1.5e-3);        // measured 7.4e-4
+}
+
+TEST_F(GpuVsReference, DefaultScene) {
+  Scene scene = default_scene();
+  scene.width = scene.height = 128;
+  Comparison c = compare_with_reference(scene);
+  EXPECT_LT(c.same_lattice.max_abs, 3e-2);  // measured 1.8e-2
+  EXPECT_LT(c.same_lattice.rmse, 2e-3);     // measured 1.1e-3
+  EXPECT_LT(c.converged.max_abs, 3e-2);     // measured 1.9e-2
+  EXPECT_LT(c.converged.rmse, 2.5e-3);      // measured 1.3e-3
+}
+
+TEST_F(GpuVsReference, SixteenBitAndFloatVolumesAreFilteredInFloat) {
+  for (VoxelType type : {VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+    Scene scene = testing::marschner_lobb_scene(32, 48);
+    scene.volume.type = type;
+    Comparison c = compare_with_reference(scene);
+    EXPECT_LT(c.same_lattice.max_abs, 2e-4) << to_string(type);  // measured 5.5e-5
+    EXPECT_LT(c.same_lattice.rmse, 1e-5) << to_string(type);     // measured 1.5e-6
+    EXPECT_LT(c.converged.rmse, 2.5e-3) << to_string(type);      // measured 1.2e-3
+  }
+}
+
+}  // namespace
+}  // namespace strata

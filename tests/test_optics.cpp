@@ -1,0 +1,81 @@
+// The optical model's formulas (shaders/optics.h), in the float instantiation the shader runs and
+// the double one the reference runs.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "optics.h"
+
+namespace strata {
+namespace {
+
+TEST(StepAlpha, AccurateWithoutCancellationFromTinyToHugeDepths) {
+  for (double tau = 1e-9; tau <= 1e3; tau *= 1.25) {
+    double exact = -std::expm1(-tau);
+    float alpha = shared::step_alpha(float(tau));
+    ASSERT_TRUE(std::isfinite(alpha)) << tau;
+    ASSERT_GT(alpha, 0.0f) << "alpha rounded to 0 at tau = " << tau;
+    ASSERT_LE(alpha, 1.0f) << tau;
+    EXPECT_NEAR(alpha, exact, 4e-7 * exact + 1e-7 * (1 - exact)) << "tau = " << tau;
+    EXPECT_DOUBLE_EQ(shared::step_alpha(tau), exact);
+  }
+}
+
+TEST(StepAlpha, TheNaiveFormulaFailsWhereOursHolds) {
+  // Documents why step_alpha exists: 1 - exp(-1e-9) is exactly 0 in float.
+  float tau = 1e-9f;
+  EXPECT_EQ(1.0f - std::exp(-tau), 0.0f);
+  EXPECT_NEAR(shared::step_alpha(tau), 1e-9f, 1e-15f);
+}
+
+TEST(StepAlpha, EdgeValues) {
+  EXPECT_EQ(shared::step_alpha(0.0f), 0.0f);
+  EXPECT_EQ(shared::step_alpha(std::numeric_limits<float>::infinity()), 1.0f);
+  EXPECT_EQ(shared::step_alpha(1e30f), 1.0f);
+  // Continuity across the series limit.
+  float limit = float(STRATA_ALPHA_SERIES_LIMIT);
+  EXPECT_NEAR(shared::step_alpha(std::nextafter(limit, 0.0f)), shared::step_alpha(limit), 2e-7f);
+}
+
+TEST(AccumulateSegment, HomogeneousSegmentsSumToTheClosedForm) {
+  // Splitting a homogeneous chord into any segments gives c (1 - exp(-sigma L)).
+  const double sigma = 2.5, length = 1.7;
+  const glm::dvec3 color(0.2, 0.5, 0.9);
+  for (int n : {1, 2, 7, 100, 10000}) {
+    glm::dvec3 radiance(0.0);
+    double depth = 0.0, transmittance = 1.0;
+    for (int i = 0; i < n; ++i) shared::accumulate_segment(radiance, depth, transmittance, color, sigma, length / n);
+    double expected = 1.0 - std::exp(-sigma * length);
+    EXPECT_NEAR(shared::step_alpha(depth), expected, 1e-12) << n;
+    EXPECT_NEAR(radiance.z, color.z * expected, 1e-12) << n;
+  }
+}
+
+TEST(AccumulateSegment, FrontToBackOrderMatters) {
+  glm::vec3 radiance(0.0f);
+  float depth = 0.0f, transmittance = 1.0f;
+  shared::accumulate_segment(radiance, depth, transmittance, glm::vec3(1, 0, 0), 1e3f, 1.0f);  // opaque red in front
+  shared::accumulate_segment(radiance, depth, transmittance, glm::vec3(0, 1, 0), 1e3f, 1.0f);  // hidden green
+  EXPECT_NEAR(radiance.r, 1.0f, 1e-6f);
+  EXPECT_NEAR(radiance.g, 0.0f, 1e-6f);
+  EXPECT_TRUE(std::isfinite(depth));
+}
+
+TEST(Lattice, IndexOwnsTheSegmentAroundIt) {
+  const double step = 0.3;
+  for (double t : {0.0, 0.1, 0.149, 0.151, 1.0, 17.3}) {
+    double k = shared::lattice_index_of(t, step);
+    EXPECT_LE((k - 0.5) * step, t + 1e-12);
+    EXPECT_GT(shared::lattice_segment_end(k, step), t);
+  }
+}
+
+TEST(Termination, ComparesDepthAgainstThreshold) {
+  double stop = -std::log(1e-3);
+  EXPECT_FALSE(shared::ray_terminated(stop * 0.99, stop));
+  EXPECT_TRUE(shared::ray_terminated(stop * 1.01, stop));
+}
+
+}  // namespace
+}  // namespace strata

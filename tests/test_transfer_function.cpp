@@ -1,0 +1,103 @@
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "transfer_function.hpp"
+
+namespace strata {
+namespace {
+
+TransferFunction three_points() {
+  return TransferFunction({{0.0, {0.0, 0.0, 0.0}, 0.0}, {0.5, {1.0, 0.5, 0.0}, 10.0}, {1.0, {0.0, 1.0, 2.0}, 4.0}});
+}
+
+void expect_vec4_near(glm::dvec4 a, glm::dvec4 b) {
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(a[i], b[i], 1e-12) << "component " << i;
+}
+
+TEST(TransferFunction, EvaluatesAtControlPoints) {
+  TransferFunction tf = three_points();
+  expect_vec4_near(tf.evaluate(0.0), {0.0, 0.0, 0.0, 0.0});
+  expect_vec4_near(tf.evaluate(0.5), {1.0, 0.5, 0.0, 10.0});
+  expect_vec4_near(tf.evaluate(1.0), {0.0, 1.0, 2.0, 4.0});
+}
+
+TEST(TransferFunction, InterpolatesLinearlyBetweenPoints) {
+  TransferFunction tf = three_points();
+  expect_vec4_near(tf.evaluate(0.25), {0.5, 0.25, 0.0, 5.0});
+  expect_vec4_near(tf.evaluate(0.75), {0.5, 0.75, 1.0, 7.0});
+  expect_vec4_near(tf.evaluate(0.6), {0.8, 0.6, 0.4, 8.8});
+}
+
+TEST(TransferFunction, ClampsOutsideFirstAndLastPoints) {
+  TransferFunction tf({{0.2, {1.0, 0.0, 0.0}, 3.0}, {0.8, {0.0, 0.0, 1.0}, 5.0}});
+  expect_vec4_near(tf.evaluate(0.0), {1.0, 0.0, 0.0, 3.0});
+  expect_vec4_near(tf.evaluate(-7.0), {1.0, 0.0, 0.0, 3.0});
+  expect_vec4_near(tf.evaluate(0.9), {0.0, 0.0, 1.0, 5.0});
+  expect_vec4_near(tf.evaluate(3.0), {0.0, 0.0, 1.0, 5.0});
+  expect_vec4_near(tf.evaluate(0.5), {0.5, 0.0, 0.5, 4.0});
+}
+
+TEST(TransferFunction, SinglePointIsConstant) {
+  TransferFunction tf({{0.3, {0.1, 0.2, 0.3}, 7.0}});
+  for (double v : {0.0, 0.3, 0.31, 1.0}) expect_vec4_near(tf.evaluate(v), {0.1, 0.2, 0.3, 7.0});
+  EXPECT_EQ(tf.max_sigma(), 7.0);
+}
+
+TEST(TransferFunction, TableEndpointsAndMidpoint) {
+  TransferFunction tf = three_points();
+  std::vector<glm::vec4> table = tf.table(5);
+  ASSERT_EQ(table.size(), 5u);
+  EXPECT_EQ(table.front(), glm::vec4(0.0f, 0.0f, 0.0f, 0.0f));
+  EXPECT_EQ(table[2], glm::vec4(1.0f, 0.5f, 0.0f, 10.0f));
+  EXPECT_EQ(table.back(), glm::vec4(0.0f, 1.0f, 2.0f, 4.0f));
+  EXPECT_NEAR(table[1].w, 5.0f, 1e-6f);
+  EXPECT_EQ(tf.table(2).size(), 2u);
+  EXPECT_EQ(tf.table(256)[255], glm::vec4(0.0f, 1.0f, 2.0f, 4.0f));
+}
+
+TEST(TransferFunction, TableNeedsTwoTexels) {
+  EXPECT_THROW(three_points().table(1), std::invalid_argument);
+  EXPECT_THROW(three_points().table(0), std::invalid_argument);
+}
+
+TEST(TransferFunction, MaxSigmaIsLargestPointSigma) { EXPECT_EQ(three_points().max_sigma(), 10.0); }
+
+void expect_rejected(std::vector<ControlPoint> points, std::size_t point, const std::string& fragment) {
+  try {
+    TransferFunction tf(std::move(points));
+    ADD_FAILURE() << "accepted; expected an error mentioning " << fragment;
+  } catch (const TransferFunctionError& e) {
+    EXPECT_EQ(e.point(), point) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(e.reason()), std::string::npos) << e.what();
+  }
+}
+
+TEST(TransferFunction, RejectsInvalidPoints) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  expect_rejected({}, TransferFunctionError::no_point, "no control points");
+  expect_rejected({{0.5, {}, 0.0}, {0.5, {}, 0.0}}, 1, "strictly increasing");
+  expect_rejected({{0.6, {}, 0.0}, {0.4, {}, 0.0}}, 1, "strictly increasing");
+  expect_rejected({{-0.1, {}, 0.0}}, 0, "[0, 1]");
+  expect_rejected({{0.0, {}, 0.0}, {1.5, {}, 0.0}}, 1, "[0, 1]");
+  expect_rejected({{0.0, {0.0, -1.0, 0.0}, 0.0}}, 0, "colour");
+  expect_rejected({{0.0, {}, -2.0}}, 0, "sigma");
+  expect_rejected({{nan, {}, 0.0}}, 0, "finite");
+  expect_rejected({{0.0, {inf, 0.0, 0.0}, 0.0}}, 0, "finite");
+  expect_rejected({{0.0, {}, inf}}, 0, "finite");
+}
+
+TEST(TransferFunction, ErrorsAreInvalidArgument) {
+  EXPECT_THROW(TransferFunction({}), std::invalid_argument);
+}
+
+TEST(TransferFunction, NanEvaluatesToFirstPoint) {
+  glm::dvec4 value = three_points().evaluate(std::numeric_limits<double>::quiet_NaN());
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(std::isnan(value[i]));
+}
+
+}  // namespace
+}  // namespace strata
