@@ -26,7 +26,7 @@ constexpr const char* default_scene_json = R"({
     [0.75, 0.80, 0.30, 0.05, 2.0],
     [1.00, 1.00, 0.95, 0.85, 40.0]
   ]},
-  "camera": {"projection": "perspective", "eye": [2.0, -3.4, 2.25], "target": [0, 0, 0], "up": [0, 0, 1],
+  "camera": {"projection": "perspective", "eye": [2.6, -4.4, 2.9], "target": [0, 0, 0], "up": [0, 0, 1],
              "fov_y_deg": 40},
   "image": {"width": 512, "height": 512},
   "render": {"step": 0.0078125, "ert_transmittance": 0.001, "background": [0, 0, 0, 1]}
