@@ -43,8 +43,7 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const CameraRay
   p.texel_from_world = v4(1.0 / volume.extent());
   p.lattice = glm::vec4(glm::dvec4(settings.step, termination_depth(settings.ert_transmittance), value_map.x,
                                    value_map.y));
-  p.transfer = glm::vec4(float(kTransferTableSize - 1) / kTransferTableSize, 0.5f / kTransferTableSize,
-                         float(kTransferTableSize - 1), 0);
+  p.transfer = glm::vec4(float(kTransferTableSize - 1), 0.0f, 0.0f, 0.0f);
   p.image = glm::ivec4(width, height, int(samples), 0);
   return p;
 }

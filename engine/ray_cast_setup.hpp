@@ -8,8 +8,8 @@
 
 namespace strata {
 
-// Texels in the GPU transfer-function table. Linear filtering between texel centres reproduces the
-// piecewise-linear function exactly between breakpoints that fall on texels, and within
+// Texels in the GPU transfer-function table, interpolated linearly in the shader. That reproduces
+// the piecewise-linear function exactly where its breakpoints fall on texels, and within
 // slope_change * h / 4 elsewhere (h = 1 / 4095).
 inline constexpr int kTransferTableSize = 4096;
 

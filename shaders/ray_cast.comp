@@ -16,11 +16,12 @@ layout(binding = 4, std430) writeonly buffer SampleCounts { uint samples_per_wor
 
 shared uint workgroup_samples;
 
-// The table lookup interpolated by hand from two texel fetches: on lavapipe this is cheaper than the
-// sampler's linear filter, and its weights are full float.
+// The table lookup interpolated by hand from two texel fetches, so its weights are exact floats on
+// every driver: Vulkan lets a linear filter quantize them to subTexelPrecisionBits (8 on lavapipe).
+// Measured no slower than the sampler's filter on lavapipe.
 vec4 transfer_function_at(float value) {
-  float x = clamp(value, 0.0, 1.0) * params.transfer.z;
-  int i = min(int(x), int(params.transfer.z) - 1);
+  float x = clamp(value, 0.0, 1.0) * params.transfer.x;
+  int i = min(int(x), int(params.transfer.x) - 1);
   return mix(texelFetch(transfer_function, i, 0), texelFetch(transfer_function, i + 1, 0), x - float(i));
 }
 

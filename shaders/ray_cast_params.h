@@ -21,7 +21,7 @@ struct RayCastParams {
   vec4 volume_hi;
   vec4 texel_from_world;  // xyz: 1 / box extent, so texture coordinate = (p - lo) * this
   vec4 lattice;       // x: step, y: termination depth -ln(T_ert), z: value scale, w: value offset
-  vec4 transfer;      // x: (n - 1) / n, y: 0.5 / n for an n-texel transfer-function table
+  vec4 transfer;      // x: n - 1 for an n-texel transfer-function table
   ivec4 image;        // xy: image size in pixels, z: most samples a ray may take
 };
 

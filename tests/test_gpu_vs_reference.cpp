@@ -61,6 +61,25 @@ TEST_F(GpuVsReference, DefaultScene) {
   EXPECT_LT(c.converged.rmse, 2.5e-3);      // measured 1.3e-3
 }
 
+// A voxelized sphere has no exact chord (trilinear filtering blurs its edge over a voxel), so the
+// reference is its ground truth. Dense inside, empty outside: hard edges stress the lattice.
+TEST_F(GpuVsReference, VoxelizedSphere) {
+  Scene scene = testing::constant_box_scene({0.9, 0.8, 0.3}, 1.0, 48);
+  scene.volume.generator = Generator::sphere;
+  scene.volume.value_inside = 1.0;
+  scene.volume.value_outside = 0.0;
+  scene.volume.radius = 0.7;
+  scene.volume.type = VoxelType::float32;
+  scene.transfer_function = TransferFunction({{0.0, glm::dvec3(0.0), 0.0}, {1.0, glm::dvec3(0.9, 0.8, 0.3), 4.0}});
+  scene.camera.eye = {2.2, -2.9, 1.4};
+  scene.render.step = 0.02;
+  Comparison c = compare_with_reference(scene);
+  EXPECT_LT(c.same_lattice.max_abs, 3e-5);  // measured 3.2e-6
+  EXPECT_LT(c.same_lattice.rmse, 2e-6);     // measured 2.4e-7
+  EXPECT_LT(c.converged.max_abs, 1.5e-2);   // measured 5.2e-3
+  EXPECT_LT(c.converged.rmse, 1.5e-3);      // measured 3.7e-4
+}
+
 TEST_F(GpuVsReference, SixteenBitAndFloatVolumesAreFilteredInFloat) {
   for (VoxelType type : {VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
     Scene scene = testing::marschner_lobb_scene(32, 48);

@@ -439,8 +439,18 @@ TEST(DefaultScene, IsTheDocumentedDemo) {
   EXPECT_EQ(scene.width, 512);
   EXPECT_EQ(scene.height, 512);
   double distance = glm::length(scene.camera.eye - scene.camera.target);
-  EXPECT_NEAR(distance, 4.5, 0.25);
   EXPECT_NEAR(glm::degrees(std::asin(scene.camera.eye.z / distance)), 30.0, 3.0);
+  // The whole box is in the picture: every corner projects inside the image.
+  glm::dvec3 forward = glm::normalize(scene.camera.target - scene.camera.eye);
+  glm::dvec3 right = glm::normalize(glm::cross(forward, scene.camera.up));
+  glm::dvec3 up = glm::cross(right, forward);
+  double half = std::tan(glm::radians(scene.camera.fov_y_deg) / 2);
+  for (int corner = 0; corner < 8; ++corner) {
+    glm::dvec3 c(corner & 1 ? 1.0 : -1.0, corner & 2 ? 1.0 : -1.0, corner & 4 ? 1.0 : -1.0);
+    glm::dvec3 v = c - scene.camera.eye;
+    EXPECT_LT(std::abs(glm::dot(v, right) / glm::dot(v, forward)), half) << "corner " << corner;
+    EXPECT_LT(std::abs(glm::dot(v, up) / glm::dot(v, forward)), half) << "corner " << corner;
+  }
 }
 
 TEST(DefaultScene, MatchesScenesDefaultJson) {
