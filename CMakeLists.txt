@@ -17,6 +17,17 @@ find_package(PNG REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
+# Volume file formats (engine/volume_files/): zlib for gzip and zlib streams, the NetCDF C library, and
+# niftilib. Debian's NIFTIConfig.cmake names files that its packages do not install (/usr/lib/libznz.so.3.0.0),
+# so NIfTI is found by its header and libraries instead.
+find_package(ZLIB REQUIRED)
+find_package(netCDF REQUIRED CONFIG)
+find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_library(NIFTI_ZNZ_LIBRARY znz REQUIRED)
+add_library(strata_nifti INTERFACE)
+target_include_directories(strata_nifti SYSTEM INTERFACE ${NIFTI_INCLUDE_DIR})
+target_link_libraries(strata_nifti INTERFACE ${NIFTI2_LIBRARY} ${NIFTI_ZNZ_LIBRARY} ZLIB::ZLIB m)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
@@ -29,3 +40,10 @@ add_subdirectory(apps)
 
 enable_testing()
 add_subdirectory(tests)
+
+# libFuzzer targets for the volume file readers (fuzz/README.md): configure a separate build with clang,
+#   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_FUZZ=ON
+option(STRATA_FUZZ "Build the libFuzzer targets of the volume file readers (clang only)" OFF)
+if(STRATA_FUZZ)
+  add_subdirectory(fuzz)
+endif()

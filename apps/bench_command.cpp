@@ -38,23 +38,30 @@ int run_sampling_bench(const BenchOptions& options) {
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   vk::Instance instance;
   vk::Device device(instance, 0);
-  RayCaster bare(device, volume, scene.transfer_function, RayCastProgram::sampling_loop);
+  // The loop on the data's own format (R8 for 8-bit data) is the baseline; the loop on the format
+  // the ray caster stores (R16 for 8-bit data, see VolumeStorage) shows what the storage costs.
+  RayCaster bare(device, volume, scene.transfer_function, RayCastProgram::sampling_loop, VolumeStorage::native);
+  RayCaster bare_stored(device, volume, scene.transfer_function, RayCastProgram::sampling_loop);
   RayCaster full(device, volume, scene.transfer_function, RayCastProgram::emission_absorption);
-  Rate bare_rate, full_rate;
-  for (int i = 0; i < options.frames + 1; ++i) {
+  Rate bare_rate, stored_rate, full_rate;
+  for (int i = 0; i < options.frames; ++i) {
     time_frame(bare, scene, rays, bare_rate);
+    time_frame(bare_stored, scene, rays, stored_rate);
     time_frame(full, scene, rays, full_rate);
-    if (i == 0) bare_rate.ms.clear(), full_rate.ms.clear();  // the first dispatch pays the shader JIT
   }
   std::cout << std::fixed << std::setprecision(3) << "device: " << device.name() << "\n"
             << "scene: " << (options.scene.empty() ? "<built-in>" : options.scene) << ", " << scene.width << "x"
             << scene.height << ", step " << scene.render.step << ", median of " << options.frames << " frames\n"
-            << "sampling loop: " << median(bare_rate.ms) << " ms, " << bare_rate.samples / 1e6 << " M samples, "
-            << bare_rate.samples_per_second() / 1e9 << " G samples/s\n"
-            << "ray caster:    " << median(full_rate.ms) << " ms, " << full_rate.samples / 1e6 << " M samples, "
+            << "sampling loop, native format: " << median(bare_rate.ms) << " ms, " << bare_rate.samples / 1e6
+            << " M samples, " << bare_rate.samples_per_second() / 1e9 << " G samples/s\n"
+            << "sampling loop, stored format: " << median(stored_rate.ms) << " ms, " << stored_rate.samples / 1e6
+            << " M samples, " << stored_rate.samples_per_second() / 1e9 << " G samples/s\n"
+            << "ray caster:                   " << median(full_rate.ms) << " ms, " << full_rate.samples / 1e6 << " M samples, "
             << full_rate.samples_per_second() / 1e9 << " G samples/s\n"
-            << "ray caster / sampling loop (samples per second): "
-            << full_rate.samples_per_second() / bare_rate.samples_per_second() << "\n";
+            << "ray caster / sampling loop, native format (samples per second): "
+            << full_rate.samples_per_second() / bare_rate.samples_per_second() << "\n"
+            << "ray caster / sampling loop, stored format (samples per second): "
+            << full_rate.samples_per_second() / stored_rate.samples_per_second() << "\n";
   return validation_exit_code(instance);
 }
 

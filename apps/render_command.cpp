@@ -79,6 +79,8 @@ int run_render(const RenderOptions& options) {
   auto start = std::chrono::steady_clock::now();
   Volume volume = make_volume(scene);
   if (!options.quiet)
+    for (const std::string& warning : volume.warnings) std::cerr << "strata: warning: " << warning << "\n";
+  if (!options.quiet)
     std::cerr << "strata: volume " << volume.dims.x << "x" << volume.dims.y << "x" << volume.dims.z << " "
               << to_string(volume.type) << " ready in " << int(ms_since(start)) << " ms\n";
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);

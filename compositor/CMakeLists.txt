@@ -1,4 +1,8 @@
 # Blending of premultiplied partial images in visibility order.
-add_library(strata_compositor STATIC over.cpp)
+add_library(strata_compositor STATIC
+  over.cpp
+  visibility_order.cpp
+  composite.cpp
+)
 target_include_directories(strata_compositor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strata_compositor PUBLIC strata_engine)

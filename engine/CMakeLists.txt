@@ -1,16 +1,30 @@
 # The engine: scene, volumes, the optical model's C++ side, the reference renderer, image files, and
 # the Vulkan layer (vulkan/) that ray casts on one logical device.
 add_library(strata_engine STATIC
+  brick_partition.cpp
   camera.cpp
   default_scene.cpp
   image_files.cpp
   ray_cast_setup.cpp
   reference_renderer.cpp
+  screen_footprint.cpp
+  multi_device_renderer.cpp
   raw_volume_file.cpp
   scene_json.cpp
   transfer_function.cpp
   volume.cpp
   volume_generators.cpp
+  volume_files/file_series.cpp
+  volume_files/invesalius_reader.cpp
+  volume_files/metaimage_reader.cpp
+  volume_files/netcdf_reader.cpp
+  volume_files/nifti_reader.cpp
+  volume_files/nrrd_reader.cpp
+  volume_files/reader_support.cpp
+  volume_files/sidecar_reader.cpp
+  volume_files/voxel_decode.cpp
+  volume_files/voxel_stream.cpp
+  volume_files/volume_file.cpp
   vulkan/vk_check.cpp
   vulkan/instance.cpp
   vulkan/device.cpp
@@ -20,4 +34,4 @@ add_library(strata_engine STATIC
 target_include_directories(strata_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strata_engine
   PUBLIC strata_shaders glm::glm nlohmann_json::nlohmann_json Vulkan::Vulkan Threads::Threads
-  PRIVATE PNG::PNG OpenEXR::OpenEXR)
+  PRIVATE PNG::PNG OpenEXR::OpenEXR ZLIB::ZLIB netCDF::netcdf strata_nifti)

@@ -7,18 +7,13 @@
 namespace strata {
 namespace {
 
+constexpr double kUnbounded = 3.0e38;  // a float-representable "infinity" for open brick faces
+
 glm::vec4 v4(glm::dvec3 v, double w = 0.0) { return glm::vec4(glm::dvec4(v, w)); }
 
-}  // namespace
-
-double termination_depth(double ert_transmittance) {
-  return ert_transmittance > 0.0 ? -std::log(ert_transmittance) : 3.0e38;
-}
-
-shared::RayCastParams make_ray_cast_params(const Volume& volume, const CameraRays& rays, int width, int height,
-                                           const RenderSettings& settings) {
-  // Lattice indices are floats in the shader: k = t / step must stay below 2^24 to be exact, so the
-  // farthest point of the box seen from any ray origin bounds the step.
+// Lattice indices are floats in the shader: k = t / step must stay below 2^24 to be exact, so the
+// farthest point of the box seen from any ray origin bounds the step.
+void check_lattice_range(const Volume& volume, const CameraRays& rays, double step) {
   double origin_spread = glm::length(rays.origin_du) + glm::length(rays.origin_dv);
   double farthest = 0.0;
   for (int corner = 0; corner < 8; ++corner) {
@@ -26,11 +21,45 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const CameraRay
                  corner & 4 ? volume.box_hi().z : volume.box_lo().z);
     farthest = std::max(farthest, glm::length(c - rays.origin) + origin_spread);
   }
-  if (!(settings.step > 0.0) || farthest / settings.step > double(1 << 24))
-    throw InputError("render.step: " + std::to_string(settings.step) + " is too small for this view: rays reach " +
+  if (!(step > 0.0) || farthest / step > double(1 << 24))
+    throw InputError("render.step: " + std::to_string(step) + " is too small for this view: rays reach " +
                      std::to_string(farthest) + " world units, more than 2^24 steps");
-  double samples = std::ceil(glm::length(volume.extent()) / settings.step) + 2.0;
+}
+
+}  // namespace
+
+double termination_depth(double ert_transmittance) {
+  return ert_transmittance > 0.0 ? -std::log(ert_transmittance) : kUnbounded;
+}
+
+BrickRegion whole_volume_region(const Volume& volume) {
+  return {glm::ivec3(0), volume.dims, glm::ivec3(0), volume.dims};
+}
+
+BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int ghost) {
+  return {lo, hi, glm::max(lo - ghost, glm::ivec3(0)), glm::min(hi + ghost, volume.dims)};
+}
+
+std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi) {
+  return {volume.box_lo() + glm::dvec3(lo) * volume.spacing, volume.box_lo() + glm::dvec3(hi) * volume.spacing};
+}
+
+shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region, const CameraRays& rays,
+                                           int width, int height, Rect footprint, const RenderSettings& settings) {
+  check_lattice_range(volume, rays, settings.step);
+  auto [brick_lo, brick_hi] = world_box(volume, region.voxels_lo, region.voxels_hi);
+  auto [resident_lo, resident_hi] = world_box(volume, region.resident_lo, region.resident_hi);
+  // A brick face on the volume's boundary is open: the samples clamped onto the boundary are the
+  // brick's. Interior faces are half-open, [lo, hi), so each sample has exactly one owner; both
+  // bricks beside a face compute its plane from the same double, so they agree on it in float too.
+  glm::dvec3 owned_lo = brick_lo, owned_hi = brick_hi;
+  for (int a = 0; a < 3; ++a) {
+    if (region.voxels_lo[a] == 0) owned_lo[a] = -kUnbounded;
+    if (region.voxels_hi[a] == volume.dims[a]) owned_hi[a] = kUnbounded;
+  }
+  glm::dvec3 pad = 0.5 * volume.spacing;
   glm::dvec2 value_map = volume.texture_value_scale_offset();
+
   shared::RayCastParams p{};
   p.origin = v4(rays.origin);
   p.origin_du = v4(rays.origin_du);
@@ -40,11 +69,20 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const CameraRay
   p.direction_dv = v4(rays.direction_dv);
   p.volume_lo = v4(volume.box_lo());
   p.volume_hi = v4(volume.box_hi());
-  p.texel_from_world = v4(1.0 / volume.extent());
+  p.owned_lo = v4(owned_lo);
+  p.owned_hi = v4(owned_hi);
+  p.march_lo = v4(glm::max(brick_lo - pad, volume.box_lo()));
+  p.march_hi = v4(glm::min(brick_hi + pad, volume.box_hi()));
+  p.texture_lo = v4(resident_lo);
+  p.texel_from_world = v4(1.0 / (resident_hi - resident_lo));
+  p.voxel_from_world = v4(1.0 / volume.spacing);
+  p.volume_dims = v4(glm::dvec3(volume.dims));
+  p.resident_lo = glm::ivec4(region.resident_lo, 0);
   p.lattice = glm::vec4(glm::dvec4(settings.step, termination_depth(settings.ert_transmittance), value_map.x,
                                    value_map.y));
   p.transfer = glm::vec4(float(kTransferTableSize - 1), 0.0f, 0.0f, 0.0f);
-  p.image = glm::ivec4(width, height, int(samples), 0);
+  p.image = glm::ivec4(width, height, 0, 0);
+  p.footprint = glm::ivec4(footprint.x, footprint.y, footprint.width, footprint.height);
   return p;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// What the ray caster's shader is given for one view: rays, lattice, value mapping and limits. The CPU
-// reference takes the same numbers so that both walk the same lattice.
+// What the ray caster's shader is given for one view of one brick: rays, lattice, the brick's boxes,
+// value mapping and limits. The CPU reference takes the same numbers so that both walk one lattice.
 #include "camera.hpp"
+#include "partial_image.hpp"
 #include "ray_cast_params.h"
 #include "scene.hpp"
 #include "volume.hpp"
@@ -13,10 +14,26 @@ namespace strata {
 // slope_change * h / 4 elsewhere (h = 1 / 4095).
 inline constexpr int kTransferTableSize = 4096;
 
-// The rays, lattice and mapping the shader needs. Throws InputError when the step is so small that a
-// ray through the box would take more than 2^24 samples (float lattice indices stop being exact).
-shared::RayCastParams make_ray_cast_params(const Volume& volume, const CameraRays& rays, int width, int height,
-                                           const RenderSettings& settings);
+// The part of a volume one dispatch works on. Voxel ranges are [lo, hi) in index space.
+struct BrickRegion {
+  glm::ivec3 voxels_lo{0}, voxels_hi{0};      // the brick itself
+  glm::ivec3 resident_lo{0}, resident_hi{0};  // what the device holds: the brick plus ghost layers
+};
+
+// The whole volume as one brick (no ghosts needed: clamp to edge is the volume's own boundary rule).
+BrickRegion whole_volume_region(const Volume& volume);
+// A brick [lo, hi) with `ghost` layers of neighbouring voxels, clamped to the volume. One layer is
+// what trilinear filtering needs at a face; a filter reaching r voxels beyond the sample's cell
+// (tricubic B-spline: 2; central-difference gradients of trilinear samples: 2) needs r.
+BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int ghost = 1);
+// The brick's world box: its voxels' cells.
+std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi);
+
+// The rays, lattice and mapping the shader needs for `region`, rendering the pixels of `footprint`.
+// Throws InputError when the step is so small that lattice indices (floats in the shader) would
+// exceed 2^24 somewhere in the box.
+shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region, const CameraRays& rays,
+                                           int width, int height, Rect footprint, const RenderSettings& settings);
 // Early-termination depth -ln(T) for a transmittance threshold; 0 disables termination.
 double termination_depth(double ert_transmittance);
 

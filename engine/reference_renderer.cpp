@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <thread>
 #include <vector>
@@ -74,17 +75,14 @@ struct RayMarcher {
     glm::dvec3 radiance(0.0);
     double depth = 0.0;
     double transmittance = 1.0;
-    double k = shared::lattice_index_of(t_enter, step);
-    double segment_start = t_enter;
-    for (int i = 0; i < max_samples; ++i) {
-      double segment_end = std::clamp(shared::lattice_segment_end(k, step), segment_start, t_exit);
-      glm::dvec3 p = ray.origin + std::clamp(k * step, t_enter, t_exit) * ray.direction;
+    double k_first = shared::lattice_index_of(t_enter, step);
+    for (double k = k_first; k < k_first + max_samples; k += 1.0) {
+      glm::dvec2 segment = shared::lattice_segment(k, k_first, step, t_enter, t_exit);
+      glm::dvec3 p = ray.origin + shared::lattice_sample_t(k, step, t_enter, t_exit) * ray.direction;
       glm::dvec4 optical = tf.evaluate(grid.trilinear((p - lo) / spacing - 0.5));
-      shared::accumulate_segment(radiance, depth, transmittance, glm::dvec3(optical), optical.w, segment_end - segment_start);
+      shared::accumulate_segment(radiance, depth, transmittance, glm::dvec3(optical), optical.w, segment.y - segment.x);
       ++samples;
-      if (segment_end >= t_exit || shared::ray_terminated(depth, stop_depth)) break;
-      segment_start = segment_end;
-      k += 1.0;
+      if (segment.y >= t_exit || shared::ray_terminated(depth, stop_depth)) break;
     }
     return glm::dvec4(radiance, shared::step_alpha(depth));
   }
@@ -93,9 +91,11 @@ struct RayMarcher {
 template <class T>
 Image render_typed(const Volume& volume, const TransferFunction& tf, const CameraRays& rays, int width, int height,
                    const RenderSettings& settings, uint64_t& total_samples) {
-  shared::RayCastParams limits = make_ray_cast_params(volume, rays, width, height, settings);
+  // Also checks the lattice's range exactly as the GPU path does.
+  make_ray_cast_params(volume, whole_volume_region(volume), rays, width, height, Rect{0, 0, width, height}, settings);
+  int max_samples = int(std::ceil(glm::length(volume.extent()) / settings.step)) + 2;
   RayMarcher<T> marcher{grid_of<T>(volume), tf, volume.box_lo(), volume.box_hi(), volume.spacing, settings.step,
-                        termination_depth(settings.ert_transmittance), limits.image.z};
+                        termination_depth(settings.ert_transmittance), max_samples};
   Image image(width, height);
   std::atomic<int> next_row{0};
   std::atomic<uint64_t> samples{0};

@@ -34,6 +34,9 @@ struct VolumeSource {
   double value_inside = 1.0;                // sphere
   double value_outside = 0.0;               // sphere
   double radius = 0.0;                      // sphere, world units; 0 means 0.4 of the smallest extent
+  // A file whose header gives dims and type leaves dims at 0 (docs/formats.md).
+  std::string variable;                     // NetCDF: the variable to render; empty: the only gridded one
+  int time_step = 0;                        // the time step of a time-varying file or series of files
 };
 
 struct RenderSettings {
@@ -45,6 +48,7 @@ struct RenderSettings {
 struct Scene {
   VolumeSource volume;
   glm::dvec3 spacing{1.0};
+  bool spacing_from_scene = false;  // "spacing" was given: it overrides a file header's (with a warning)
   TransferFunction transfer_function{{{0.0, glm::dvec3(0.0), 0.0}, {1.0, glm::dvec3(1.0), 1.0}}};
   Camera camera;
   int width = 512;
@@ -59,8 +63,9 @@ Scene load_scene_file(const std::filesystem::path& path);
 // The built-in default scene of `strata render` without --scene.
 Scene default_scene();
 
-// Generates or reads the scene's volume, with the scene's spacing. Throws InputError for a missing or
-// short file, NaN or Inf voxels in float data, or an absurd size.
+// Generates or reads the scene's volume. A file's header gives its spacing unless the scene gives one
+// (then Volume::warnings says so). Throws InputError for a missing, short or corrupt file, NaN or Inf
+// voxels in float data that are not the declared fill value, or an absurd size.
 Volume make_volume(const Scene& scene);
 
 }  // namespace strata

@@ -10,8 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "raw_volume_file.hpp"
 #include "scene.hpp"
+#include "volume_files/volume_file.hpp"
 #include "volume_generators.hpp"
 
 namespace strata {
@@ -144,10 +144,10 @@ glm::ivec3 parse_dims(const Reader& r, const json& j, const std::string& path, V
 
 void check_volume_keys(const Reader& r, const json& j, const VolumeSource& source) {
   r.allow_keys(j, "volume", {"generator", "file", "dims", "type", "range", "value", "value_inside",
-                             "value_outside", "radius"});
+                             "value_outside", "radius", "variable", "time_step"});
   auto allowed = [&](const std::string& key) {
     if (key == "generator" || key == "file" || key == "dims" || key == "type") return true;
-    if (!source.generator) return key == "range";
+    if (!source.generator) return key == "range" || key == "variable" || key == "time_step";
     switch (*source.generator) {
       case Generator::marschner_lobb: return false;
       case Generator::constant: return key == "value";
@@ -173,8 +173,10 @@ void parse_generator_values(const Reader& r, const json& j, VolumeSource& source
   }
 }
 
-glm::dvec2 parse_range(const Reader& r, const json& j, VoxelType type) {
-  if (type != VoxelType::float32) r.fail("volume.range", "only float32 data takes a range, this volume is " + to_string(type));
+// A file with a header has its type checked against the range when it is read.
+glm::dvec2 parse_range(const Reader& r, const json& j, std::optional<VoxelType> type) {
+  if (type && *type != VoxelType::float32)
+    r.fail("volume.range", "only float32 data takes a range, this volume is " + to_string(*type));
   r.array(j, "volume.range", 2, "[lo, hi], two numbers");
   glm::dvec2 range(r.number(j[0], "volume.range[0]"), r.number(j[1], "volume.range[1]"));
   if (!(range.y > range.x)) r.fail("volume.range", "needs hi > lo, got " + j.dump());
@@ -187,6 +189,27 @@ std::filesystem::path resolve_file(const Reader& r, const json& j, const std::fi
   return std::filesystem::absolute(origin.parent_path() / std::filesystem::path(name)).lexically_normal();
 }
 
+// A file whose name says its format (a header gives dims and type) takes neither from the scene; only
+// NetCDF files have variables. Other names are raw files, described by "dims" and "type" or a sidecar.
+void check_file_keys(const Reader& r, const json& j, const std::filesystem::path& file) {
+  std::optional<FileFormat> format = format_from_name(file);
+  for (const char* key : {"dims", "type"})
+    if (format && j.contains(key))
+      r.fail(join("volume", key), "not a key of a " + to_string(*format) + " file: its header gives dims and type");
+  if (format && *format != FileFormat::netcdf && j.contains("variable"))
+    r.fail("volume.variable", "only NetCDF files have variables, this is a " + to_string(*format) + " file");
+  if (!j.contains("dims") && j.contains("type"))
+    r.fail("volume.dims", "missing: a raw file described by \"type\" needs \"dims\" too");
+}
+
+void parse_file_values(const Reader& r, const json& j, VolumeSource& source) {
+  if (j.contains("variable")) {
+    source.variable = r.string(j["variable"], "volume.variable");
+    if (source.variable.empty()) r.fail("volume.variable", "must not be empty");
+  }
+  if (j.contains("time_step")) source.time_step = r.integer(j["time_step"], "volume.time_step", 0, 65535);
+}
+
 VolumeSource parse_volume(const Reader& r, const json& j, const std::filesystem::path& origin) {
   r.expect_object(j, "volume");
   VolumeSource source;
@@ -194,11 +217,15 @@ VolumeSource parse_volume(const Reader& r, const json& j, const std::filesystem:
   if (has_generator == has_file) r.fail("volume", "needs exactly one of \"generator\" or \"file\"");
   if (has_generator) source.generator = parse_generator(r, j["generator"], "volume.generator");
   check_volume_keys(r, j, source);
-  if (j.contains("type")) source.type = parse_voxel_type(r, j["type"], "volume.type");
-  if (!j.contains("dims")) r.fail("volume.dims", "missing (required)");
-  source.dims = parse_dims(r, j["dims"], "volume.dims", source.type);
   if (has_file) source.file = resolve_file(r, j["file"], origin);
-  if (j.contains("range")) source.range = parse_range(r, j["range"], source.type);
+  if (has_file) check_file_keys(r, j, source.file);
+  if (j.contains("type")) source.type = parse_voxel_type(r, j["type"], "volume.type");
+  bool described = has_generator || j.contains("dims");  // dims and type from the scene, not a header
+  if (has_generator && !j.contains("dims")) r.fail("volume.dims", "missing (required)");
+  if (described) source.dims = parse_dims(r, j["dims"], "volume.dims", source.type);
+  if (j.contains("range"))
+    source.range = parse_range(r, j["range"], described ? std::optional(source.type) : std::nullopt);
+  parse_file_values(r, j, source);
   parse_generator_values(r, j, source);
   return source;
 }
@@ -299,6 +326,7 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   Scene scene;
   scene.volume = parse_volume(r, json["volume"], origin);
   if (json.contains("spacing")) scene.spacing = parse_spacing(r, json["spacing"]);
+  scene.spacing_from_scene = json.contains("spacing");
   if (json.contains("transfer_function"))
     scene.transfer_function = parse_transfer_function(r, json["transfer_function"], scene.transfer_function);
   if (json.contains("camera")) scene.camera = parse_camera(r, json["camera"]);
@@ -323,7 +351,7 @@ Scene load_scene_file(const std::filesystem::path& path) {
 Volume make_volume(const Scene& scene) {
   const VolumeSource& source = scene.volume;
   if (source.generator) return generate_volume(source, scene.spacing);
-  return read_raw_volume(source.file, source.dims, source.type, source.range, scene.spacing);
+  return load_volume_file(source, scene.spacing, scene.spacing_from_scene);
 }
 
 }  // namespace strata

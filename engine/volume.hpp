@@ -3,12 +3,15 @@
 // GPU and the reference renderer sample.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 namespace strata {
+
+struct VolumeFileInfo;  // volume_files/volume_file.hpp
 
 enum class VoxelType { uint8, uint16, int16, float32 };
 
@@ -30,6 +33,11 @@ struct Volume {
   VoxelType type = VoxelType::uint8;
   glm::dvec2 value_range{0.0, 1.0};  // float32 only
   std::vector<std::byte> data;       // x fastest, then y, then z; native byte order
+  // Said while reading the file (a scene's spacing overriding the header's, an unevenly spaced axis):
+  // apps/ prints them, engine/ does not.
+  std::vector<std::string> warnings;
+  // Where the voxels came from (format, file, byte offset, encoding); null for generated volumes.
+  std::shared_ptr<const VolumeFileInfo> file_info;
 
   std::size_t voxel_count() const;
   glm::dvec3 extent() const { return glm::dvec3(dims) * spacing; }

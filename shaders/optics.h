@@ -59,6 +59,20 @@ STRATA_FN bool ray_terminated(REAL optical_depth, REAL termination_depth) {
 STRATA_FN REAL lattice_index_of(REAL t, REAL step) { return floor(t / step + REAL(0.5)); }
 STRATA_FN REAL lattice_segment_end(REAL k, REAL step) { return (k + REAL(0.5)) * step; }
 
+// The clipped segment [start, end] of sample k, where k_first = lattice_index_of(t_enter) is the
+// ray's first sample. It is a function of k and the ray alone, so a brick that owns sample k computes
+// exactly, bit for bit, the segment the single-device render computes, and consecutive segments
+// share their boundary value: the lengths sum to t_exit - t_enter with no gap and no overlap.
+STRATA_FN REAL2 lattice_segment(REAL k, REAL k_first, REAL step, REAL t_enter, REAL t_exit) {
+  REAL start = k == k_first ? t_enter : clamp(lattice_segment_end(k - REAL(1), step), t_enter, t_exit);
+  return REAL2(start, clamp(lattice_segment_end(k, step), start, t_exit));
+}
+
+// Where sample k is taken: its lattice point, clamped into the volume.
+STRATA_FN REAL lattice_sample_t(REAL k, REAL step, REAL t_enter, REAL t_exit) {
+  return clamp(k * step, t_enter, t_exit);
+}
+
 STRATA_NAMESPACE_END
 
 #endif

@@ -8,6 +8,10 @@
 
 layout(local_size_x = 16, local_size_y = 16) in;
 
+// A specialization constant, not a uniform: the single-device pipeline carries no ownership test at
+// all (it cost about 10% of the sample rate on lavapipe as a uniform branch).
+layout(constant_id = 0) const bool kBricked = true;
+
 layout(binding = 0) uniform sampler3D volume;
 layout(binding = 1) uniform sampler1D transfer_function;
 layout(binding = 2, std140) uniform ParamsBlock { RayCastParams params; };
@@ -25,32 +29,62 @@ vec4 transfer_function_at(float value) {
   return mix(texelFetch(transfer_function, i, 0), texelFetch(transfer_function, i + 1, 0), x - float(i));
 }
 
-// Returns (premultiplied radiance, alpha) and counts the samples taken.
+// Trilinear interpolation by hand from eight texel fetches, in the whole volume's voxel coordinates.
+// The weights then depend only on the sample point, not on which brick's texture holds the voxels,
+// so a brick filters bit for bit as the whole volume does; and they are full floats, where lavapipe's
+// sampler quantizes them to 8 bits for 8-bit textures (docs/optics.md). Same formula as the
+// reference's VoxelGrid::trilinear.
+float sample_volume(vec3 p) {
+  vec3 g = clamp((p - params.volume_lo.xyz) * params.voxel_from_world.xyz - 0.5, vec3(0.0), params.volume_dims.xyz - 1.0);
+  ivec3 i = min(ivec3(g), max(ivec3(params.volume_dims.xyz) - 2, ivec3(0)));
+  ivec3 j = min(i + 1, ivec3(params.volume_dims.xyz) - 1);
+  vec3 f = g - vec3(i);
+  i -= params.resident_lo.xyz;
+  j -= params.resident_lo.xyz;
+  float c00 = mix(texelFetch(volume, ivec3(i.x, i.y, i.z), 0).r, texelFetch(volume, ivec3(j.x, i.y, i.z), 0).r, f.x);
+  float c10 = mix(texelFetch(volume, ivec3(i.x, j.y, i.z), 0).r, texelFetch(volume, ivec3(j.x, j.y, i.z), 0).r, f.x);
+  float c01 = mix(texelFetch(volume, ivec3(i.x, i.y, j.z), 0).r, texelFetch(volume, ivec3(j.x, i.y, j.z), 0).r, f.x);
+  float c11 = mix(texelFetch(volume, ivec3(i.x, j.y, j.z), 0).r, texelFetch(volume, ivec3(j.x, j.y, j.z), 0).r, f.x);
+  return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
+}
+
+bool owned(vec3 p) {
+  return all(greaterThanEqual(p, params.owned_lo.xyz)) && all(lessThan(p, params.owned_hi.xyz));
+}
+
+// Returns (premultiplied radiance, alpha) of the samples this dispatch owns, and counts them.
 vec4 cast_ray(ivec2 pixel, inout uint samples) {
   vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
   vec3 o = ray_origin(params.origin.xyz, params.origin_du.xyz, params.origin_dv.xyz, uv);
   vec3 d = ray_direction(params.direction.xyz, params.direction_du.xyz, params.direction_dv.xyz, uv);
-  vec3 lo = params.volume_lo.xyz;
-  float t_enter, t_exit;
-  if (!intersect_box(o, d, lo, params.volume_hi.xyz, t_enter, t_exit)) return vec4(0.0);
+  float t_enter, t_exit, march_enter, march_exit;
+  if (!intersect_box(o, d, params.volume_lo.xyz, params.volume_hi.xyz, t_enter, t_exit)) return vec4(0.0);
+  if (!intersect_box(o, d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return vec4(0.0);
 
   float step = params.lattice.x;
   vec3 radiance = vec3(0.0);
   float depth = 0.0;
   float transmittance = 1.0;
-  float k = lattice_index_of(t_enter, step);
-  float segment_start = t_enter;
-  for (int i = 0; i < params.image.z; ++i) {
-    // Rounding can put the first lattice boundary a hair before t_enter: clamp, never a negative length.
+  float k_first = lattice_index_of(t_enter, step);
+  // The samples that can lie in the brick: from one before the march box's entry to one after its
+  // exit (the ownership test below is exact; this range only bounds the work).
+  float k = max(k_first, lattice_index_of(max(march_enter, t_enter), step) - 1.0);
+  float k_last = min(lattice_index_of(t_exit, step), lattice_index_of(march_exit, step) + 1.0);
+  float segment_start = lattice_segment(k, k_first, step, t_enter, t_exit).x;
+  for (; k <= k_last; k += 1.0) {
+    // Carrying the start gives the same values as lattice_segment (see optics.h), one product cheaper.
     float segment_end = clamp(lattice_segment_end(k, step), segment_start, t_exit);
-    vec3 p = o + clamp(k * step, t_enter, t_exit) * d;
-    float value = texture(volume, (p - lo) * params.texel_from_world.xyz).r * params.lattice.z + params.lattice.w;
+    vec3 p = o + lattice_sample_t(k, step, t_enter, t_exit) * d;
+    // A sample of another brick weighs nothing. Branch-free: lavapipe runs a divergent branch
+    // around a texture fetch slower than the fetch itself.
+    bool mine = !kBricked || owned(p);
+    float value = textureLod(volume, (p - params.texture_lo.xyz) * params.texel_from_world.xyz, 0.0).r * params.lattice.z +
+                  params.lattice.w;
     vec4 optical = transfer_function_at(value);
-    accumulate_segment(radiance, depth, transmittance, optical.rgb, optical.a, segment_end - segment_start);
-    ++samples;
-    if (segment_end >= t_exit || ray_terminated(depth, params.lattice.y)) break;
+    accumulate_segment(radiance, depth, transmittance, optical.rgb, optical.a, mine ? segment_end - segment_start : 0.0);
+    samples += mine ? 1u : 0u;
+    if (ray_terminated(depth, params.lattice.y)) break;
     segment_start = segment_end;
-    k += 1.0;
   }
   return vec4(radiance, step_alpha(depth));
 }
@@ -59,10 +93,10 @@ void main() {
   if (gl_LocalInvocationIndex == 0) workgroup_samples = 0u;
   barrier();
 
-  ivec2 pixel = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 local = ivec2(gl_GlobalInvocationID.xy);
   uint samples = 0u;
-  if (all(lessThan(pixel, params.image.xy))) {
-    imageStore(radiance_image, pixel, cast_ray(pixel, samples));
+  if (all(lessThan(local, params.footprint.zw))) {
+    imageStore(radiance_image, local, cast_ray(params.footprint.xy + local, samples));
   }
 
   // One global write per workgroup: the host sums them, which no 32-bit counter could hold for large frames.

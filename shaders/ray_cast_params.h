@@ -17,12 +17,21 @@ struct RayCastParams {
   vec4 direction;
   vec4 direction_du;
   vec4 direction_dv;
-  vec4 volume_lo;     // xyz: the volume's box; segment lengths are clipped to it
+  vec4 volume_lo;     // xyz: the whole volume's box; segment lengths are clipped to it
   vec4 volume_hi;
-  vec4 texel_from_world;  // xyz: 1 / box extent, so texture coordinate = (p - lo) * this
+  vec4 owned_lo;      // xyz: samples whose point p has owned_lo <= p < owned_hi belong to this
+  vec4 owned_hi;      //      dispatch (a brick); infinite on the volume's own faces
+  vec4 march_lo;      // xyz: the box the rays march through: the brick, padded by half a voxel
+  vec4 march_hi;
+  vec4 texture_lo;    // xyz: the resident voxels' box (the brick plus ghost layers)
+  vec4 texel_from_world;  // xyz: 1 / that box's extent: texture coordinate = (p - texture_lo) * this
+  vec4 voxel_from_world;  // xyz: 1 / spacing
+  vec4 volume_dims;   // xyz: the whole volume's dims, as floats
+  ivec4 resident_lo;  // xyz: the first resident voxel's index in the whole volume
   vec4 lattice;       // x: step, y: termination depth -ln(T_ert), z: value scale, w: value offset
   vec4 transfer;      // x: n - 1 for an n-texel transfer-function table
-  ivec4 image;        // xy: image size in pixels, z: most samples a ray may take
+  ivec4 image;        // xy: the whole image's size in pixels
+  ivec4 footprint;    // xy: first pixel of the rectangle this dispatch renders, zw: its size
 };
 
 #ifdef __cplusplus

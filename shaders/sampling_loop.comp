@@ -28,12 +28,13 @@ void main() {
     vec3 o = ray_origin(params.origin.xyz, params.origin_du.xyz, params.origin_dv.xyz, uv);
     vec3 d = ray_direction(params.direction.xyz, params.direction_du.xyz, params.direction_dv.xyz, uv);
     vec3 lo = params.volume_lo.xyz;
+    vec3 texture_lo = params.texture_lo.xyz;
     float t_enter, t_exit, sum = 0.0;
     if (intersect_box(o, d, lo, params.volume_hi.xyz, t_enter, t_exit)) {
       float step = params.lattice.x;
       for (float k = lattice_index_of(t_enter, step); k * step < t_exit; k += 1.0) {
         vec3 p = o + clamp(k * step, t_enter, t_exit) * d;
-        sum += texture(volume, (p - lo) * params.texel_from_world.xyz).r;
+        sum += textureLod(volume, (p - texture_lo) * params.texel_from_world.xyz, 0.0).r;
         ++samples;
       }
     }

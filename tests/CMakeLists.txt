@@ -10,6 +10,8 @@ add_executable(strata_unit_tests
   test_image_files.cpp
   test_reference.cpp
   test_over.cpp
+  test_brick_partition.cpp
+  test_visibility_order.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 gtest_discover_tests(strata_unit_tests DISCOVERY_TIMEOUT 60)
@@ -21,10 +23,27 @@ add_executable(strata_vulkan_tests
   test_vulkan_context.cpp
   test_analytic_box.cpp
   test_gpu_vs_reference.cpp
+  test_multi_device.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120
   PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+
+# Volume file readers against hand-made and library-written fixtures, and bad input (CPU only); and the
+# real datasets (RealData.*, rendered on lavapipe with validation on), which need scripts/fetch-data
+# first: the fetch_real_data fixture runs it, and a fetch that fails fails the tests instead of skipping.
+add_executable(strata_volume_file_tests
+  vulkan_test_support.cpp
+  test_volume_files.cpp
+)
+target_link_libraries(strata_volume_file_tests PRIVATE strata_engine ZLIB::ZLIB netCDF::netcdf strata_nifti
+                      GTest::gtest_main)
+target_compile_definitions(strata_volume_file_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(strata_volume_file_tests TEST_FILTER "-RealData.*" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(strata_volume_file_tests TEST_FILTER "RealData.*" DISCOVERY_TIMEOUT 60
+  PROPERTIES FIXTURES_REQUIRED real_data ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+add_test(NAME fetch_real_data COMMAND ${PROJECT_SOURCE_DIR}/scripts/fetch-data ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(fetch_real_data PROPERTIES FIXTURES_SETUP real_data TIMEOUT 600)
 
 # The command line, end to end.
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh $<TARGET_FILE:strata>

@@ -53,5 +53,63 @@ expect_error "truncated raw file" 2 'short.raw' render --scene "$work/short.json
 expect_error "unknown flag" 2 'bogus' render --bogus
 expect_error "unknown output format" 2 'jpg' render --out "$work/x.jpg"
 
+# Volume files (docs/formats.md): each bad file gets one line naming it, exit 2, and no image.
+vf="$work/vf"
+mkdir -p "$vf"
+nrrd_head() {  # nrrd_head TYPE SIZES ENCODING [EXTRA FIELD LINE]: the header and its blank line
+  printf 'NRRD0004\ntype: %s\ndimension: 3\nsizes: %s\nendian: little\nencoding: %s\n' "$1" "$2" "$3"
+  if [ -n "${4:-}" ]; then printf '%s\n' "$4"; fi
+  printf '\n'
+}
+scene_for() {  # scene_for NAME VOLUME-JSON: writes $vf/NAME.json
+  echo "{\"volume\": $2, \"image\": {\"width\": 16, \"height\": 16}}" >"$vf/$1.json"
+}
+bad_volume() {  # bad_volume NAME FILE PATTERN: a scene naming FILE must fail with PATTERN and write nothing
+  scene_for "$1" "{\"file\": \"$2\"}"
+  expect_error "$1" 2 "$3" render --scene "$vf/$1.json" --out "$vf/$1.png"
+  check "no image after $1" test ! -e "$vf/$1.png"
+}
+{ nrrd_head uint16 "4 4 4" raw; head -c 100 /dev/zero; } >"$vf/short.nrrd"
+bad_volume "truncated nrrd" short.nrrd 'short\.nrrd: size [0-9]+ bytes, but a [0-9]+-byte header and dims 4x4x4 of uint16 need'
+{ nrrd_head uint8 "2 2 2" raw; head -c 9 /dev/zero; } >"$vf/long.nrrd"
+bad_volume "header and data sizes disagree" long.nrrd 'long\.nrrd: size .* need'
+nrrd_head uint8 "65536 65536 65536" raw >"$vf/huge.nrrd"
+bad_volume "dims whose product overflows" huge.nrrd 'huge\.nrrd: dims 65536x65536x65536 of uint8 need 281474976710656 bytes, more than the 16 GiB limit'
+nrrd_head uint8 "4 0 4" raw >"$vf/zero.nrrd"
+bad_volume "zero dims" zero.nrrd 'zero\.nrrd: sizes 4 0 4 must each be in \[1, 65536\]'
+nrrd_head uint8 "4 -4 4" raw >"$vf/negative.nrrd"
+bad_volume "negative dims" negative.nrrd 'negative\.nrrd: sizes 4 -4 4 must'
+{ nrrd_head uint8 "1 1 1" raw "spacings: 1 -0.5 1"; printf 'A'; } >"$vf/spacing.nrrd"
+bad_volume "negative spacing" spacing.nrrd 'spacing\.nrrd: spacing 1 -0.5 1: each must be a finite number > 0'
+printf 'NDims = 3\nDimSize = 1 1 1\nElementType = MET_UCHAR\nElementSpacing = 0 1 1\nElementDataFile = LOCAL\nA' >"$vf/zero.mha"
+bad_volume "zero spacing" zero.mha 'zero\.mha: spacing 0 1 1'
+{ nrrd_head int32 "1 1 1" raw; printf 'ABCD'; } >"$vf/int32.nrrd"
+bad_volume "unsupported type" int32.nrrd 'int32\.nrrd: voxel type int32 is not supported'
+{ nrrd_head uint8 "8 8 8" gzip; printf '\037\213\010\000\000\000\000\000\000\003garbage, not deflate data'; } >"$vf/corrupt.nrrd"
+bad_volume "corrupt gzip" corrupt.nrrd 'corrupt\.nrrd: corrupt gzip data'
+{ nrrd_head uint8 "8 8 8" gzip; head -c 512 /dev/zero | gzip -c | head -c 20; } >"$vf/cut.nrrd"
+bad_volume "truncated gzip" cut.nrrd 'cut\.nrrd: gzip data is truncated'
+nrrd_head uint8 "2 2 2" raw "data file: gone.raw" >"$vf/detached.nhdr"
+bad_volume "missing detached data file" detached.nhdr 'detached\.nhdr: data file .*gone\.raw: cannot open volume file'
+{ nrrd_head float "2 1 1" raw; printf '\000\000\200\077\000\000\300\177'; } >"$vf/nan.nrrd"
+bad_volume "NaN voxel" nan.nrrd 'nan\.nrrd: voxel \(1, 0, 0\) is NaN; Strata rejects non-finite voxels'
+{ nrrd_head float "2 1 1" raw; printf '\000\000\200\177\000\000\200\077'; } >"$vf/inf.nrrd"
+bad_volume "Inf voxel" inf.nrrd 'inf\.nrrd: voxel \(0, 0, 0\) is \+Inf'
+bad_volume "scene names a missing file" missing.nii.gz 'missing\.nii\.gz: cannot open volume file'
+echo "plain text" >"$vf/text.nii"
+bad_volume "not the format its name says" text.nii 'text\.nii: not a NIfTI file'
+echo "????" >"$vf/mystery.vol"
+bad_volume "unknown format" mystery.vol 'mystery\.vol: unknown format'
+{ nrrd_head uint8 "2 2 2" raw "spacings: 1 1 1"; printf 'ABCDEFGH'; } >"$vf/good.nrrd"
+scene_for "step" '{"file": "good.nrrd", "time_step": 1}'
+expect_error "time step out of range" 2 'good\.nrrd: volume\.time_step 1 is out of range' render --scene "$vf/step.json"
+scene_for "dims for a header" '{"file": "good.nrrd", "dims": [2, 2, 2]}'
+expect_error "dims for a header format" 2 'volume\.dims: not a key of a NRRD file' render --scene "$vf/dims for a header.json"
+echo '{"volume": {"file": "good.nrrd"}, "spacing": [2, 2, 2], "image": {"width": 16, "height": 16}}' >"$vf/over.json"
+check "a header format renders" bash -c "'$strata' render --scene '$vf/over.json' --out '$vf/over.png' 2>'$vf/over.err'"
+check "a scene's spacing over the header's warns" \
+  grep -q "strata: warning: .*good\.nrrd: the scene's spacing \[2, 2, 2\] overrides the file's \[1, 1, 1\]" "$vf/over.err"
+check "the image is written" test -s "$vf/over.png"
+
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]

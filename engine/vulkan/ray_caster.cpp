@@ -15,9 +15,15 @@ namespace {
 
 constexpr uint32_t kWorkgroupSize = 16;  // 16 x 16: the best or tied-best shape on lavapipe
 
-VkFormat texture_format(VoxelType type) {
+// 8-bit data is stored as R16_UNORM (v * 257: the same normalized values, exactly). Vulkan lets a
+// linear filter quantize its weights to subTexelPrecisionBits (8 on lavapipe, which does so for
+// R8 but filters 16-bit formats in float): with R8 a sample could be off by 1/256 of the step between
+// neighbours (up to 1e-2 in images), and bricks, whose texture coordinates round differently, would
+// not add up to the single-device image. On lavapipe R16 samples as fast as R8; it costs twice the
+// memory. VolumeStorage::native keeps R8 (for the bare sampling-loop baseline).
+VkFormat texture_format(VoxelType type, VolumeStorage storage) {
   switch (type) {
-    case VoxelType::uint8: return VK_FORMAT_R8_UNORM;
+    case VoxelType::uint8: return storage == VolumeStorage::filter_exact ? VK_FORMAT_R16_UNORM : VK_FORMAT_R8_UNORM;
     case VoxelType::uint16: return VK_FORMAT_R16_UNORM;
     case VoxelType::int16: return VK_FORMAT_R16_UNORM;  // uploaded with the sign bit flipped
     case VoxelType::float32: return VK_FORMAT_R32_SFLOAT;
@@ -25,16 +31,35 @@ VkFormat texture_format(VoxelType type) {
   throw std::logic_error("unknown voxel type");
 }
 
-// int16 maps its full range to [0, 1]; flipping the sign bit turns it into the uint16 that R16_UNORM
-// samples to exactly that value, so no float copy is needed.
-std::vector<std::byte> int16_as_unorm(const std::vector<std::byte>& data) {
-  std::vector<std::byte> out(data.size());
-  for (std::size_t i = 0; i < data.size(); i += 2) {
-    uint16_t v;
-    std::memcpy(&v, &data[i], 2);
-    v ^= 0x8000u;
-    std::memcpy(&out[i], &v, 2);
+// The region's resident voxels, tightly packed. int16 maps its full range to [0, 1]; flipping the
+// sign bit turns it into the uint16 that R16_UNORM samples to exactly that value, so no float copy
+// is needed.
+std::vector<std::byte> resident_texels(const Volume& volume, const BrickRegion& region, VolumeStorage storage) {
+  glm::ivec3 size = region.resident_hi - region.resident_lo;
+  std::size_t voxel = voxel_size(volume.type);
+  std::size_t row = std::size_t(size.x) * voxel;
+  std::vector<std::byte> out(row * std::size_t(size.y) * std::size_t(size.z));
+  std::byte* dst = out.data();
+  for (int z = region.resident_lo.z; z < region.resident_hi.z; ++z)
+    for (int y = region.resident_lo.y; y < region.resident_hi.y; ++y, dst += row) {
+      std::size_t index = (std::size_t(z) * volume.dims.y + y) * volume.dims.x + region.resident_lo.x;
+      std::memcpy(dst, volume.data.data() + index * voxel, row);
+    }
+  if (volume.type == VoxelType::uint8 && storage == VolumeStorage::filter_exact) {
+    std::vector<std::byte> wide(out.size() * 2);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      uint16_t v = uint16_t(uint16_t(out[i]) * 257u);
+      std::memcpy(&wide[2 * i], &v, 2);
+    }
+    return wide;
   }
+  if (volume.type == VoxelType::int16)
+    for (std::size_t i = 0; i < out.size(); i += 2) {
+      uint16_t v;
+      std::memcpy(&v, &out[i], 2);
+      v ^= 0x8000u;
+      std::memcpy(&out[i], &v, 2);
+    }
   return out;
 }
 
@@ -46,20 +71,17 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFunction& transfer_function,
-                     RayCastProgram program)
-    : device_(device), volume_info_{volume.dims, volume.spacing, volume.type, volume.value_range, {}} {
-  uint32_t max_3d = device.limits().maxImageDimension3D;
-  if (uint32_t(glm::max(volume.dims.x, glm::max(volume.dims.y, volume.dims.z))) > max_3d)
-    throw InputError("volume: dims exceed this device's 3D image limit of " + std::to_string(max_3d));
-  volume_image_ = vk::Image(device, {VK_IMAGE_TYPE_3D, texture_format(volume.type),
-                                     {uint32_t(volume.dims.x), uint32_t(volume.dims.y), uint32_t(volume.dims.z)},
-                                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
-  if (volume.type == VoxelType::int16)
-    vk::upload_image(device, volume_image_, int16_as_unorm(volume.data));
-  else
-    vk::upload_image(device, volume_image_, volume.data);
+struct RayCaster::ResidentBrick {
+  Volume info;  // dims, spacing, type and range of the whole volume; no voxels
+  BrickRegion region;
+  vk::Image image;
+  vk::Owned<VkDescriptorPool> pool;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+};
 
+RayCaster::RayCaster(vk::Device& device, const TransferFunction& transfer_function, RayCastProgram program,
+                     VolumeStorage storage)
+    : device_(device), storage_(storage) {
   std::vector<glm::vec4> table = transfer_function.table(kTransferTableSize);
   transfer_image_ = vk::Image(device, {VK_IMAGE_TYPE_1D, VK_FORMAT_R32G32B32A32_SFLOAT,
                                        {uint32_t(kTransferTableSize), 1, 1},
@@ -76,22 +98,19 @@ RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFun
 
   params_ = vk::Buffer(device, sizeof(shared::RayCastParams), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                        vk::MemoryAccess::host_mapped);
-  create_pipeline(program);
+  create_pipelines(program);
   commands_ = device.allocate_command_buffer();
-  warm_up();
 }
 
-// Lavapipe compiles a pipeline's shader at its first dispatch (seconds for this one): pay that here,
-// in start-up, so frame timings measure rendering alone.
-void RayCaster::warm_up() {
-  Camera camera;
-  camera.eye = glm::dvec3(0.0, -2.0 * glm::length(volume_info_.extent()), 0.0);
-  RenderSettings settings;
-  settings.step = glm::length(volume_info_.extent()) / 4.0;
-  render(camera_rays(camera, 1, 1), 1, 1, settings);
+RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFunction& transfer_function,
+                     RayCastProgram program, VolumeStorage storage)
+    : RayCaster(device, transfer_function, program, storage) {
+  add_brick(volume, whole_volume_region(volume));
 }
 
-void RayCaster::create_pipeline(RayCastProgram program) {
+RayCaster::~RayCaster() = default;
+
+void RayCaster::create_pipelines(RayCastProgram program) {
   VkDevice device = device_.get();
   VkDescriptorSetLayoutBinding bindings[] = {
       {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
@@ -123,15 +142,50 @@ void RayCaster::create_pipeline(RayCastProgram program) {
   STRATA_VK(vkCreateShaderModule(device, &module, nullptr, &module_handle));
   vk::Owned<VkShaderModule> shader(device, module_handle);
 
-  VkComputePipelineCreateInfo pipeline{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  pipeline.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-  pipeline.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  pipeline.stage.module = shader.get();
-  pipeline.stage.pName = "main";
-  pipeline.layout = pipeline_layout_handle;
-  VkPipeline pipeline_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipeline, nullptr, &pipeline_handle));
-  pipeline_ = vk::Owned<VkPipeline>(device, pipeline_handle);
+  for (VkBool32 bricked : {VK_FALSE, VK_TRUE}) {
+    VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
+    VkSpecializationInfo specialization{1, &entry, sizeof(VkBool32), &bricked};
+    VkComputePipelineCreateInfo pipeline{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    pipeline.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    pipeline.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pipeline.stage.module = shader.get();
+    pipeline.stage.pName = "main";
+    pipeline.stage.pSpecializationInfo = program == RayCastProgram::emission_absorption ? &specialization : nullptr;
+    pipeline.layout = pipeline_layout_handle;
+    VkPipeline pipeline_handle = VK_NULL_HANDLE;
+    STRATA_VK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipeline, nullptr, &pipeline_handle));
+    pipelines_[bricked] = vk::Owned<VkPipeline>(device, pipeline_handle);
+  }
+}
+
+namespace {
+
+VkWriteDescriptorSet descriptor_write(VkDescriptorSet set, uint32_t binding, VkDescriptorType type) {
+  VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  write.dstSet = set;
+  write.dstBinding = binding;
+  write.descriptorCount = 1;
+  write.descriptorType = type;
+  return write;
+}
+
+}  // namespace
+
+int RayCaster::add_brick(const Volume& volume, const BrickRegion& region) {
+  uint32_t max_3d = device_.limits().maxImageDimension3D;
+  glm::ivec3 size = region.resident_hi - region.resident_lo;
+  if (uint32_t(glm::max(size.x, glm::max(size.y, size.z))) > max_3d)
+    throw InputError("volume: a brick of " + std::to_string(size.x) + "x" + std::to_string(size.y) + "x" +
+                     std::to_string(size.z) + " exceeds this device's 3D image limit of " + std::to_string(max_3d) +
+                     " (use more bricks)");
+  auto brick = std::make_unique<ResidentBrick>();
+  brick->info = Volume{volume.dims, volume.spacing, volume.type, volume.value_range, {}};
+  brick->region = region;
+  brick->image = vk::Image(device_, {VK_IMAGE_TYPE_3D, texture_format(volume.type, storage_),
+                                     {uint32_t(size.x), uint32_t(size.y), uint32_t(size.z)},
+                                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+  vk::upload_image(device_, brick->image, resident_texels(volume, region, storage_));
+  ++uploads_;
 
   VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2},
                                   {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
@@ -142,34 +196,55 @@ void RayCaster::create_pipeline(RayCastProgram program) {
   pool.poolSizeCount = 4;
   pool.pPoolSizes = sizes;
   VkDescriptorPool pool_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateDescriptorPool(device, &pool, nullptr, &pool_handle));
-  descriptor_pool_ = vk::Owned<VkDescriptorPool>(device, pool_handle);
+  STRATA_VK(vkCreateDescriptorPool(device_.get(), &pool, nullptr, &pool_handle));
+  brick->pool = vk::Owned<VkDescriptorPool>(device_.get(), pool_handle);
+  VkDescriptorSetLayout set_layout = set_layout_.get();
   VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   allocate.descriptorPool = pool_handle;
   allocate.descriptorSetCount = 1;
   allocate.pSetLayouts = &set_layout;
-  STRATA_VK(vkAllocateDescriptorSets(device, &allocate, &descriptor_set_));
+  STRATA_VK(vkAllocateDescriptorSets(device_.get(), &allocate, &brick->set));
 
-  VkDescriptorImageInfo volume{sampler_.get(), volume_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkDescriptorImageInfo volume_info{sampler_.get(), brick->image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   VkDescriptorImageInfo transfer{sampler_.get(), transfer_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   VkDescriptorBufferInfo params{params_.get(), 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[3] = {};
-  for (uint32_t i = 0; i < 3; ++i) {
-    writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-    writes[i].dstSet = descriptor_set_;
-    writes[i].dstBinding = i;
-    writes[i].descriptorCount = 1;
-  }
-  writes[0].descriptorType = writes[1].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  writes[0].pImageInfo = &volume;
+  VkWriteDescriptorSet writes[] = {descriptor_write(brick->set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
+                                   descriptor_write(brick->set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
+                                   descriptor_write(brick->set, 2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)};
+  writes[0].pImageInfo = &volume_info;
   writes[1].pImageInfo = &transfer;
-  writes[2].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
   writes[2].pBufferInfo = &params;
-  vkUpdateDescriptorSets(device, 3, writes, 0, nullptr);
+  vkUpdateDescriptorSets(device_.get(), 3, writes, 0, nullptr);
+  bricks_.push_back(std::move(brick));
+  int handle = int(bricks_.size()) - 1;
+  bool bricked = pipeline_for(*bricks_.back()) == pipelines_[1].get();
+  if (!warmed_up_[bricked]) warm_up(handle);
+  warmed_up_[bricked] = true;
+  return handle;
 }
 
-void RayCaster::ensure_frame_resources(int width, int height) {
-  if (width == frame_width_ && height == frame_height_) return;
+// Lavapipe compiles a pipeline's shader at its first dispatch: pay that here, in start-up, so frame
+// timings measure rendering alone.
+VkPipeline RayCaster::pipeline_for(const ResidentBrick& brick) const {
+  bool whole = brick.region.voxels_lo == glm::ivec3(0) && brick.region.voxels_hi == brick.info.dims;
+  return pipelines_[whole ? 0 : 1].get();
+}
+
+void RayCaster::warm_up(int brick) {
+  const Volume& volume = bricks_[brick]->info;
+  Camera camera;
+  camera.eye = glm::dvec3(0.0, -2.0 * glm::length(volume.extent()), 0.0);
+  RenderSettings settings;
+  settings.step = glm::length(volume.extent()) / 4.0;
+  int dispatches = dispatches_;
+  render_partial(brick, camera_rays(camera, 1, 1), 1, 1, Rect{0, 0, 1, 1}, settings);
+  dispatches_ = dispatches;
+}
+
+void RayCaster::ensure_output(int width, int height) {
+  if (width <= output_width_ && height <= output_height_) return;
+  width = std::max(width, output_width_);
+  height = std::max(height, output_height_);
   output_image_ = vk::Image(device_, {VK_IMAGE_TYPE_2D, VK_FORMAT_R32G32B32A32_SFLOAT,
                                       {uint32_t(width), uint32_t(height), 1},
                                       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
@@ -177,40 +252,35 @@ void RayCaster::ensure_frame_resources(int width, int height) {
                          VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryAccess::host_mapped);
   sample_counts_ = vk::Buffer(device_, VkDeviceSize(group_count(width)) * group_count(height) * sizeof(uint32_t),
                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryAccess::host_mapped);
+  output_width_ = width;
+  output_height_ = height;
   VkDescriptorImageInfo output{VK_NULL_HANDLE, output_image_.view(), VK_IMAGE_LAYOUT_GENERAL};
   VkDescriptorBufferInfo counts{sample_counts_.get(), 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[2] = {{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}, {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET}};
-  writes[0].dstSet = writes[1].dstSet = descriptor_set_;
-  writes[0].dstBinding = 3;
-  writes[0].descriptorCount = 1;
-  writes[0].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-  writes[0].pImageInfo = &output;
-  writes[1].dstBinding = 4;
-  writes[1].descriptorCount = 1;
-  writes[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-  writes[1].pBufferInfo = &counts;
-  vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);
-  frame_width_ = width;
-  frame_height_ = height;
+  for (const auto& brick : bricks_) {
+    VkWriteDescriptorSet writes[] = {descriptor_write(brick->set, 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+                                     descriptor_write(brick->set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
+    writes[0].pImageInfo = &output;
+    writes[1].pBufferInfo = &counts;
+    vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);
+  }
 }
 
-void RayCaster::record(int width, int height) {
+void RayCaster::record(const ResidentBrick& brick, Rect footprint) {
   VkCommandBuffer cb = commands_.get();
   commands_.begin();
   // The previous frame's contents are discarded: UNDEFINED -> GENERAL, after the last copy read it.
   vk::image_barrier(cb, output_image_.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.get());
-  vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &descriptor_set_, 0,
-                          nullptr);
-  vkCmdDispatch(cb, group_count(width), group_count(height), 1);
+  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_for(brick));
+  vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &brick.set, 0, nullptr);
+  vkCmdDispatch(cb, group_count(footprint.width), group_count(footprint.height), 1);
   vk::image_barrier(cb, output_image_.get(), VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
   VkBufferImageCopy region{};
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  region.imageExtent = {uint32_t(width), uint32_t(height), 1};
+  region.imageExtent = {uint32_t(footprint.width), uint32_t(footprint.height), 1};
   vkCmdCopyImageToBuffer(cb, output_image_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), 1, &region);
   // Both the copied pixels and the shader's sample counts are read by the host after the wait.
   vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
@@ -219,23 +289,40 @@ void RayCaster::record(int width, int height) {
   commands_.end();
 }
 
-Image RayCaster::render(const CameraRays& rays, int width, int height, const RenderSettings& settings,
-                        FrameTimings* timings) {
-  shared::RayCastParams params = make_ray_cast_params(volume_info_, rays, width, height, settings);
-  ensure_frame_resources(width, height);
+PartialImage RayCaster::render_partial(int brick_handle, const CameraRays& rays, int width, int height,
+                                       Rect footprint, const RenderSettings& settings, FrameTimings* timings) {
+  const ResidentBrick& brick = *bricks_.at(std::size_t(brick_handle));
+  PartialImage partial{brick_handle, footprint, {}};
+  if (footprint.empty()) {
+    if (timings != nullptr) *timings = {};
+    return partial;
+  }
+  shared::RayCastParams params =
+      make_ray_cast_params(brick.info, brick.region, rays, width, height, footprint, settings);
+  ensure_output(footprint.width, footprint.height);
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  record(width, height);
+  record(brick, footprint);
 
   auto start = std::chrono::steady_clock::now();
   device_.wait(device_.submit(commands_));
+  ++dispatches_;
   double render_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
-  Image image(width, height);
-  std::memcpy(image.pixels.data(), readback_.mapped(), image.pixels.size() * sizeof(glm::vec4));
+  partial.pixels.resize(footprint.area());
+  std::memcpy(partial.pixels.data(), readback_.mapped(), partial.pixels.size() * sizeof(glm::vec4));
   const auto* counts = reinterpret_cast<const uint32_t*>(sample_counts_.mapped());
-  uint64_t samples = std::accumulate(counts, counts + group_count(width) * group_count(height), uint64_t(0));
+  std::size_t groups = std::size_t(group_count(footprint.width)) * group_count(footprint.height);
+  uint64_t samples = std::accumulate(counts, counts + groups, uint64_t(0));
   if (timings != nullptr) *timings = {render_ms, elapsed_ms(start), samples};
+  return partial;
+}
+
+Image RayCaster::render(const CameraRays& rays, int width, int height, const RenderSettings& settings,
+                        FrameTimings* timings) {
+  PartialImage partial = render_partial(0, rays, width, height, Rect{0, 0, width, height}, settings, timings);
+  Image image(width, height);
+  image.pixels = std::move(partial.pixels);
   return image;
 }
 

@@ -1,0 +1,19 @@
+#pragma once
+// Front-to-back "over" of partial images, on the host: the compositor's CPU path. Only the pixels
+// inside each partial's rectangle are read. Rows are split over threads; each pixel blends its
+// partials in the given order, so the result does not depend on the thread count.
+#include <span>
+
+#include "image.hpp"
+#include "partial_image.hpp"
+
+namespace strata {
+
+// `front_to_back` lists the partials in visibility order (nearest first); empty ones are skipped.
+Image composite_front_to_back(std::span<const PartialImage* const> front_to_back, int width, int height,
+                              int threads = 0);
+
+// Bytes of partial pixels a composite reads: the throughput measure of `strata bench composite`.
+std::size_t partial_bytes(std::span<const PartialImage* const> partials);
+
+}  // namespace strata

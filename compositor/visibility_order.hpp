@@ -1,0 +1,33 @@
+#pragma once
+// Visibility order of a BrickPartition's bricks, for compositing their partial images front to back
+// with `over` (over.hpp). Read off the kd-tree, never sorted by distance to brick centres: centre
+// distance is not a visibility order for boxes of different sizes.
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "brick_partition.hpp"
+#include "camera.hpp"
+#include "volume.hpp"
+
+namespace strata {
+
+// Brick ids (all of them, empty ones included) such that for any two bricks A before B, no ray
+// leaving `eye` passes through B before A. At each split plane (world coordinate
+// box_lo[axis] + split * spacing[axis], the bricks' shared face) the child on the eye's side comes
+// first: a ray crosses a plane at most once, so it can only go from the eye's side to the other.
+// An eye exactly on a plane puts the lower child ([lo, split)) first; every order is right there,
+// because a ray from a point on the plane lies on one side of it for all t > 0 (or in the plane,
+// where it meets both children only on their shared face, with no length inside either).
+// Valid for any eye, inside or outside the volume, and for any camera whose rays all start at eye.
+std::vector<int> front_to_back(const BrickPartition& partition, const Volume& volume, glm::dvec3 eye);
+
+// The same for parallel rays along view_direction (need not be normalized): at each split the child
+// facing against the direction comes first, the lower child when view_direction[axis] > 0. A zero
+// component puts the lower child first; rays parallel to a plane never cross it, so either is right.
+std::vector<int> front_to_back_orthographic(const BrickPartition& partition, glm::dvec3 view_direction);
+
+// The order for a scene camera: from its eye, or along its view direction when orthographic.
+std::vector<int> visibility_order(const BrickPartition& partition, const Volume& volume, const Camera& camera);
+
+}  // namespace strata

@@ -1,0 +1,320 @@
+#include "brick_partition.hpp"
+
+#include "ray_cast_setup.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace strata {
+
+double max_sigma_in(const TransferFunction& tf, double lo, double hi) {
+  if (hi < lo) std::swap(lo, hi);
+  double result = std::max(tf.evaluate(lo).w, tf.evaluate(hi).w);
+  for (const ControlPoint& p : tf.points())
+    if (p.value > lo && p.value < hi) result = std::max(result, p.sigma);
+  return result;
+}
+
+namespace {
+
+// The value ranges on which sigma is 0, as sorted, disjoint closed intervals. Classifying tens of
+// millions of cells with max_sigma_in directly would cost two binary searches each; this is one, over
+// a list that is usually one or two long. It is derived from max_sigma_in piece by piece (between
+// consecutive control points sigma is linear), so the two agree exactly.
+class TransparentRanges {
+ public:
+  explicit TransparentRanges(const TransferFunction& tf) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const auto& points = tf.points();
+    add_if_transparent(tf, -inf, points.front().value);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      double next = i + 1 < points.size() ? points[i + 1].value : inf;
+      add_if_transparent(tf, points[i].value, points[i].value);  // an isolated zero at a control point
+      add_if_transparent(tf, points[i].value, next);
+    }
+    shrink_by_one_table_texel();
+  }
+
+  // Whether sigma is 0 on all of [lo, hi] (lo <= hi).
+  bool contains(double lo, double hi) const {
+    auto after = std::upper_bound(starts_.begin(), starts_.end(), lo);
+    if (after == starts_.begin()) return false;
+    return hi <= ends_[std::size_t(after - starts_.begin()) - 1];
+  }
+
+ private:
+  void add_if_transparent(const TransferFunction& tf, double lo, double hi) {
+    if (max_sigma_in(tf, lo, hi) != 0.0) return;
+    if (!ends_.empty() && lo <= ends_.back()) {
+      ends_.back() = std::max(ends_.back(), hi);  // candidates arrive in increasing order of lo
+    } else {
+      starts_.push_back(lo);
+      ends_.push_back(hi);
+    }
+  }
+
+  // The GPU interpolates a table of kTransferTableSize texels, not the exact function: between the
+  // last transparent texel and the first opaque one its sigma is already above 0. Shrinking every
+  // transparent range by one texel spacing keeps "empty" a promise about the table too, so skipping
+  // an empty brick never changes the GPU image.
+  void shrink_by_one_table_texel() {
+    const double texel = 1.0 / double(kTransferTableSize - 1);
+    std::vector<double> starts, ends;
+    for (std::size_t i = 0; i < starts_.size(); ++i) {
+      double lo = std::isfinite(starts_[i]) ? starts_[i] + texel : starts_[i];
+      double hi = std::isfinite(ends_[i]) ? ends_[i] - texel : ends_[i];
+      if (lo <= hi) starts.push_back(lo), ends.push_back(hi);
+    }
+    starts_ = std::move(starts);
+    ends_ = std::move(ends);
+  }
+
+  std::vector<double> starts_, ends_;
+};
+
+std::size_t voxel_index(glm::ivec3 dims, int x, int y, int z) {
+  return (std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) + std::size_t(x);
+}
+
+// Per-axis cell bookkeeping: cell i spans voxel centres i and i + 1, except along an axis one voxel
+// thick, whose single cell has both corners at voxel 0 (the clamped sampler sees a constant there).
+int cell_count(int n) { return std::max(n - 1, 1); }
+int upper_corner(int i, int n) { return std::min(i + 1, n - 1); }
+
+// The [min, max] of one z slice over each 2D cell (cx * cy entries). A value that is not finite makes
+// its cells' range everything: the sampler would interpolate it into NaN or infinity, which the
+// transfer function clamps to its first or last point.
+struct CellRange2D {
+  std::vector<double> lo, hi;
+};
+
+CellRange2D slice_cell_ranges(const Volume& volume, int z) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const glm::ivec3 d = volume.dims;
+  const int cx = cell_count(d.x), cy = cell_count(d.y);
+  // First along x, row by row, then along y over those row ranges: 4 corners in 2 + 1 comparisons.
+  std::vector<double> row_lo(std::size_t(cx) * d.y), row_hi(row_lo.size());
+  for (int y = 0; y < d.y; ++y) {
+    double prev = volume.normalized(voxel_index(d, 0, y, z));
+    for (int i = 0; i < cx; ++i) {
+      double next = volume.normalized(voxel_index(d, upper_corner(i, d.x), y, z));
+      double a = std::isfinite(prev) ? prev : -inf, b = std::isfinite(next) ? next : -inf;
+      double c = std::isfinite(prev) ? prev : inf, e = std::isfinite(next) ? next : inf;
+      row_lo[std::size_t(y) * cx + i] = std::min(a, b);
+      row_hi[std::size_t(y) * cx + i] = std::max(c, e);
+      prev = next;
+    }
+  }
+  CellRange2D cells{std::vector<double>(std::size_t(cx) * cy), std::vector<double>(std::size_t(cx) * cy)};
+  for (int j = 0; j < cy; ++j) {
+    const std::size_t r0 = std::size_t(j) * cx, r1 = std::size_t(upper_corner(j, d.y)) * cx;
+    for (int i = 0; i < cx; ++i) {
+      cells.lo[r0 + i] = std::min(row_lo[r0 + i], row_lo[r1 + i]);
+      cells.hi[r0 + i] = std::max(row_hi[r0 + i], row_hi[r1 + i]);
+    }
+  }
+  return cells;
+}
+
+// 1 for each voxel that some cell touching its box can contribute through, else 0. Each cell slab
+// between voxel slices k and k + 1 is classified once and scattered onto the up to 8 voxels it
+// touches, so only two slices of values are held at a time.
+std::vector<std::uint8_t> counting_voxels(const Volume& volume, const TransparentRanges& transparent) {
+  const glm::ivec3 d = volume.dims;
+  const int cx = cell_count(d.x), cy = cell_count(d.y), cz = cell_count(d.z);
+  std::vector<std::uint8_t> flags(volume.voxel_count(), 0);
+  CellRange2D below = slice_cell_ranges(volume, 0);
+  for (int k = 0; k < cz; ++k) {
+    const int k1 = upper_corner(k, d.z);
+    CellRange2D above = k1 == k ? below : slice_cell_ranges(volume, k1);
+    for (int j = 0; j < cy; ++j) {
+      for (int i = 0; i < cx; ++i) {
+        const std::size_t c = std::size_t(j) * cx + i;
+        if (transparent.contains(std::min(below.lo[c], above.lo[c]), std::max(below.hi[c], above.hi[c]))) continue;
+        for (int z : {k, k1})
+          for (int y : {j, upper_corner(j, d.y)})
+            for (int x : {i, upper_corner(i, d.x)}) flags[voxel_index(d, x, y, z)] = 1;
+      }
+    }
+    below = std::move(above);
+  }
+  return flags;
+}
+
+std::int64_t box_voxels(glm::ivec3 lo, glm::ivec3 hi) {
+  return std::int64_t(hi.x - lo.x) * std::int64_t(hi.y - lo.y) * std::int64_t(hi.z - lo.z);
+}
+
+std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return (a + b - 1) / b; }
+
+void check_volume(const Volume& volume, int brick_count) {
+  const std::uint64_t bytes = volume_bytes(volume.dims, volume.type);
+  if (bytes == 0 || volume.data.size() != bytes)
+    throw std::invalid_argument("BrickPartition::build: volume dims and data size disagree");
+  if (brick_count < 1 || std::uint64_t(brick_count) > volume.voxel_count())
+    throw std::invalid_argument("BrickPartition::build: brick_count must be in [1, voxel count], got " +
+                                std::to_string(brick_count));
+}
+
+}  // namespace
+
+// Builds the tree depth first over the voxel flags; a friend so that it can fill the partition.
+class BrickPartitionBuilder {
+ public:
+  BrickPartitionBuilder(const Volume& volume, std::vector<std::uint8_t> flags, BrickPartition& out)
+      : dims_(volume.dims), spacing_(volume.spacing), flags_(std::move(flags)), out_(out) {}
+
+  void run(int brick_count) {
+    const glm::ivec3 zero(0);
+    std::int64_t flagged = 0;
+    for (std::uint8_t f : flags_) flagged += f;
+    build_node(zero, dims_, brick_count, flagged);
+  }
+
+ private:
+  struct Cut {
+    int axis = -1;
+    int left_count = 0;
+  };
+
+  int build_node(glm::ivec3 lo, glm::ivec3 hi, int n, std::int64_t flagged) {
+    const int index = int(out_.nodes_.size());
+    KdNode node;
+    node.lo = lo;
+    node.hi = hi;
+    out_.nodes_.push_back(node);
+    if (n == 1) return make_leaf(index, flagged);
+    const Cut cut = choose_cut(lo, hi, n);
+    const std::vector<std::int64_t> prefix = flagged_prefix(lo, hi, cut.axis);
+    const int split = best_plane(lo, hi, cut, n, prefix, flagged);
+    const std::int64_t left_flagged = prefix[std::size_t(split - lo[cut.axis])];
+    glm::ivec3 left_hi = hi, right_lo = lo;
+    left_hi[cut.axis] = split;
+    right_lo[cut.axis] = split;
+    const int left = build_node(lo, left_hi, cut.left_count, left_flagged);
+    const int right = build_node(right_lo, hi, n - cut.left_count, flagged - left_flagged);
+    KdNode& done = out_.nodes_[std::size_t(index)];  // not held across the recursion: the vector grows
+    done.axis = cut.axis;
+    done.split = split;
+    done.left = left;
+    done.right = right;
+    return index;
+  }
+
+  int make_leaf(int index, std::int64_t flagged) {
+    KdNode& node = out_.nodes_[std::size_t(index)];
+    Brick brick;
+    brick.id = int(out_.bricks_.size());
+    brick.lo = node.lo;
+    brick.hi = node.hi;
+    brick.cost = double(flagged) + empty_voxel_cost * double(box_voxels(node.lo, node.hi));
+    brick.empty = flagged == 0;
+    brick.node = index;
+    node.brick = brick.id;
+    out_.bricks_.push_back(brick);
+    return index;
+  }
+
+  // Longest world extent first, so bricks stay compact on screen; the count split is floor/ceil unless
+  // geometry forbids it. With nl = min(cross-section, n - 1) any axis at least 2 voxels long is
+  // feasible, so the search always ends.
+  Cut choose_cut(glm::ivec3 lo, glm::ivec3 hi, int n) const {
+    std::array<int, 3> axes{0, 1, 2};
+    std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) {
+      return double(hi[a] - lo[a]) * spacing_[a] > double(hi[b] - lo[b]) * spacing_[b];
+    });
+    for (int delta = 0; delta < n; ++delta) {
+      for (int axis : axes) {
+        for (int left_count : {n / 2 - delta, n / 2 + delta}) {
+          if (left_count >= 1 && left_count < n && feasible(lo, hi, axis, left_count, n)) return {axis, left_count};
+        }
+      }
+    }
+    throw std::logic_error("BrickPartition: no feasible cut");  // unreachable while n <= voxel count
+  }
+
+  static std::int64_t cross_section(glm::ivec3 lo, glm::ivec3 hi, int axis) {
+    return box_voxels(lo, hi) / (hi[axis] - lo[axis]);
+  }
+
+  // The planes that leave each side enough voxels for its bricks: [first, last].
+  static std::pair<int, int> plane_range(glm::ivec3 lo, glm::ivec3 hi, int axis, int left_count, int n) {
+    const std::int64_t area = cross_section(lo, hi, axis);
+    return {lo[axis] + int(ceil_div(left_count, area)), hi[axis] - int(ceil_div(n - left_count, area))};
+  }
+
+  static bool feasible(glm::ivec3 lo, glm::ivec3 hi, int axis, int left_count, int n) {
+    auto [first, last] = plane_range(lo, hi, axis, left_count, n);
+    return first <= last;
+  }
+
+  // prefix[s] = counting voxels in slices lo[axis] .. lo[axis] + s - 1 of the node.
+  std::vector<std::int64_t> flagged_prefix(glm::ivec3 lo, glm::ivec3 hi, int axis) const {
+    std::vector<std::int64_t> slices(std::size_t(hi[axis] - lo[axis]), 0);
+    for (int z = lo.z; z < hi.z; ++z) {
+      for (int y = lo.y; y < hi.y; ++y) {
+        const std::uint8_t* row = flags_.data() + voxel_index(dims_, 0, y, z);
+        if (axis == 0) {
+          for (int x = lo.x; x < hi.x; ++x) slices[std::size_t(x - lo.x)] += row[x];
+        } else {
+          std::int64_t sum = 0;
+          for (int x = lo.x; x < hi.x; ++x) sum += row[x];
+          slices[std::size_t(axis == 1 ? y - lo.y : z - lo.z)] += sum;
+        }
+      }
+    }
+    std::vector<std::int64_t> prefix(slices.size() + 1, 0);
+    for (std::size_t s = 0; s < slices.size(); ++s) prefix[s + 1] = prefix[s] + slices[s];
+    return prefix;
+  }
+
+  // Counts are integers and the epsilon term is linear in the plane, so the cost in front of a plane is
+  // exact up to one rounding; ties go to the lower plane, keeping the build deterministic.
+  int best_plane(glm::ivec3 lo, glm::ivec3 hi, Cut cut, int n, const std::vector<std::int64_t>& prefix,
+                 std::int64_t flagged) const {
+    const double area = double(cross_section(lo, hi, cut.axis));
+    const double total = double(flagged) + empty_voxel_cost * area * double(hi[cut.axis] - lo[cut.axis]);
+    const double target = total * double(cut.left_count) / double(n);
+    auto [first, last] = plane_range(lo, hi, cut.axis, cut.left_count, n);
+    int best = first;
+    double best_error = std::numeric_limits<double>::infinity();
+    for (int s = first; s <= last; ++s) {
+      const int slices = s - lo[cut.axis];
+      const double in_front = double(prefix[std::size_t(slices)]) + empty_voxel_cost * area * double(slices);
+      const double error = std::abs(in_front - target);
+      if (error < best_error) best = s, best_error = error;
+    }
+    return best;
+  }
+
+  glm::ivec3 dims_;
+  glm::dvec3 spacing_;
+  std::vector<std::uint8_t> flags_;
+  BrickPartition& out_;
+};
+
+BrickPartition BrickPartition::build(const Volume& volume, const TransferFunction& tf, int brick_count) {
+  check_volume(volume, brick_count);
+  BrickPartition partition;
+  BrickPartitionBuilder(volume, counting_voxels(volume, TransparentRanges(tf)), partition).run(brick_count);
+  return partition;
+}
+
+std::pair<glm::dvec3, glm::dvec3> BrickPartition::world_bounds(int brick, const Volume& volume) const {
+  const Brick& b = bricks_.at(std::size_t(brick));
+  // The same expression for every brick, so shared faces agree to the bit.
+  return {volume.box_lo() + glm::dvec3(b.lo) * volume.spacing, volume.box_lo() + glm::dvec3(b.hi) * volume.spacing};
+}
+
+std::pair<glm::ivec3, glm::ivec3> BrickPartition::with_ghosts(int brick, const Volume& volume, int ghost) const {
+  if (ghost < 0) throw std::invalid_argument("BrickPartition::with_ghosts: ghost must be >= 0");
+  const Brick& b = bricks_.at(std::size_t(brick));
+  return {glm::max(b.lo - ghost, glm::ivec3(0)), glm::min(b.hi + ghost, volume.dims)};
+}
+
+}  // namespace strata

@@ -1,0 +1,76 @@
+#pragma once
+// Sort-last rendering on several logical devices. A kd-tree (BrickPartition) cuts the volume into
+// bricks of balanced cost; each device holds only its bricks plus ghost layers and renders them, on
+// its own host thread, into partial images over each brick's screen footprint. Empty bricks are
+// neither uploaded nor dispatched. A device that fails mid-frame (device lost, out of memory) is
+// dropped and its bricks go to the survivors, so the frame still completes with the same image.
+// Compositing the partials is the compositor's job (compositor/).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "brick_partition.hpp"
+#include "camera.hpp"
+#include "partial_image.hpp"
+#include "scene.hpp"
+#include "transfer_function.hpp"
+#include "volume.hpp"
+#include "vulkan/instance.hpp"
+
+namespace strata {
+
+enum class FaultKind { device_lost, out_of_memory };
+
+// A failure injected for tests: the device with this index fails at its first render.
+struct FaultInjection {
+  FaultKind kind = FaultKind::device_lost;
+  int device = 0;
+};
+
+// STRATA_FAULT=device-lost:K or out-of-memory:K; nothing when unset. Throws InputError when malformed.
+std::optional<FaultInjection> fault_from_environment();
+
+struct MultiDeviceOptions {
+  int devices = 1;
+  int bricks_per_device = 1;
+  std::optional<FaultInjection> fault;
+};
+
+struct MultiDeviceFrame {
+  std::vector<PartialImage> partials;  // indexed by brick id; empty bricks have an empty rect
+  double render_ms = 0.0;              // wall time until every device finished its bricks
+  double readback_ms = 0.0;            // summed over bricks
+  uint64_t samples = 0;
+  std::vector<std::string> events;     // what happened (devices dropped, bricks moved)
+};
+
+class MultiDeviceRenderer {
+ public:
+  MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume, const TransferFunction& transfer_function,
+                      MultiDeviceOptions options);
+  ~MultiDeviceRenderer();
+
+  MultiDeviceFrame render(const CameraRays& rays, int width, int height, const RenderSettings& settings);
+
+  const BrickPartition& partition() const { return partition_; }
+  int devices_alive() const;
+  int devices_lost() const;
+  int uploads() const;     // bricks uploaded, over all devices and frames
+  int dispatches() const;  // brick dispatches, over all devices and frames
+  std::string device_name() const;
+
+ private:
+  struct Worker;
+  void assign(int brick, Worker& worker);
+  void reassign_bricks_of(Worker& failed, std::vector<std::string>& events);
+
+  const Volume& volume_;
+  const TransferFunction& transfer_function_;
+  BrickPartition partition_;
+  std::vector<std::unique_ptr<Worker>> workers_;
+  std::optional<FaultInjection> fault_;
+};
+
+}  // namespace strata

@@ -1,0 +1,22 @@
+#pragma once
+// From one time step's stored bytes to the voxels a Volume holds: native byte order, float64 as
+// float32, flipped axes put back, fill voxels made empty, and NaN or Inf rejected.
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "volume_file.hpp"
+
+namespace strata {
+
+// The volume of `info` with `bytes` (info.step_bytes() of them, in the file's order). Float data maps
+// `range` to [0, 1], else the header's declared range, else (for every format but a scene-described raw
+// file, whose values are used as they are) the data's own min and max over non-fill voxels. Fill voxels
+// become v = -1 for float data (one range width below lo: the transfer function's first point, which
+// should be transparent) and the type's lowest value (v = 0) for integer data. Throws InputError naming
+// info.file for a NaN or Inf voxel that is not the fill value, or a float64 beyond float32's range.
+Volume decode_voxels(const VolumeFileInfo& info, std::vector<std::byte> bytes, std::optional<glm::dvec2> range);
+
+}  // namespace strata

@@ -1,0 +1,212 @@
+#include "voxel_stream.hpp"
+
+#include <algorithm>
+#include <climits>
+
+#include "scene.hpp"
+
+namespace strata {
+
+namespace {
+
+constexpr std::size_t input_chunk = 1 << 16;
+// Reading grows the buffer in steps this large until one step has arrived whole; only then is the
+// rest reserved, so a small corrupt file claiming gigabytes fails before it allocates them.
+constexpr std::size_t growth_chunk = std::size_t(64) << 20;
+
+std::ifstream open_regular(const std::filesystem::path& file, const std::string& name) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(name + ": cannot open volume file");
+  return in;
+}
+
+// "a 352-byte header and 12 time steps of dims 2x2x2 of uint16", the layout a size is checked against.
+std::string layout_phrase(const VolumeFileInfo& info) {
+  std::uint64_t first_step = info.data.offset - std::uint64_t(info.file_step) * info.time_step_bytes;
+  std::uint64_t header = info.data.stream_start + first_step;
+  std::string text = header > 0 ? "a " + std::to_string(header) + "-byte header and " : "";
+  int steps = info.series.empty() ? info.time_steps : 1;
+  if (steps > 1) text += std::to_string(steps) + " time steps of ";
+  return text + shape_text(info.dims, info.stored_type);
+}
+
+std::string size_error(const VolumeFileInfo& info, const std::string& what, std::uint64_t size, std::uint64_t need) {
+  return data_file_phrase(info) + ": " + what + " " + std::to_string(size) + " bytes, but " + layout_phrase(info) +
+         " need " + std::to_string(need) + " bytes";
+}
+
+void check_raw_size(const VolumeFileInfo& info, std::uint64_t size, std::uint64_t bytes) {
+  const DataLocation& d = info.data;
+  if (d.stream_bytes) {
+    std::uint64_t need = d.stream_start + *d.stream_bytes;
+    if (size != need) throw InputError(size_error(info, "size", size, need));
+  }
+  std::uint64_t need = d.file_offset() + bytes;
+  if (size < need) throw InputError(size_error(info, "size", size, need));
+}
+
+template <class Source>
+std::vector<std::byte> read_growing(Source&& read, std::uint64_t bytes) {
+  std::vector<std::byte> data;
+  while (data.size() < bytes) {
+    std::size_t old = data.size();
+    std::size_t chunk = std::size_t(std::min<std::uint64_t>(bytes - old, growth_chunk));
+    data.resize(old + chunk);
+    std::size_t got = read(data.data() + old, chunk);
+    if (got < chunk) {
+      data.resize(old + got);
+      break;
+    }
+    if (old == 0) data.reserve(std::size_t(bytes));
+  }
+  return data;
+}
+
+std::vector<std::byte> read_raw_bytes(const VolumeFileInfo& info, std::uint64_t bytes) {
+  const std::string name = data_file_phrase(info);
+  std::ifstream in = open_regular(info.data.file, name);
+  std::error_code error;
+  std::uint64_t size = std::filesystem::file_size(info.data.file, error);
+  if (error) throw InputError(name + ": cannot read volume file: " + error.message());
+  check_raw_size(info, size, bytes);
+  in.seekg(std::streamoff(info.data.file_offset()));
+  std::vector<std::byte> data = read_growing(
+      [&](std::byte* out, std::size_t n) {
+        in.read(reinterpret_cast<char*>(out), std::streamsize(n));
+        return std::size_t(in.gcount());
+      },
+      bytes);
+  if (data.size() != bytes) throw InputError(name + ": cannot read volume file");
+  return data;
+}
+
+std::string ended_phrase(const InflateReader& reader) {
+  return reader.truncated() ? std::string(reader.label()) + " data is truncated: it ends after"
+                            : "decompressed size";
+}
+
+// Where the format says the data ends the stream, nothing may follow the last step.
+void check_stream_end(const VolumeFileInfo& info, InflateReader& reader) {
+  const DataLocation& d = info.data;
+  if (!d.stream_bytes || reader.position() != *d.stream_bytes) return;
+  reader.skip(UINT64_MAX);
+  if (reader.position() != *d.stream_bytes || reader.truncated())
+    throw InputError(size_error(info, ended_phrase(reader), reader.position(), *d.stream_bytes));
+}
+
+std::vector<std::byte> read_inflated_bytes(const VolumeFileInfo& info, std::uint64_t bytes) {
+  const DataLocation& d = info.data;
+  InflateReader reader(d.file, d.stream_start, d.encoding, data_file_phrase(info));
+  std::uint64_t need = d.offset + bytes;
+  if (reader.skip(d.offset) == d.offset) {
+    std::vector<std::byte> data =
+        read_growing([&](std::byte* out, std::size_t n) { return reader.read(out, n); }, bytes);
+    if (data.size() == bytes) {
+      check_stream_end(info, reader);
+      return data;
+    }
+  }
+  throw InputError(size_error(info, ended_phrase(reader), reader.position(), need));
+}
+
+}  // namespace
+
+InflateReader::InflateReader(const std::filesystem::path& file, std::uint64_t start, Encoding encoding, std::string name)
+    : in_(open_regular(file, name)), input_(input_chunk), encoding_(encoding), name_(std::move(name)) {
+  in_.seekg(std::streamoff(start));
+  unsigned char magic[2] = {0, 0};
+  in_.read(reinterpret_cast<char*>(magic), 2);
+  bool gzip = magic[0] == 0x1f && magic[1] == 0x8b;
+  if (encoding == Encoding::gzip && !gzip) throw InputError(name_ + ": not gzip data (no 1f 8b signature)");
+  in_.clear();
+  in_.seekg(std::streamoff(start));
+  // zlib's window bits: 15 + 16 reads gzip, plain 15 reads the zlib format of MetaImage.
+  if (inflateInit2(&z_, encoding == Encoding::gzip ? 15 + 16 : 15) != Z_OK)
+    throw InputError(name_ + ": cannot start zlib");
+}
+
+InflateReader::~InflateReader() { inflateEnd(&z_); }
+
+const char* InflateReader::label() const { return encoding_ == Encoding::gzip ? "gzip" : "zlib"; }
+
+bool InflateReader::fill_input() {
+  if (z_.avail_in > 0) return true;
+  in_.read(reinterpret_cast<char*>(input_.data()), std::streamsize(input_.size()));
+  z_.next_in = input_.data();
+  z_.avail_in = uInt(in_.gcount());
+  return z_.avail_in > 0;
+}
+
+// gzip allows several members one after another (as `cat a.gz b.gz` makes); anything else after the
+// end of the stream is ignored, as gzip itself does.
+void InflateReader::next_member() {
+  bool more = encoding_ == Encoding::gzip && fill_input() && z_.avail_in >= 2 && z_.next_in[0] == 0x1f &&
+              z_.next_in[1] == 0x8b;
+  if (more) {
+    inflateReset(&z_);
+  } else {
+    ended_ = true;
+  }
+}
+
+std::size_t InflateReader::read(std::byte* out, std::size_t n) {
+  std::size_t done = 0;
+  while (done < n && !ended_ && !truncated_) {
+    // Without new input inflate may still hold output; only "no progress" (Z_BUF_ERROR) at the end of
+    // the file means the stream was cut short.
+    bool has_input = fill_input();
+    z_.next_out = reinterpret_cast<Bytef*>(out + done);
+    z_.avail_out = uInt(std::min<std::size_t>(n - done, UINT_MAX));
+    uInt before = z_.avail_out;
+    int result = inflate(&z_, Z_NO_FLUSH);
+    done += before - z_.avail_out;
+    if (result == Z_STREAM_END) {
+      next_member();
+    } else if (result == Z_BUF_ERROR && !has_input) {
+      truncated_ = true;
+    } else if (result != Z_OK) {
+      throw InputError(name_ + ": corrupt " + label() + " data: " + (z_.msg ? z_.msg : "inflate failed"));
+    }
+  }
+  position_ += done;
+  return done;
+}
+
+std::uint64_t InflateReader::skip(std::uint64_t n) {
+  std::vector<std::byte> scratch(std::size_t(std::min<std::uint64_t>(n, input_chunk)));
+  std::uint64_t skipped = 0;
+  while (skipped < n) {
+    std::size_t want = std::size_t(std::min<std::uint64_t>(n - skipped, scratch.size()));
+    std::size_t got = read(scratch.data(), want);
+    skipped += got;
+    if (got < want) break;
+  }
+  return skipped;
+}
+
+std::vector<std::byte> read_step_bytes(const VolumeFileInfo& info) {
+  std::uint64_t bytes = info.step_bytes();
+  switch (info.data.encoding) {
+    case Encoding::raw: return read_raw_bytes(info, bytes);
+    case Encoding::gzip:
+    case Encoding::zlib: return read_inflated_bytes(info, bytes);
+    case Encoding::netcdf: break;
+  }
+  throw std::logic_error("read_step_bytes: NetCDF data is read by the NetCDF reader");
+}
+
+std::string dims_text(glm::ivec3 d) {
+  return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
+}
+
+std::string shape_text(glm::ivec3 dims, StoredType type) { return "dims " + dims_text(dims) + " of " + to_string(type); }
+
+std::string data_file_phrase(const VolumeFileInfo& info) {
+  std::string name = info.file.string();
+  if (info.data.file.empty() || info.data.file == info.file) return name;
+  return name + ": data file " + info.data.file.string();
+}
+
+}  // namespace strata

@@ -1,0 +1,165 @@
+// Sort-last across logical devices: N bricks on N devices, composited in visibility order, equal the
+// single-device image. Early termination is off in the equality tests: a brick cannot know how much
+// opacity lies in front of it, so with termination on it stops later than one device would (the
+// difference is bounded by the termination threshold; ERT below checks that bound).
+#include <gtest/gtest.h>
+
+#include "composite.hpp"
+#include "multi_device_renderer.hpp"
+#include "test_scenes.hpp"
+#include "visibility_order.hpp"
+#include "vulkan/ray_caster.hpp"
+#include "vulkan_test_support.hpp"
+
+namespace strata {
+namespace {
+
+using testing::compare;
+
+Image single_device(const Scene& scene, const Volume& volume) {
+  RayCaster caster(testing::test_device(), volume, scene.transfer_function);
+  return caster.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
+}
+
+Image composited(MultiDeviceRenderer& renderer, const Scene& scene, const Volume& volume) {
+  MultiDeviceFrame frame =
+      renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
+  std::vector<const PartialImage*> ordered;
+  for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
+    ordered.push_back(&frame.partials[std::size_t(brick)]);
+  return composite_front_to_back(ordered, scene.width, scene.height);
+}
+
+// The cameras every partition must get right.
+std::vector<Camera> hard_cameras(const Volume& volume) {
+  std::vector<Camera> cameras;
+  Camera oblique;
+  oblique.eye = {2.6, -3.3, 1.7};
+  cameras.push_back(oblique);
+  for (int axis = 0; axis < 3; ++axis) {  // along each axis: direction components exactly 0
+    Camera along;
+    along.eye = glm::dvec3(0.0);
+    along.eye[axis] = -4.0;
+    along.up = axis == 2 ? glm::dvec3(0, 1, 0) : glm::dvec3(0, 0, 1);
+    cameras.push_back(along);
+  }
+  Camera inside;
+  inside.eye = {0.31, -0.22, 0.13};
+  inside.target = {0.9, 1.0, 0.2};
+  inside.fov_y_deg = 100.0;
+  cameras.push_back(inside);
+  Camera on_plane = oblique;  // the eye on the volume's central planes, where the first splits are
+  on_plane.eye = {volume.box_lo().x + 0.5 * volume.extent().x, -3.1, 0.0};
+  cameras.push_back(on_plane);
+  Camera ortho;
+  ortho.projection = Projection::orthographic;
+  ortho.eye = {3.0, -2.0, 2.5};
+  ortho.ortho_height = 3.0;
+  cameras.push_back(ortho);
+  return cameras;
+}
+
+void expect_bricks_equal_one_device(Scene scene) {
+  scene.render.ert_transmittance = 0.0;
+  Volume volume = make_volume(scene);
+  for (int devices : {2, 3, 4, 7, 8}) {
+    MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {devices, 1, {}});
+    for (const Camera& camera : hard_cameras(volume)) {
+      scene.camera = camera;
+      double error = compare(composited(renderer, scene, volume), single_device(scene, volume)).max_abs;
+      EXPECT_LE(error, 1e-5) << devices << " devices, eye " << camera.eye.x << " " << camera.eye.y << " "
+                             << camera.eye.z;
+    }
+  }
+}
+
+using MultiDevice = testing::VulkanTest;
+
+TEST_F(MultiDevice, BricksEqualOneDeviceOnMarschnerLobb) {
+  expect_bricks_equal_one_device(testing::marschner_lobb_scene(40, 48));
+}
+
+TEST_F(MultiDevice, BricksEqualOneDeviceOnASparseScene) {
+  Scene scene = testing::marschner_lobb_scene(40, 48);
+  scene.volume.generator = Generator::sphere;  // a small dense ball in empty space
+  scene.volume.radius = 0.45;
+  scene.volume.value_inside = 0.9;
+  scene.volume.value_outside = 0.1;
+  expect_bricks_equal_one_device(scene);
+}
+
+TEST_F(MultiDevice, AnalyticBoxHoldsWithFourDevices) {
+  Scene scene = testing::constant_box_scene({0.9, 0.6, 0.3}, 1.3);
+  scene.camera.eye = {2.7, -3.1, 1.9};
+  Volume volume = make_volume(scene);
+  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {4, 1, {}});
+  glm::dvec4 tf = scene.transfer_function.evaluate(0.5);
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  for (double step : {0.01, 0.3, 5.0}) {
+    scene.render.step = step;
+    Image image = composited(renderer, scene, volume);
+    double worst = 0.0;
+    for (int y = 0; y < scene.height; ++y)
+      for (int x = 0; x < scene.width; ++x) {
+        Ray ray = pixel_ray(rays, x, y, scene.width, scene.height);
+        double alpha = -std::expm1(-tf.w * testing::chord_length(ray.origin, ray.direction, volume.box_lo(),
+                                                                  volume.box_hi()));
+        glm::dvec4 expected(glm::dvec3(tf) * alpha, alpha);
+        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(double(image.at(x, y)[c]) - expected[c]));
+      }
+    EXPECT_LE(worst, 1e-4) << "step " << step;
+  }
+}
+
+TEST_F(MultiDevice, EmptyBricksAreNeitherUploadedNorDispatched) {
+  Scene scene = testing::marschner_lobb_scene(40, 48);
+  scene.render.ert_transmittance = 0.0;
+  Volume volume = make_volume(scene);
+  // Keep only a corner block of the signal: sigma is 0 below v = 0.3, so the rest is empty space,
+  // and balanced bricks there cover nothing but empty voxels.
+  for (int z = 0; z < volume.dims.z; ++z)
+    for (int y = 0; y < volume.dims.y; ++y)
+      for (int x = 0; x < volume.dims.x; ++x)
+        if (x >= 12 || y >= 12 || z >= 12)
+          volume.data[(std::size_t(z) * volume.dims.y + y) * volume.dims.x + x] = std::byte{0};
+  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {2, 8, {}});
+  int empty = 0;
+  for (const Brick& b : renderer.partition().bricks()) empty += b.empty;
+  ASSERT_GT(empty, 0);
+  EXPECT_EQ(renderer.uploads(), 16 - empty);
+  Image image = composited(renderer, scene, volume);
+  EXPECT_EQ(renderer.dispatches(), 16 - empty);
+  EXPECT_LE(compare(image, single_device(scene, volume)).max_abs, 1e-5);
+}
+
+TEST_F(MultiDevice, WithEarlyTerminationTheDifferenceIsWithinTheThreshold) {
+  Scene scene = testing::marschner_lobb_scene(40, 48);
+  scene.render.ert_transmittance = 1e-3;
+  Volume volume = make_volume(scene);
+  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {4, 1, {}});
+  // Emission is at most 1 in this transfer function: the bound is the threshold itself.
+  EXPECT_LE(compare(composited(renderer, scene, volume), single_device(scene, volume)).max_abs, 1e-3);
+}
+
+TEST_F(MultiDevice, ALostDeviceIsDroppedAndTheImageIsTheSame) {
+  Scene scene = testing::marschner_lobb_scene(40, 48);
+  scene.render.ert_transmittance = 0.0;
+  Volume volume = make_volume(scene);
+  for (FaultKind kind : {FaultKind::device_lost, FaultKind::out_of_memory}) {
+    MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function,
+                                 {4, 1, FaultInjection{kind, 2}});
+    MultiDeviceFrame frame = renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width,
+                                             scene.height, scene.render);
+    EXPECT_EQ(renderer.devices_lost(), 1);
+    ASSERT_FALSE(frame.events.empty());
+    EXPECT_NE(frame.events.front().find("device 2 dropped"), std::string::npos) << frame.events.front();
+    std::vector<const PartialImage*> ordered;
+    for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
+      ordered.push_back(&frame.partials[std::size_t(brick)]);
+    Image image = composite_front_to_back(ordered, scene.width, scene.height);
+    EXPECT_LE(compare(image, single_device(scene, volume)).max_abs, 1e-5);
+  }
+}
+
+}  // namespace
+}  // namespace strata
