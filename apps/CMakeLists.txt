@@ -2,8 +2,12 @@ add_executable(strata
   main.cpp
   render_command.cpp
   render_report.cpp
+  sort_last_render.cpp
+  composite_command.cpp
+  compare_command.cpp
   info_command.cpp
   bench_command.cpp
+  bench_composite.cpp
 )
 target_link_libraries(strata PRIVATE strata_compositor strata_engine CLI11::CLI11)
 # The command is build/strata, as the README shows.

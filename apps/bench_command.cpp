@@ -67,6 +67,9 @@ int run_sampling_bench(const BenchOptions& options) {
 
 }  // namespace
 
+// `bench composite`, in bench_composite.cpp.
+Command add_bench_composite(CLI::App& bench);
+
 Command add_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* sub = app.add_subcommand("bench", "Benchmarks that print numbers");
@@ -77,7 +80,10 @@ Command add_bench_command(CLI::App& app) {
   sampling->add_option("--ert-transmittance", options->ert_transmittance,
                        "Override the scene's early termination (0: off, the same samples as the loop)");
   sampling->add_option("--frames", options->frames, "Timed frames of each program")->check(CLI::Range(1, 1000));
-  return {sub, [options] { return run_sampling_bench(*options); }};
+  Command composite = add_bench_composite(*sub);
+  return {sub, [options, composite] {
+            return composite.subcommand->parsed() ? composite.run() : run_sampling_bench(*options);
+          }};
 }
 
 }  // namespace strata::app

@@ -7,7 +7,7 @@
 #include "reference_renderer.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
-#include "vulkan/ray_caster.hpp"
+#include "sort_last_render.hpp"
 
 namespace strata::app {
 namespace {
@@ -21,6 +21,7 @@ struct RenderOptions {
   std::string stats;
   bool reference = false;
   bool quiet = false;
+  SortLastOptions sort_last;
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -53,26 +54,6 @@ Image render_on_reference(const Scene& scene, const Volume& volume, const Camera
   return image;
 }
 
-Image render_on_gpu(const Scene& scene, const Volume& volume, const CameraRays& rays, RenderReport& report,
-                    const RenderOptions& options, const vk::Instance& instance) {
-  auto start = std::chrono::steady_clock::now();
-  vk::Device device(instance, 0);
-  RayCaster caster(device, volume, scene.transfer_function);
-  report.startup_ms = ms_since(start);
-  report.renderer = "gpu";
-  report.device = device.name();
-  report.step = scene.render.step;
-  Image image;
-  Progress progress("frame", options.frames, options.quiet);
-  for (int i = 0; i < options.frames; ++i) {
-    FrameTimings timings;
-    image = caster.render(rays, scene.width, scene.height, scene.render, &timings);
-    report.frames.push_back({timings.render_ms, timings.readback_ms, timings.samples});
-    progress.update(i + 1, std::to_string(int(timings.render_ms)) + " ms");
-  }
-  return image;
-}
-
 int run_render(const RenderOptions& options) {
   check_output_paths(options.outputs);
   Scene scene = prepared_scene(options);
@@ -94,7 +75,10 @@ int run_render(const RenderOptions& options) {
     image = render_on_reference(scene, volume, rays, report, options);
   } else {
     instance.emplace();
-    image = render_on_gpu(scene, volume, rays, report, options, *instance);
+    SortLastOptions sort_last = options.sort_last;
+    sort_last.frames = options.frames;
+    sort_last.quiet = options.quiet;
+    image = render_sort_last(scene, volume, *instance, sort_last, report);
   }
   write_outputs(image, scene.render.background, options.outputs);
   if (!options.stats.empty()) write_stats_json(report, options.stats);
@@ -123,6 +107,13 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(0.0, 0.999999));
   sub->add_option("--frames", options->frames, "Render this many frames (for timing)")->check(CLI::Range(1, 100000));
   sub->add_option("--stats", options->stats, "Write timings and sample counts as JSON");
+  sub->add_option("--devices", options->sort_last.devices,
+                  "Logical devices (one per GPU, round-robin; several on one GPU if needed)")
+      ->check(CLI::Range(1, 64));
+  sub->add_option("--bricks-per-device", options->sort_last.bricks_per_device, "Bricks of the kd-tree per device")
+      ->check(CLI::Range(1, 512));
+  sub->add_option("--partials", options->sort_last.partials_dir,
+                  "Also write each brick's partial image (EXR with metadata) into this folder");
   sub->add_flag("--reference", options->reference, "Render with the CPU double-precision reference (ground truth)");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
   return {sub, [options] { return run_render(*options); }};

@@ -37,10 +37,8 @@ double median(std::vector<double> values) {
 }
 
 void write_stats_json(const RenderReport& report, const std::filesystem::path& path) {
-  std::vector<double> render = field(report, &FrameRecord::render_ms);
-  std::vector<double> readback = field(report, &FrameRecord::readback_ms);
-  std::vector<double> frame(render.size());
-  for (std::size_t i = 0; i < frame.size(); ++i) frame[i] = render[i] + readback[i];
+  std::vector<double> frame;
+  for (const FrameRecord& f : report.frames) frame.push_back(f.frame_ms());
   uint64_t samples = report.frames.empty() ? 0 : report.frames.front().samples;
   double frame_ms = median(frame);
   nlohmann::json stats = {
@@ -54,8 +52,15 @@ void write_stats_json(const RenderReport& report, const std::filesystem::path& p
       {"frame_ms", frame_ms},
       {"frame_ms_min", frame.empty() ? 0.0 : *std::min_element(frame.begin(), frame.end())},
       {"frame_ms_max", frame.empty() ? 0.0 : *std::max_element(frame.begin(), frame.end())},
-      {"render_ms", median(render)},
-      {"readback_ms", median(readback)},
+      {"render_ms", median(field(report, &FrameRecord::render_ms))},
+      {"readback_ms", median(field(report, &FrameRecord::readback_ms))},
+      {"composite_ms", median(field(report, &FrameRecord::composite_ms))},
+      {"bricks", report.bricks},
+      {"empty_bricks", report.empty_bricks},
+      {"uploads", report.uploads},
+      {"dispatches_per_frame", report.frames.empty() ? 0 : report.dispatches / int(report.frames.size())},
+      {"devices_lost", report.devices_lost},
+      {"events", report.events},
       {"startup_ms", report.startup_ms},
       {"samples", samples},
       {"samples_per_second", frame_ms > 0.0 ? double(samples) / (frame_ms * 1e-3) : 0.0},
@@ -67,12 +72,12 @@ void write_stats_json(const RenderReport& report, const std::filesystem::path& p
 
 std::string summary_line(const RenderReport& report) {
   std::vector<double> frame;
-  for (const FrameRecord& f : report.frames) frame.push_back(f.render_ms + f.readback_ms);
+  for (const FrameRecord& f : report.frames) frame.push_back(f.frame_ms());
   double ms = median(frame);
   uint64_t samples = report.frames.empty() ? 0 : report.frames.front().samples;
   std::ostringstream line;
   line.precision(4);
-  line << report.renderer << " on " << report.device << ": " << report.width << "x" << report.height << ", step "
+  line << report.renderer << " on " << report.devices << " x " << report.device << ": " << report.width << "x" << report.height << ", step "
        << report.step << ", frame " << ms << " ms (median of " << frame.size() << "), " << samples / 1e6
        << " M samples, " << (ms > 0 ? samples / (ms * 1e-3) / 1e9 : 0.0) << " G samples/s";
   return line.str();

@@ -13,9 +13,11 @@
 namespace strata::app {
 
 struct FrameRecord {
-  double render_ms = 0.0;
-  double readback_ms = 0.0;
+  double render_ms = 0.0;     // wall time until every device has its partials in host memory
+  double readback_ms = 0.0;   // of which host copies out of mapped memory (summed over bricks)
+  double composite_ms = 0.0;
   uint64_t samples = 0;
+  double frame_ms() const { return render_ms + composite_ms; }
 };
 
 struct RenderReport {
@@ -25,6 +27,8 @@ struct RenderReport {
   int width = 0, height = 0;
   double step = 0.0;
   double startup_ms = 0.0;  // volume upload and pipeline compilation, outside frame timings
+  int bricks = 1, empty_bricks = 0, uploads = 0, dispatches = 0, devices_lost = 0;
+  std::vector<std::string> events;  // devices dropped, bricks moved
   std::vector<FrameRecord> frames;
 };
 

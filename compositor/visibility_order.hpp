@@ -2,6 +2,7 @@
 // Visibility order of a BrickPartition's bricks, for compositing their partial images front to back
 // with `over` (over.hpp). Read off the kd-tree, never sorted by distance to brick centres: centre
 // distance is not a visibility order for boxes of different sizes.
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -29,5 +30,28 @@ std::vector<int> front_to_back_orthographic(const BrickPartition& partition, glm
 
 // The order for a scene camera: from its eye, or along its view direction when orthographic.
 std::vector<int> visibility_order(const BrickPartition& partition, const Volume& volume, const Camera& camera);
+
+// A brick's place in the kd-tree, from the root down: at each split its axis, the plane's world
+// coordinate and whether the brick lies on the lower side. Enough to order partial images that come
+// from other processes or files without the tree itself (strata composite).
+struct KdStep {
+  int axis = 0;
+  double plane = 0.0;
+  bool lower = true;
+  bool operator==(const KdStep&) const = default;
+};
+using KdPath = std::vector<KdStep>;
+
+// Indexed by brick id.
+std::vector<KdPath> kd_paths(const BrickPartition& partition, const Volume& volume);
+// "x<0.25/y>-0.125": axis, '<' for the lower side or '>' for the upper, and the plane, printed so
+// that it reads back to the same double. The root brick of an unsplit volume has the path "".
+std::string to_string(const KdPath& path);
+// Throws std::invalid_argument naming the problem.
+KdPath parse_kd_path(const std::string& text);
+
+// The same visibility rule as front_to_back and front_to_back_orthographic, applied to paths: the
+// positions of `paths` sorted nearest first. The paths must come from one tree.
+std::vector<int> order_by_kd_path(const std::vector<KdPath>& paths, const Camera& camera);
 
 }  // namespace strata

@@ -126,7 +126,7 @@ MultiDeviceFrame MultiDeviceRenderer::render(const CameraRays& rays, int width, 
   std::vector<bool> done(partition_.bricks().size(), false);
   auto run_worker = [&](Worker& worker) {
     try {
-      if (worker.fault) {
+      if (worker.fault && fault_->frame == frames_rendered_) {
         FaultKind kind = *worker.fault;
         worker.fault.reset();
         if (kind == FaultKind::device_lost) throw vk::DeviceLostError(VK_ERROR_DEVICE_LOST, "injected: device lost");
@@ -175,6 +175,7 @@ MultiDeviceFrame MultiDeviceRenderer::render(const CameraRays& rays, int width, 
       }
   }
   frame.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ++frames_rendered_;
   for (std::size_t i = 0; i < frame.partials.size(); ++i) frame.partials[i].brick = int(i);
   return frame;
 }

@@ -23,10 +23,12 @@ namespace strata {
 
 enum class FaultKind { device_lost, out_of_memory };
 
-// A failure injected for tests: the device with this index fails at its first render.
+// A failure injected for tests: the device with this index fails when it starts rendering frame
+// `frame` (counted from 0).
 struct FaultInjection {
   FaultKind kind = FaultKind::device_lost;
   int device = 0;
+  int frame = 0;
 };
 
 // STRATA_FAULT=device-lost:K or out-of-memory:K; nothing when unset. Throws InputError when malformed.
@@ -71,6 +73,7 @@ class MultiDeviceRenderer {
   BrickPartition partition_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::optional<FaultInjection> fault_;
+  int frames_rendered_ = 0;
 };
 
 }  // namespace strata

@@ -9,5 +9,7 @@ namespace strata::shaders {
 std::span<const std::uint32_t> ray_cast();
 // The bare sampling loop the ray caster is measured against (sampling_loop.comp).
 std::span<const std::uint32_t> sampling_loop();
+// Front-to-back compositing of partial images (composite.comp).
+std::span<const std::uint32_t> composite();
 
 }  // namespace strata::shaders

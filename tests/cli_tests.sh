@@ -37,6 +37,22 @@ check "--quiet prints nothing" bash -c "[ -z \"\$('$strata' render --width 16 --
 check "reference renders" "$strata" render --reference --width 32 --height 32 --quiet --out "$work/r.exr"
 check "info lists a device" bash -c "'$strata' info | grep -q 'queue family'"
 
+# Sort-last: four devices equal one, the partial files composite to the same image bit for bit, and a
+# device lost mid-frame changes nothing in the image.
+small=(--width 96 --height 80 --ert-transmittance 0 --quiet)
+check "one device" "$strata" render "${small[@]}" --out "$work/one.exr"
+check "four devices with partials" "$strata" render "${small[@]}" --devices 4 --bricks-per-device 2 \
+  --out "$work/four.exr" --partials "$work/partials"
+check "four devices equal one" "$strata" compare "$work/one.exr" "$work/four.exr" --tolerance 1e-5
+check "composite the partial files" "$strata" composite --quiet "$work"/partials/*.exr --out "$work/composited.exr"
+check "composite reproduces the in-process image exactly" "$strata" compare "$work/four.exr" "$work/composited.exr" \
+  --tolerance 0
+check "a lost device is survived" env STRATA_FAULT=device-lost:2 "$strata" render "${small[@]}" --devices 4 \
+  --out "$work/lost.exr" --stats "$work/lost.json"
+check "the survivors' image equals one device's" "$strata" compare "$work/one.exr" "$work/lost.exr" --tolerance 1e-5
+check "stats report the lost device" grep -q '"devices_lost": 1' "$work/lost.json"
+STRATA_FAULT=lost:x expect_error "a malformed fault" 2 'STRATA_FAULT' render --width 8 --height 8 --quiet
+
 # Bad input: one line, exit 2, nothing written.
 echo '{"volume": {"generator": "constant", "dims": [4, 4, 4]}, "render": {"step": -1}}' >"$work/neg.json"
 expect_error "negative step" 2 'render.step' render --scene "$work/neg.json" --out "$work/neg.png"

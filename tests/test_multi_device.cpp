@@ -145,11 +145,13 @@ TEST_F(MultiDevice, ALostDeviceIsDroppedAndTheImageIsTheSame) {
   Scene scene = testing::marschner_lobb_scene(40, 48);
   scene.render.ert_transmittance = 0.0;
   Volume volume = make_volume(scene);
-  for (FaultKind kind : {FaultKind::device_lost, FaultKind::out_of_memory}) {
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  // At the first frame, and at a later one, when the survivors' outputs already exist.
+  for (auto [kind, at_frame] : {std::pair{FaultKind::device_lost, 0}, std::pair{FaultKind::out_of_memory, 1}}) {
     MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function,
-                                 {4, 1, FaultInjection{kind, 2}});
-    MultiDeviceFrame frame = renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width,
-                                             scene.height, scene.render);
+                                 {4, 1, FaultInjection{kind, 2, at_frame}});
+    MultiDeviceFrame frame;
+    for (int f = 0; f <= at_frame; ++f) frame = renderer.render(rays, scene.width, scene.height, scene.render);
     EXPECT_EQ(renderer.devices_lost(), 1);
     ASSERT_FALSE(frame.events.empty());
     EXPECT_NE(frame.events.front().find("device 2 dropped"), std::string::npos) << frame.events.front();
@@ -159,6 +161,27 @@ TEST_F(MultiDevice, ALostDeviceIsDroppedAndTheImageIsTheSame) {
     Image image = composite_front_to_back(ordered, scene.width, scene.height);
     EXPECT_LE(compare(image, single_device(scene, volume)).max_abs, 1e-5);
   }
+}
+
+// Regression: a brick moved to a surviving device after that device had rendered a frame found its
+// descriptor set without the output image, and rendered nothing.
+TEST_F(MultiDevice, ABrickAddedAfterAFrameRendersLikeOneAddedBefore) {
+  Scene scene = testing::marschner_lobb_scene(24, 32);
+  scene.render.ert_transmittance = 0.0;
+  Volume volume = make_volume(scene);
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  Rect whole{0, 0, scene.width, scene.height};
+  BrickRegion upper = brick_region(volume, {12, 0, 0}, volume.dims);
+  RayCaster fresh(testing::test_device(), scene.transfer_function);
+  PartialImage expected = fresh.render_partial(fresh.add_brick(volume, upper), rays, scene.width, scene.height, whole,
+                                               scene.render);
+  RayCaster late(testing::test_device(), scene.transfer_function);
+  int first = late.add_brick(volume, brick_region(volume, {0, 0, 0}, {12, 24, 24}));
+  late.render_partial(first, rays, scene.width, scene.height, whole, scene.render);
+  PartialImage got = late.render_partial(late.add_brick(volume, upper), rays, scene.width, scene.height, whole,
+                                         scene.render);
+  ASSERT_EQ(got.pixels.size(), expected.pixels.size());
+  EXPECT_EQ(got.pixels, expected.pixels);
 }
 
 }  // namespace

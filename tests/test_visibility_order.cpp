@@ -247,5 +247,33 @@ TEST(VisibilityOrder, EyeOnASplitPlaneTakesTheLowerChildFirst) {
   EXPECT_EQ(front_to_back_orthographic(p, {-1e-9, 1.0, 0.0}), (std::vector<int>{1, 0}));
 }
 
+TEST(KdPath, OrderingByPathsEqualsTheTreeOrder) {
+  const Volume v = blob_volume({37, 20, 11}, 31, {1.0, 1.5, 0.7});
+  std::mt19937 rng(32);
+  for (int count : {1, 2, 5, 9, 16}) {
+    const BrickPartition p = BrickPartition::build(v, zero_below_half(), count);
+    const std::vector<KdPath> paths = kd_paths(p, v);
+    for (const glm::dvec3& eye : test_eyes(p, v, rng)) {
+      Camera camera;
+      camera.eye = eye;
+      camera.target = eye + glm::dvec3(1.0, 0.3, 0.2);
+      EXPECT_EQ(order_by_kd_path(paths, camera), front_to_back(p, v, eye)) << count;
+      camera.projection = Projection::orthographic;
+      EXPECT_EQ(order_by_kd_path(paths, camera), front_to_back_orthographic(p, camera.target - camera.eye)) << count;
+    }
+  }
+}
+
+TEST(KdPath, TextRoundTripsExactlyAndRejectsGarbage) {
+  const Volume v = blob_volume({37, 20, 11}, 33, {0.1, 1.0 / 3.0, 0.7});
+  const BrickPartition p = BrickPartition::build(v, zero_below_half(), 7);
+  for (const KdPath& path : kd_paths(p, v)) EXPECT_EQ(parse_kd_path(to_string(path)), path) << to_string(path);
+  EXPECT_TRUE(parse_kd_path("").empty());
+  EXPECT_THROW(parse_kd_path("w<1"), std::invalid_argument);
+  EXPECT_THROW(parse_kd_path("x=1"), std::invalid_argument);
+  EXPECT_THROW(parse_kd_path("x<1/y>"), std::invalid_argument);
+  EXPECT_THROW(parse_kd_path("x<1.5abc"), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace strata

@@ -34,16 +34,99 @@ class NcFile {
   int id_ = -1;
 };
 
+// A classic header's counts, checked against the file's size before nc_open sees them: libnetcdf
+// allocates whatever a header claims, so a 4 KB file claiming a billion dimensions of one variable would
+// ask for gigabytes. Each dimension, attribute, variable, name or value takes at least a byte, so no
+// count may exceed the bytes left in the file. Only the first max_checked_header bytes are walked.
+class ClassicHeaderCheck {
+ public:
+  ClassicHeaderCheck(std::string bytes, std::uint64_t file_size, char version, std::string name)
+      : bytes_(std::move(bytes)), file_size_(file_size), name_(std::move(name)),
+        width_(version == 5 ? 8 : 4), offset_width_(version == 1 ? 4 : 8) {}
+
+  void run() {
+    try {
+      pos_ = 4;
+      take(width_);  // numrecs
+      list(0x0A, [&] { name(), take(width_); });  // dimensions: name and length
+      list(0x0C, [&] { attribute(); });           // global attributes
+      list(0x0B, [&] { variable(); });
+    } catch (const Incomplete&) {
+      // The header goes on past what was read: the counts seen so far were sound.
+    }
+  }
+
+ private:
+  struct Incomplete {};
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(name_ + ": corrupt NetCDF header: " + what + " at byte " + std::to_string(pos_));
+  }
+  std::uint64_t take(int width) {
+    if (pos_ + std::uint64_t(width) > bytes_.size()) {
+      if (bytes_.size() < file_size_) throw Incomplete{};
+      fail("the header ends early");
+    }
+    std::uint64_t value = 0;
+    for (int i = 0; i < width; ++i) value = value << 8 | static_cast<unsigned char>(bytes_[std::size_t(pos_++)]);
+    return value;
+  }
+  std::uint64_t count() {
+    std::uint64_t n = take(width_);
+    if (n > file_size_ - std::min(pos_, file_size_)) fail("a count of " + std::to_string(n) + ", more than the file holds");
+    return n;
+  }
+  void skip(std::uint64_t n) {
+    std::uint64_t padded = (n + 3) / 4 * 4;
+    if (padded > file_size_ - std::min(pos_, file_size_)) fail("an entry longer than the file");
+    pos_ += padded;
+  }
+  template <class Item>
+  void list(std::uint64_t tag, Item item) {
+    std::uint64_t t = take(4), n = count();
+    if (t == 0 && n == 0) return;
+    if (t != tag) fail("tag " + std::to_string(t) + " where " + std::to_string(tag) + " belongs");
+    for (std::uint64_t i = 0; i < n; ++i) item();
+  }
+  void name() { skip(count()); }
+  void attribute() {
+    name();
+    static const int sizes[] = {0, 1, 1, 2, 4, 4, 8, 1, 2, 4, 8, 8};
+    std::uint64_t type = take(4), n = count();
+    if (type < 1 || type > 11) fail("attribute type " + std::to_string(type));
+    skip(n * std::uint64_t(sizes[type]));
+  }
+  void variable() {
+    name();
+    std::uint64_t dims = count();
+    for (std::uint64_t i = 0; i < dims; ++i) take(width_);
+    list(0x0C, [&] { attribute(); });
+    take(4), take(width_), take(offset_width_);  // type, vsize, begin
+  }
+
+  std::string bytes_;
+  std::uint64_t file_size_;
+  std::string name_;
+  int width_, offset_width_;
+  std::uint64_t pos_ = 0;
+};
+
+constexpr std::size_t max_checked_header = std::size_t(1) << 20;
+
 // The signatures nc_open accepts: classic "CDF" 1, 2 or 5, and HDF5 (netCDF-4).
-void check_signature(const std::filesystem::path& file, const std::string& name) {
+void check_file(const std::filesystem::path& file, const std::string& name) {
   std::error_code error;
   std::ifstream in(file, std::ios::binary);
   if (!in || !std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
-  char magic[8] = {};
-  in.read(magic, 8);
-  bool classic = std::memcmp(magic, "CDF", 3) == 0 && (magic[3] == 1 || magic[3] == 2 || magic[3] == 5);
-  bool hdf5 = std::memcmp(magic, "\x89HDF\r\n\x1a\n", 8) == 0;
+  std::uint64_t size = std::filesystem::file_size(file, error);
+  std::string bytes(std::size_t(std::min<std::uint64_t>(size, max_checked_header)), '\0');
+  in.read(bytes.data(), std::streamsize(bytes.size()));
+  bytes.resize(std::size_t(in.gcount()));
+  bool classic = bytes.size() >= 4 && bytes.compare(0, 3, "CDF") == 0 && (bytes[3] == 1 || bytes[3] == 2 || bytes[3] == 5);
+  bool hdf5 = bytes.size() >= 8 && bytes.compare(0, 8, "\x89HDF\r\n\x1a\n") == 0;
   if (!classic && !hdf5) throw InputError(name + ": not a NetCDF file (no CDF or HDF5 signature)");
+  if (!classic) return;
+  char version = bytes[3];
+  ClassicHeaderCheck(std::move(bytes), size, version, name).run();
 }
 
 std::string var_name(const NcFile& nc, int var) {
@@ -202,7 +285,7 @@ std::vector<std::int64_t> sizes(const NcFile& nc, const std::vector<int>& dims) 
 
 VolumeFileInfo read_netcdf_info(const std::filesystem::path& file, const std::string& variable) {
   const std::string name = file.string();
-  check_signature(file, name);
+  check_file(file, name);
   NcFile nc(file, name);
   int var = choose_variable(nc, name, variable);
   VolumeFileInfo info;

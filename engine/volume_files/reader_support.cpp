@@ -18,9 +18,10 @@ std::string read_prefix(const std::filesystem::path& file, const std::string& na
   std::error_code error;
   if (!std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(name + ": cannot open volume file");
-  std::string text(limit, '\0');
-  in.read(text.data(), std::streamsize(limit));
+  std::uint64_t size = std::filesystem::file_size(file, error);
+  if (!in || error) throw InputError(name + ": cannot open volume file");
+  std::string text(std::size_t(std::min<std::uint64_t>(size, limit)), '\0');
+  in.read(text.data(), std::streamsize(text.size()));
   text.resize(std::size_t(in.gcount()));
   return text;
 }

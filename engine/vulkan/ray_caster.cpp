@@ -215,6 +215,8 @@ int RayCaster::add_brick(const Volume& volume, const BrickRegion& region) {
   writes[1].pImageInfo = &transfer;
   writes[2].pBufferInfo = &params;
   vkUpdateDescriptorSets(device_.get(), 3, writes, 0, nullptr);
+  // A brick added after the first frame (moved from a failed device) needs the current output too.
+  if (output_image_.get() != VK_NULL_HANDLE) write_output_descriptors(*brick);
   bricks_.push_back(std::move(brick));
   int handle = int(bricks_.size()) - 1;
   bool bricked = pipeline_for(*bricks_.back()) == pipelines_[1].get();
@@ -254,15 +256,17 @@ void RayCaster::ensure_output(int width, int height) {
                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryAccess::host_mapped);
   output_width_ = width;
   output_height_ = height;
+  for (const auto& brick : bricks_) write_output_descriptors(*brick);
+}
+
+void RayCaster::write_output_descriptors(const ResidentBrick& brick) {
   VkDescriptorImageInfo output{VK_NULL_HANDLE, output_image_.view(), VK_IMAGE_LAYOUT_GENERAL};
   VkDescriptorBufferInfo counts{sample_counts_.get(), 0, VK_WHOLE_SIZE};
-  for (const auto& brick : bricks_) {
-    VkWriteDescriptorSet writes[] = {descriptor_write(brick->set, 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
-                                     descriptor_write(brick->set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
-    writes[0].pImageInfo = &output;
-    writes[1].pBufferInfo = &counts;
-    vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);
-  }
+  VkWriteDescriptorSet writes[] = {descriptor_write(brick.set, 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+                                   descriptor_write(brick.set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
+  writes[0].pImageInfo = &output;
+  writes[1].pBufferInfo = &counts;
+  vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);
 }
 
 void RayCaster::record(const ResidentBrick& brick, Rect footprint) {

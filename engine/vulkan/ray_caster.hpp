@@ -58,6 +58,7 @@ class RayCaster {
   void create_pipelines(RayCastProgram program);
   VkPipeline pipeline_for(const ResidentBrick& brick) const;
   void ensure_output(int width, int height);
+  void write_output_descriptors(const ResidentBrick& brick);
   void record(const ResidentBrick& brick, Rect footprint);
   void warm_up(int brick);
 

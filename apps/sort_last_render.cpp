@@ -1,0 +1,82 @@
+#include "sort_last_render.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "composite.hpp"
+#include "multi_device_renderer.hpp"
+#include "partial_files.hpp"
+#include "visibility_order.hpp"
+
+namespace strata::app {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void write_partials(const MultiDeviceRenderer& renderer, const MultiDeviceFrame& frame, const Scene& scene,
+                    const Volume& volume, const std::string& folder) {
+  std::error_code error;
+  std::filesystem::create_directories(folder, error);
+  if (error) throw InputError("--partials " + folder + ": " + error.message());
+  std::vector<KdPath> paths = kd_paths(renderer.partition(), volume);
+  for (const PartialImage& partial : frame.partials) {
+    if (partial.rect.empty()) continue;
+    PartialMetadata metadata;
+    std::tie(metadata.brick_lo, metadata.brick_hi) = renderer.partition().world_bounds(partial.brick, volume);
+    metadata.image_width = scene.width;
+    metadata.image_height = scene.height;
+    metadata.kd_path = paths[std::size_t(partial.brick)];
+    metadata.camera = scene.camera;
+    metadata.background = scene.render.background;
+    char name[32];
+    std::snprintf(name, sizeof(name), "brick_%04d.exr", partial.brick);
+    write_partial_exr(partial, metadata, std::filesystem::path(folder) / name);
+  }
+}
+
+}  // namespace
+
+Image render_sort_last(const Scene& scene, const Volume& volume, const vk::Instance& instance,
+                       const SortLastOptions& options, RenderReport& report) {
+  auto start = std::chrono::steady_clock::now();
+  MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
+  MultiDeviceRenderer renderer(instance, volume, scene.transfer_function, devices);
+  report.startup_ms = ms_since(start);
+  report.renderer = "gpu";
+  report.device = renderer.device_name();
+  report.devices = options.devices;
+  report.step = scene.render.step;
+  report.bricks = int(renderer.partition().bricks().size());
+  for (const Brick& brick : renderer.partition().bricks()) report.empty_bricks += brick.empty;
+  report.uploads = renderer.uploads();
+
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  std::vector<int> order = visibility_order(renderer.partition(), volume, scene.camera);
+  int dispatches_before = renderer.dispatches();
+  Image image;
+  Progress progress("frame", options.frames, options.quiet);
+  for (int i = 0; i < options.frames; ++i) {
+    MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
+    auto composite_start = std::chrono::steady_clock::now();
+    std::vector<const PartialImage*> ordered;
+    for (int brick : order) ordered.push_back(&frame.partials[std::size_t(brick)]);
+    image = composite_front_to_back(ordered, scene.width, scene.height);
+    report.frames.push_back({frame.render_ms, frame.readback_ms, ms_since(composite_start), frame.samples});
+    for (const std::string& event : frame.events) {
+      report.events.push_back(event);
+      if (!options.quiet) std::cerr << "strata: " << event << "\n";
+    }
+    if (i + 1 == options.frames && !options.partials_dir.empty())
+      write_partials(renderer, frame, scene, volume, options.partials_dir);
+    progress.update(i + 1, std::to_string(int(report.frames.back().frame_ms())) + " ms");
+  }
+  report.dispatches = renderer.dispatches() - dispatches_before;
+  report.uploads = renderer.uploads();  // bricks moved to surviving devices upload again
+  report.devices_lost = renderer.devices_lost();
+  return image;
+}
+
+}  // namespace strata::app

@@ -1,0 +1,41 @@
+#pragma once
+// Partial images as EXR files, so compositing can cross process boundaries: each file holds one
+// brick's pixels over its footprint plus what is needed to blend it with the others in visibility
+// order (its kd-tree path and the camera), as string attributes named strata.*.
+#include <filesystem>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "camera.hpp"
+#include "image.hpp"
+#include "partial_image.hpp"
+#include "visibility_order.hpp"
+
+namespace strata {
+
+struct PartialMetadata {
+  glm::dvec3 brick_lo{0.0}, brick_hi{0.0};  // world box of the brick
+  int image_width = 0, image_height = 0;    // the whole image the footprint lies in
+  KdPath kd_path;
+  Camera camera;                            // projection, eye and target decide the order
+  glm::dvec4 background{0.0};               // the scene's, for PNG output of the composite
+};
+
+struct PartialFile {
+  PartialImage partial;
+  PartialMetadata metadata;
+};
+
+// The pixels are stored as an image of the footprint's size; the footprint's place in the whole
+// image is an attribute. Numbers are written so they read back to the same double.
+void write_partial_exr(const PartialImage& partial, const PartialMetadata& metadata,
+                       const std::filesystem::path& path);
+// Throws InputError naming the file when it is not a Strata partial or its attributes are broken.
+PartialFile read_partial_exr(const std::filesystem::path& path);
+
+// Composites partial files front to back: checks they describe one image and one camera, orders
+// them by their kd-tree paths. Throws InputError naming the first file that does not fit.
+Image composite_partial_files(const std::vector<PartialFile>& files);
+
+}  // namespace strata
