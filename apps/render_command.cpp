@@ -22,6 +22,7 @@ struct RenderOptions {
   bool reference = false;
   bool quiet = false;
   SortLastOptions sort_last;
+  std::string composite = "cpu";
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -78,6 +79,7 @@ int run_render(const RenderOptions& options) {
     SortLastOptions sort_last = options.sort_last;
     sort_last.frames = options.frames;
     sort_last.quiet = options.quiet;
+    sort_last.composite = options.composite == "gpu" ? CompositePath::gpu : CompositePath::cpu;
     image = render_sort_last(scene, volume, *instance, sort_last, report);
   }
   write_outputs(image, scene.render.background, options.outputs);
@@ -112,6 +114,10 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   sub->add_option("--bricks-per-device", options->sort_last.bricks_per_device, "Bricks of the kd-tree per device")
       ->check(CLI::Range(1, 512));
+  sub->add_option("--composite", options->composite,
+                  "Where partial images are blended: cpu (threads on the host; fastest on lavapipe) or gpu "
+                  "(a compute shader on the device that owns the final image)")
+      ->check(CLI::IsMember({"cpu", "gpu"}));
   sub->add_option("--partials", options->sort_last.partials_dir,
                   "Also write each brick's partial image (EXR with metadata) into this folder");
   sub->add_flag("--reference", options->reference, "Render with the CPU double-precision reference (ground truth)");

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "composite.hpp"
+#include "gpu_compositor.hpp"
 #include "multi_device_renderer.hpp"
 #include "partial_files.hpp"
 #include "visibility_order.hpp"
@@ -56,6 +58,8 @@ Image render_sort_last(const Scene& scene, const Volume& volume, const vk::Insta
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   std::vector<int> order = visibility_order(renderer.partition(), volume, scene.camera);
   int dispatches_before = renderer.dispatches();
+  std::optional<GpuCompositor> gpu_compositor;
+  if (options.composite == CompositePath::gpu) gpu_compositor.emplace(renderer.final_image_device());
   Image image;
   Progress progress("frame", options.frames, options.quiet);
   for (int i = 0; i < options.frames; ++i) {
@@ -63,7 +67,10 @@ Image render_sort_last(const Scene& scene, const Volume& volume, const vk::Insta
     auto composite_start = std::chrono::steady_clock::now();
     std::vector<const PartialImage*> ordered;
     for (int brick : order) ordered.push_back(&frame.partials[std::size_t(brick)]);
-    image = composite_front_to_back(ordered, scene.width, scene.height);
+    if (gpu_compositor)
+      image = gpu_compositor->composite(ordered, scene.width, scene.height);
+    else
+      composite_front_to_back(ordered, image, scene.width, scene.height);
     report.frames.push_back({frame.render_ms, frame.readback_ms, ms_since(composite_start), frame.samples});
     for (const std::string& event : frame.events) {
       report.events.push_back(event);

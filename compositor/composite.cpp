@@ -25,12 +25,12 @@ void composite_rows(std::span<const PartialImage* const> partials, Image& out, i
 
 }  // namespace
 
-Image composite_front_to_back(std::span<const PartialImage* const> front_to_back, int width, int height,
-                              int threads) {
+void composite_front_to_back(std::span<const PartialImage* const> front_to_back, Image& out, int width, int height,
+                             int threads) {
   std::vector<const PartialImage*> partials;
   for (const PartialImage* p : front_to_back)
     if (p != nullptr && !p->rect.empty()) partials.push_back(p);
-  Image out(width, height);
+  if (out.width != width || out.height != height) out = Image(width, height);
   int count = threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
   count = std::clamp(count, 1, std::max(1, height));
   // Interleaved bands of rows balance the work: footprints cluster near the image centre.
@@ -38,9 +38,18 @@ Image composite_front_to_back(std::span<const PartialImage* const> front_to_back
   std::vector<std::jthread> workers;
   for (int t = 0; t < count; ++t)
     workers.emplace_back([&, t] {
-      for (int y = t * band; y < height; y += count * band) composite_rows(partials, out, y, std::min(height, y + band));
+      for (int y = t * band; y < height; y += count * band) {
+        int last = std::min(height, y + band);
+        std::fill(&out.at(0, y), &out.at(0, y) + std::size_t(last - y) * std::size_t(width), glm::vec4(0.0f));
+        composite_rows(partials, out, y, last);
+      }
     });
-  workers.clear();  // joins: the threads write into `out`
+}
+
+Image composite_front_to_back(std::span<const PartialImage* const> front_to_back, int width, int height,
+                              int threads) {
+  Image out;
+  composite_front_to_back(front_to_back, out, width, height, threads);
   return out;
 }
 

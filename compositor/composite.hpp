@@ -13,6 +13,11 @@ namespace strata {
 Image composite_front_to_back(std::span<const PartialImage* const> front_to_back, int width, int height,
                               int threads = 0);
 
+// The same into `out`, reused across frames: a fresh image's first write pays page faults (1-2 GB/s
+// on this machine), a reused one is cleared at memory speed. Resized if its size differs.
+void composite_front_to_back(std::span<const PartialImage* const> front_to_back, Image& out, int width, int height,
+                             int threads = 0);
+
 // Bytes of partial pixels a composite reads: the throughput measure of `strata bench composite`.
 std::size_t partial_bytes(std::span<const PartialImage* const> partials);
 

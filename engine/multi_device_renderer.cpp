@@ -98,6 +98,12 @@ std::string MultiDeviceRenderer::device_name() const {
   return "none";
 }
 
+vk::Device& MultiDeviceRenderer::final_image_device() const {
+  for (const auto& w : workers_)
+    if (w->alive) return *w->device;
+  throw std::runtime_error("no device is left");
+}
+
 void MultiDeviceRenderer::reassign_bricks_of(Worker& failed, std::vector<std::string>& events) {
   std::vector<Worker*> survivors;
   for (const auto& w : workers_)

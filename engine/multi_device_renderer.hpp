@@ -17,6 +17,7 @@
 #include "scene.hpp"
 #include "transfer_function.hpp"
 #include "volume.hpp"
+#include "vulkan/device.hpp"
 #include "vulkan/instance.hpp"
 
 namespace strata {
@@ -62,6 +63,8 @@ class MultiDeviceRenderer {
   int uploads() const;     // bricks uploaded, over all devices and frames
   int dispatches() const;  // brick dispatches, over all devices and frames
   std::string device_name() const;
+  // The first surviving device: where the final image is composited on the GPU path.
+  vk::Device& final_image_device() const;
 
  private:
   struct Worker;

@@ -6,8 +6,9 @@
 
 #include "shared_prelude.h"
 
-// GLSL may fuse a * b + c into one rounding; `precise` forbids it, so the shader rounds exactly as
-// the C++ build does (no -mfma, and ISO C++ does not contract across statements).
+// A compiler may fuse a * b + c into one rounding; `precise` forbids it in GLSL, so the shader rounds
+// as the C++ build does (x86-64 baseline: no FMA). A C++ build with -mfma or -march=native would
+// need -ffp-contract=off to keep the GPU and CPU compositors bitwise equal.
 #ifdef __cplusplus
 #define STRATA_PRECISE
 #else

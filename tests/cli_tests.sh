@@ -51,6 +51,8 @@ check "a lost device is survived" env STRATA_FAULT=device-lost:2 "$strata" rende
   --out "$work/lost.exr" --stats "$work/lost.json"
 check "the survivors' image equals one device's" "$strata" compare "$work/one.exr" "$work/lost.exr" --tolerance 1e-5
 check "stats report the lost device" grep -q '"devices_lost": 1' "$work/lost.json"
+check "four devices, GPU compositing" "$strata" render "${small[@]}" --devices 4 --composite gpu --out "$work/gpu.exr"
+check "GPU compositing equals CPU compositing" "$strata" compare "$work/four.exr" "$work/gpu.exr" --tolerance 1e-6
 STRATA_FAULT=lost:x expect_error "a malformed fault" 2 'STRATA_FAULT' render --width 8 --height 8 --quiet
 
 # Bad input: one line, exit 2, nothing written.

@@ -34,26 +34,56 @@ class NcFile {
   int id_ = -1;
 };
 
-// A classic header's counts, checked against the file's size before nc_open sees them: libnetcdf
-// allocates whatever a header claims, so a 4 KB file claiming a billion dimensions of one variable would
-// ask for gigabytes. Each dimension, attribute, variable, name or value takes at least a byte, so no
-// count may exceed the bytes left in the file. Only the first max_checked_header bytes are walked.
-class ClassicHeaderCheck {
+// Where each variable of a classic file sits: `begin` and the bytes of one record (or the whole
+// variable), big-endian.
+struct ClassicVariable {
+  std::string name;
+  std::uint64_t begin = 0, vsize = 0;
+  bool record = false;  // its first dimension is the unlimited one: one slab per record, interleaved
+};
+
+// A classic header walked before nc_open sees it: libnetcdf allocates whatever a header claims (a 4 KB
+// file claiming a billion dimensions of one variable asks for gigabytes), so every count is checked
+// against the bytes left in the file; and libnetcdf reads data past the end of a truncated file as fill
+// values, so each variable's data must lie within the file. Only the first max_checked_header bytes are
+// walked; a longer header is left to the library.
+class ClassicHeader {
  public:
-  ClassicHeaderCheck(std::string bytes, std::uint64_t file_size, char version, std::string name)
+  ClassicHeader(std::string bytes, std::uint64_t file_size, char version, std::string name)
       : bytes_(std::move(bytes)), file_size_(file_size), name_(std::move(name)),
         width_(version == 5 ? 8 : 4), offset_width_(version == 1 ? 4 : 8) {}
 
-  void run() {
+  // False if the header goes on past the bytes read (the counts seen so far were sound).
+  bool walk() {
     try {
       pos_ = 4;
-      take(width_);  // numrecs
-      list(0x0A, [&] { name(), take(width_); });  // dimensions: name and length
-      list(0x0C, [&] { attribute(); });           // global attributes
+      numrecs_ = take(width_);
+      list(0x0A, [&] { name(), dim_lengths_.push_back(take(width_)); });
+      list(0x0C, [&] { attribute(); });
       list(0x0B, [&] { variable(); });
+      return true;
     } catch (const Incomplete&) {
-      // The header goes on past what was read: the counts seen so far were sound.
+      return false;
     }
+  }
+  void check_data_in_file() const {
+    bool streaming = numrecs_ == (width_ == 8 ? UINT64_MAX : 0xffffffffu);
+    std::uint64_t recsize = 0;
+    for (const ClassicVariable& v : variables_) recsize += v.record ? v.vsize : 0;
+    for (const ClassicVariable& v : variables_) {
+      if (v.vsize == 0xffffffffu || (v.record && (streaming || numrecs_ == 0))) continue;  // sizes the header cannot say
+      std::uint64_t end = v.begin + (v.record ? (numrecs_ - 1) * recsize : 0) + v.vsize;
+      // The last record of a file with one record variable is not padded to 4 bytes.
+      if (end > file_size_ + 3)
+        throw InputError(name_ + ": truncated: the data of " + v.name + " ends at byte " + std::to_string(end) +
+                         ", but the file has " + std::to_string(file_size_) + " bytes");
+    }
+  }
+  const std::vector<ClassicVariable>& variables() const { return variables_; }
+  std::uint64_t record_bytes() const {
+    std::uint64_t recsize = 0;
+    for (const ClassicVariable& v : variables_) recsize += v.record ? v.vsize : 0;
+    return recsize;
   }
 
  private:
@@ -61,6 +91,7 @@ class ClassicHeaderCheck {
   [[noreturn]] void fail(const std::string& what) const {
     throw InputError(name_ + ": corrupt NetCDF header: " + what + " at byte " + std::to_string(pos_));
   }
+  std::uint64_t left() const { return file_size_ - std::min(pos_, file_size_); }
   std::uint64_t take(int width) {
     if (pos_ + std::uint64_t(width) > bytes_.size()) {
       if (bytes_.size() < file_size_) throw Incomplete{};
@@ -72,13 +103,16 @@ class ClassicHeaderCheck {
   }
   std::uint64_t count() {
     std::uint64_t n = take(width_);
-    if (n > file_size_ - std::min(pos_, file_size_)) fail("a count of " + std::to_string(n) + ", more than the file holds");
+    if (n > left()) fail("a count of " + std::to_string(n) + ", more than the file holds");
     return n;
   }
-  void skip(std::uint64_t n) {
+  std::string skip(std::uint64_t n) {
     std::uint64_t padded = (n + 3) / 4 * 4;
-    if (padded > file_size_ - std::min(pos_, file_size_)) fail("an entry longer than the file");
+    if (padded > left()) fail("an entry longer than the file");
+    if (pos_ + padded > bytes_.size()) throw Incomplete{};
+    std::string text = bytes_.substr(std::size_t(pos_), std::size_t(n));
     pos_ += padded;
+    return text;
   }
   template <class Item>
   void list(std::uint64_t tag, Item item) {
@@ -87,7 +121,7 @@ class ClassicHeaderCheck {
     if (t != tag) fail("tag " + std::to_string(t) + " where " + std::to_string(tag) + " belongs");
     for (std::uint64_t i = 0; i < n; ++i) item();
   }
-  void name() { skip(count()); }
+  std::string name() { return skip(count()); }
   void attribute() {
     name();
     static const int sizes[] = {0, 1, 1, 2, 4, 4, 8, 1, 2, 4, 8, 8};
@@ -96,24 +130,35 @@ class ClassicHeaderCheck {
     skip(n * std::uint64_t(sizes[type]));
   }
   void variable() {
-    name();
+    ClassicVariable v;
+    v.name = name();
     std::uint64_t dims = count();
-    for (std::uint64_t i = 0; i < dims; ++i) take(width_);
+    for (std::uint64_t i = 0; i < dims; ++i) {
+      std::uint64_t id = take(width_);
+      if (id >= dim_lengths_.size()) fail("dimension id " + std::to_string(id));
+      if (i == 0) v.record = dim_lengths_[std::size_t(id)] == 0;
+    }
     list(0x0C, [&] { attribute(); });
-    take(4), take(width_), take(offset_width_);  // type, vsize, begin
+    take(4);  // type
+    v.vsize = take(width_);
+    v.begin = take(offset_width_);
+    variables_.push_back(std::move(v));
   }
 
   std::string bytes_;
   std::uint64_t file_size_;
   std::string name_;
   int width_, offset_width_;
-  std::uint64_t pos_ = 0;
+  std::uint64_t pos_ = 0, numrecs_ = 0;
+  std::vector<std::uint64_t> dim_lengths_;
+  std::vector<ClassicVariable> variables_;
 };
 
 constexpr std::size_t max_checked_header = std::size_t(1) << 20;
 
-// The signatures nc_open accepts: classic "CDF" 1, 2 or 5, and HDF5 (netCDF-4).
-void check_file(const std::filesystem::path& file, const std::string& name) {
+// The signatures nc_open accepts: classic "CDF" 1, 2 or 5, and HDF5 (netCDF-4). A classic header is
+// walked first (ClassicHeader); it is returned when the walk reached its end.
+std::optional<ClassicHeader> check_file(const std::filesystem::path& file, const std::string& name) {
   std::error_code error;
   std::ifstream in(file, std::ios::binary);
   if (!in || !std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
@@ -124,9 +169,12 @@ void check_file(const std::filesystem::path& file, const std::string& name) {
   bool classic = bytes.size() >= 4 && bytes.compare(0, 3, "CDF") == 0 && (bytes[3] == 1 || bytes[3] == 2 || bytes[3] == 5);
   bool hdf5 = bytes.size() >= 8 && bytes.compare(0, 8, "\x89HDF\r\n\x1a\n") == 0;
   if (!classic && !hdf5) throw InputError(name + ": not a NetCDF file (no CDF or HDF5 signature)");
-  if (!classic) return;
+  if (!classic) return std::nullopt;
   char version = bytes[3];
-  ClassicHeaderCheck(std::move(bytes), size, version, name).run();
+  ClassicHeader header(std::move(bytes), size, version, name);
+  if (!header.walk()) return std::nullopt;
+  header.check_data_in_file();
+  return header;
 }
 
 std::string var_name(const NcFile& nc, int var) {
@@ -254,7 +302,7 @@ double axis_spacing(VolumeFileInfo& info, const std::string& axis, const std::ve
   return mean;
 }
 
-void set_geometry(VolumeFileInfo& info, const NcFile& nc, const std::vector<int>& dims) {
+void set_geometry(VolumeFileInfo& info, const NcFile& nc, const std::vector<int>& dims) {  // spatial, slowest first
   glm::dvec3 spacing(1.0);
   bool any = false;
   for (std::size_t axis = 0; axis < std::min<std::size_t>(3, dims.size()); ++axis) {
@@ -271,49 +319,82 @@ void set_geometry(VolumeFileInfo& info, const NcFile& nc, const std::vector<int>
   if (any) set_spacing(info, info.file.string(), spacing);
 }
 
-std::vector<std::int64_t> sizes(const NcFile& nc, const std::vector<int>& dims) {
+// The variable's grid, slowest first as NetCDF lists them: a leading time dimension (the unlimited
+// one, or the first of four), then z, y, x (as many as there are).
+struct Grid {
+  bool timed = false;
+  std::vector<int> spatial;
+};
+
+Grid grid_of(const NcFile& nc, int var) {
+  std::vector<int> dims = var_dims(nc, var);
+  int unlimited = -1;
+  nc_inq_unlimdim(nc.id(), &unlimited);
+  Grid grid;
+  grid.timed = dims.size() == 4 || (dims.size() >= 2 && dims[0] == unlimited);
+  grid.spatial.assign(dims.begin() + (grid.timed ? 1 : 0), dims.end());
+  return grid;
+}
+
+std::int64_t dim_length(const NcFile& nc, int dim) {
+  std::size_t length = 0;
+  nc.check(nc_inq_dimlen(nc.id(), dim, &length), "dimension length");
+  return length > std::size_t(INT64_MAX) ? INT64_MAX : std::int64_t(length);
+}
+
+// x, y, z (as many as there are, padded to three so that a 4th is time steps), then time.
+std::vector<std::int64_t> sizes(const NcFile& nc, int var) {
+  Grid grid = grid_of(nc, var);
   std::vector<std::int64_t> sizes;
-  for (auto it = dims.rbegin(); it != dims.rend(); ++it) {
-    std::size_t length = 0;
-    nc.check(nc_inq_dimlen(nc.id(), *it, &length), "dimension length");
-    sizes.push_back(length > std::size_t(INT64_MAX) ? INT64_MAX : std::int64_t(length));
-  }
+  for (auto it = grid.spatial.rbegin(); it != grid.spatial.rend(); ++it) sizes.push_back(dim_length(nc, *it));
+  if (!grid.timed) return sizes;
+  sizes.resize(3, 1);
+  sizes.push_back(dim_length(nc, var_dims(nc, var)[0]));
   return sizes;
+}
+
+// A classic file's variable is raw big-endian data at `begin`, a record variable's steps one record
+// apart: recorded so that a brick reader can read it by offset.
+void set_classic_location(VolumeFileInfo& info, const std::optional<ClassicHeader>& header) {
+  if (!header) return;
+  for (const ClassicVariable& v : header->variables()) {
+    if (v.name != info.variable) continue;
+    info.data.offset = v.begin;
+    info.data.byte_order = ByteOrder::big;
+    info.time_step_bytes = v.record ? header->record_bytes() : info.step_bytes();
+  }
 }
 
 }  // namespace
 
 VolumeFileInfo read_netcdf_info(const std::filesystem::path& file, const std::string& variable) {
   const std::string name = file.string();
-  check_file(file, name);
+  std::optional<ClassicHeader> classic = check_file(file, name);
   NcFile nc(file, name);
   int var = choose_variable(nc, name, variable);
   VolumeFileInfo info;
   info.format = FileFormat::netcdf;
   info.file = file;
   info.variable = var_name(nc, var);
-  std::vector<int> dims = var_dims(nc, var);
   set_stored_type(info, name, stored_type(nc, var, name));
-  set_dims(info, name, sizes(nc, dims));
-  set_geometry(info, nc, dims);
+  set_dims(info, name, sizes(nc, var));
+  set_geometry(info, nc, grid_of(nc, var).spatial);
   set_values(info, nc, var);
   info.data.file = file;
   info.data.encoding = Encoding::netcdf;
-  info.data.byte_order = std::endian::native == std::endian::big ? ByteOrder::big : ByteOrder::little;
+  info.time_step_bytes = 0;
+  set_classic_location(info, classic);
   return info;
 }
 
 std::vector<std::byte> read_netcdf_step(const VolumeFileInfo& info) {
-  const std::string name = info.file.string();
-  NcFile nc(info.file, name);
+  NcFile nc(info.file, info.file.string());
   int var = -1;
   nc.check(nc_inq_varid(nc.id(), info.variable.c_str(), &var), "variable " + info.variable);
-  std::size_t ndims = var_dims(nc, var).size();
-  // Slowest first: (time,) z, y, x, as many as the variable has.
-  std::vector<std::size_t> start(ndims, 0), count;
-  std::size_t all[4] = {1, std::size_t(info.dims.z), std::size_t(info.dims.y), std::size_t(info.dims.x)};
-  count.assign(all + (4 - ndims), all + 4);
-  if (ndims == 4) start[0] = std::size_t(info.file_step);
+  Grid grid = grid_of(nc, var);
+  std::vector<std::size_t> start, count;
+  if (grid.timed) start.push_back(std::size_t(info.file_step)), count.push_back(1);
+  for (int dim : grid.spatial) start.push_back(0), count.push_back(std::size_t(dim_length(nc, dim)));
   std::vector<std::byte> data(std::size_t(info.step_bytes()));
   nc.check(nc_get_vara(nc.id(), var, start.data(), count.data(), data.data()), "cannot read " + info.variable);
   return data;

@@ -1,5 +1,6 @@
 #include "volume_file.hpp"
 
+#include <bit>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -87,7 +88,7 @@ VolumeFileInfo read_single_info(const std::filesystem::path& file, const VolumeF
 void select_time_step(VolumeFileInfo& info, int step) {
   if (step < 0 || step >= info.time_steps) time_step_out_of_range(info.file, step, info.time_steps);
   info.time_step = info.file_step = step;
-  if (info.data.encoding != Encoding::netcdf) info.data.offset += std::uint64_t(step) * info.time_step_bytes;
+  info.data.offset += std::uint64_t(step) * info.time_step_bytes;
 }
 
 // Every step of a series must be a single volume of the first step's dims and type.
@@ -228,8 +229,14 @@ VolumeFileInfo read_volume_file_info(const std::filesystem::path& file, const Vo
 }
 
 Volume read_volume_file(const VolumeFileInfo& info, std::optional<glm::dvec2> range) {
-  std::vector<std::byte> bytes = info.data.encoding == Encoding::netcdf ? read_netcdf_step(info) : read_step_bytes(info);
-  Volume volume = decode_voxels(info, std::move(bytes), range);
+  Volume volume;
+  if (info.data.encoding == Encoding::netcdf) {
+    VolumeFileInfo native = info;  // the NetCDF library hands out native byte order
+    native.data.byte_order = std::endian::native == std::endian::big ? ByteOrder::big : ByteOrder::little;
+    volume = decode_voxels(native, read_netcdf_step(info), range);
+  } else {
+    volume = decode_voxels(info, read_step_bytes(info), range);
+  }
   volume.warnings = info.warnings;
   volume.file_info = std::make_shared<const VolumeFileInfo>(info);
   return volume;
