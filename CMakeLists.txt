@@ -41,7 +41,8 @@ add_subdirectory(apps)
 enable_testing()
 add_subdirectory(tests)
 
-# libFuzzer targets for the volume file readers (fuzz/README.md): configure a separate build with clang,
+# libFuzzer targets for the volume file readers (docs/formats.md; fuzz/run builds and runs them), in a
+# separate build with clang:
 #   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_FUZZ=ON
 option(STRATA_FUZZ "Build the libFuzzer targets of the volume file readers (clang only)" OFF)
 if(STRATA_FUZZ)

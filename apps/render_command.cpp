@@ -3,11 +3,13 @@
 #include <iostream>
 #include <optional>
 
+#include "cluster_render.hpp"
 #include "commands.hpp"
 #include "reference_renderer.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
 #include "sort_last_render.hpp"
+#include "view_outputs.hpp"
 
 namespace strata::app {
 namespace {
@@ -22,7 +24,12 @@ struct RenderOptions {
   bool reference = false;
   bool quiet = false;
   SortLastOptions sort_last;
-  std::string composite = "cpu";
+  std::string blend = "cpu";  // where one process blends its partials
+  bool mpi = false;
+  std::string composite = "auto";  // the strategy across MPI ranks
+  int radix_k = 4;
+  std::string stereo;
+  std::optional<double> eye_separation, convergence;
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -31,6 +38,15 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.height) scene.height = *options.height;
   if (options.step) scene.render.step = *options.step;
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
+  try {
+    if (!options.stereo.empty()) scene.stereo.mode = parse_stereo_mode(options.stereo);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--stereo: ") + e.what());
+  }
+  if (options.eye_separation) scene.stereo.eye_separation = *options.eye_separation;
+  if (options.convergence) scene.stereo.convergence = *options.convergence;
+  if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
+    throw InputError("--stereo: stereo needs a perspective camera");
   return scene;
 }
 
@@ -38,26 +54,52 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-Image render_on_reference(const Scene& scene, const Volume& volume, const CameraRays& rays, RenderReport& report,
-                          const RenderOptions& options) {
+// The ground truth of each eye (one for mono).
+RenderedViews render_on_reference(const Scene& scene, const Volume& volume, RenderReport& report,
+                                  const RenderOptions& options) {
   RenderSettings settings = converged_settings(volume, scene.render);
   report.renderer = "reference";
   report.device = "CPU, double precision";
   report.step = settings.step;
-  Image image;
+  std::vector<CameraRays> eyes;
+  if (scene.stereo.mode == StereoMode::mono) {
+    eyes.push_back(camera_rays(scene.camera, scene.width, scene.height));
+  } else {
+    StereoPair pair = stereo_pair(scene.camera, scene.width, scene.height, scene.stereo);
+    eyes = {pair.left, pair.right};
+  }
+  RenderedViews views;
+  views.eyes.resize(eyes.size());
   Progress progress("reference frame", options.frames, options.quiet);
   for (int i = 0; i < options.frames; ++i) {
-    ReferenceStats stats;
-    image = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height, settings, &stats);
-    report.frames.push_back({stats.render_ms, 0.0, stats.samples});
-    progress.update(i + 1, std::to_string(int(stats.render_ms)) + " ms");
+    FrameRecord record;
+    for (std::size_t e = 0; e < eyes.size(); ++e) {
+      ReferenceStats stats;
+      views.eyes[e] = render_reference(volume, scene.transfer_function, eyes[e], scene.width, scene.height, settings,
+                                       &stats);
+      record.render_ms += stats.render_ms;
+      record.samples += stats.samples;
+    }
+    report.frames.push_back(record);
+    progress.update(i + 1, std::to_string(int(record.render_ms)) + " ms");
   }
-  return image;
+  return views;
+}
+
+// The --mpi path: what the cluster renderer needs of the options (the scene prepared per rank).
+ClusterRenderRequest cluster_request(const RenderOptions& options) {
+  if (options.blend != "cpu") throw InputError("--blend gpu: not supported with --mpi (ranks blend on the CPU)");
+  if (!options.sort_last.partials_dir.empty()) throw InputError("--partials: not supported with --mpi");
+  if (options.reference) throw InputError("--reference: not supported with --mpi");
+  return {options.outputs, options.stats, options.frames, options.quiet, options.sort_last.devices,
+          options.sort_last.bricks_per_device, options.composite, options.radix_k,
+          [&options] { return prepared_scene(options); }};
 }
 
 int run_render(const RenderOptions& options) {
-  check_output_paths(options.outputs);
+  if (options.mpi) return run_cluster_render(cluster_request(options));
   Scene scene = prepared_scene(options);
+  check_output_paths(options.outputs, scene.stereo.mode);
   auto start = std::chrono::steady_clock::now();
   Volume volume = make_volume(scene);
   if (!options.quiet)
@@ -65,29 +107,28 @@ int run_render(const RenderOptions& options) {
   if (!options.quiet)
     std::cerr << "strata: volume " << volume.dims.x << "x" << volume.dims.y << "x" << volume.dims.z << " "
               << to_string(volume.type) << " ready in " << int(ms_since(start)) << " ms\n";
-  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   RenderReport report;
   report.width = scene.width;
   report.height = scene.height;
 
   std::optional<vk::Instance> instance;
-  Image image;
+  RenderedViews views;
   if (options.reference) {
-    image = render_on_reference(scene, volume, rays, report, options);
+    views = render_on_reference(scene, volume, report, options);
   } else {
     instance.emplace();
     SortLastOptions sort_last = options.sort_last;
     sort_last.frames = options.frames;
     sort_last.quiet = options.quiet;
-    sort_last.composite = options.composite == "gpu" ? CompositePath::gpu : CompositePath::cpu;
-    image = render_sort_last(scene, volume, *instance, sort_last, report);
+    sort_last.composite = options.blend == "gpu" ? CompositePath::gpu : CompositePath::cpu;
+    views = render_sort_last(scene, volume, *instance, sort_last, report);
   }
-  write_outputs(image, scene.render.background, options.outputs);
+  std::vector<std::string> written = write_views(views, scene.stereo.mode, scene.render.background, options.outputs);
   if (!options.stats.empty()) write_stats_json(report, options.stats);
   if (!options.quiet) {
     std::cout << summary_line(report) << "\n";
     if (report.startup_ms > 0) std::cout << "start-up (upload, pipeline): " << int(report.startup_ms) << " ms\n";
-    for (const std::string& out : options.outputs) std::cout << "wrote " << out << "\n";
+    for (const std::string& out : written) std::cout << "wrote " << out << "\n";
   }
   return instance ? validation_exit_code(*instance) : 0;
 }
@@ -114,14 +155,32 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::Range(1, 64));
   sub->add_option("--bricks-per-device", options->sort_last.bricks_per_device, "Bricks of the kd-tree per device")
       ->check(CLI::Range(1, 512));
-  sub->add_option("--composite", options->composite,
+  sub->add_option("--blend", options->blend,
                   "Where partial images are blended: cpu (threads on the host; fastest on lavapipe) or gpu "
                   "(a compute shader on the device that owns the final image)")
       ->check(CLI::IsMember({"cpu", "gpu"}));
   sub->add_option("--partials", options->sort_last.partials_dir,
                   "Also write each brick's partial image (EXR with metadata) into this folder");
+  sub->add_option("--stereo", options->stereo,
+                  "Stereo output: mono, separate (x_left, x_right), side-by-side, top-bottom, anaglyph, multiview "
+                  "(one EXR with views left and right)")
+      ->check(CLI::IsMember({"mono", "separate", "side-by-side", "top-bottom", "anaglyph", "multiview"}));
+  sub->add_option("--eye-separation", options->eye_separation,
+                  "Distance between the eyes, world units (default: convergence / 30)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--convergence", options->convergence,
+                  "Distance to the zero-parallax plane (default: eye to target)")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--reference", options->reference, "Render with the CPU double-precision reference (ground truth)");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
+  sub->add_flag("--mpi", options->mpi,
+                "Render as one rank of an MPI job (mpirun -np R strata render --mpi ...): --devices per rank, "
+                "one kd-tree over all ranks, the image on rank 0 (docs/cluster.md)");
+  sub->add_option("--composite", options->composite,
+                  "Compositing across MPI ranks: direct, binary-swap, radix-k, or auto (time each on the first "
+                  "frame, keep the fastest)")
+      ->check(CLI::IsMember({"direct", "binary-swap", "radix-k", "auto"}));
+  sub->add_option("--radix-k", options->radix_k, "Group size of radix-k compositing")->check(CLI::Range(2, 1024));
   return {sub, [options] { return run_render(*options); }};
 }
 

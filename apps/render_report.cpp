@@ -65,6 +65,13 @@ void write_stats_json(const RenderReport& report, const std::filesystem::path& p
       {"samples", samples},
       {"samples_per_second", frame_ms > 0.0 ? double(samples) / (frame_ms * 1e-3) : 0.0},
   };
+  if (!report.ranks.empty()) {
+    stats["composite_strategy"] = report.composite_strategy;
+    stats["mpi_ranks"] = report.ranks.size();
+    for (const RankRecord& r : report.ranks)
+      stats["ranks"].push_back({{"rank", r.rank}, {"render_ms", r.render_ms}, {"composite_ms", r.composite_ms},
+                                {"bytes_sent", r.bytes_sent}});
+  }
   std::ofstream out(path);
   if (!out) throw InputError(path.string() + ": cannot write the stats file");
   out << stats.dump(2) << "\n";

@@ -20,6 +20,14 @@ struct FrameRecord {
   double frame_ms() const { return render_ms + composite_ms; }
 };
 
+// One MPI rank's share of a cluster render (medians over frames), gathered on rank 0.
+struct RankRecord {
+  int rank = 0;
+  double render_ms = 0.0;
+  double composite_ms = 0.0;  // its own devices' layer and the exchange across ranks
+  double bytes_sent = 0.0;    // per frame, by the compositing exchange
+};
+
 struct RenderReport {
   std::string renderer;  // "gpu" or "reference"
   std::string device;
@@ -30,6 +38,8 @@ struct RenderReport {
   int bricks = 1, empty_bricks = 0, uploads = 0, dispatches = 0, devices_lost = 0;
   std::vector<std::string> events;  // devices dropped, bricks moved
   std::vector<FrameRecord> frames;
+  std::string composite_strategy;  // across MPI ranks; empty in one process
+  std::vector<RankRecord> ranks;   // under MPI, on rank 0
 };
 
 double median(std::vector<double> values);

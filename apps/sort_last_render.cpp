@@ -18,13 +18,13 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void write_partials(const MultiDeviceRenderer& renderer, const MultiDeviceFrame& frame, const Scene& scene,
-                    const Volume& volume, const std::string& folder) {
+void write_partials(const MultiDeviceRenderer& renderer, const std::vector<PartialImage>& partials,
+                    const Scene& scene, const Volume& volume, const std::string& folder, const std::string& suffix) {
   std::error_code error;
   std::filesystem::create_directories(folder, error);
   if (error) throw InputError("--partials " + folder + ": " + error.message());
   std::vector<KdPath> paths = kd_paths(renderer.partition(), volume);
-  for (const PartialImage& partial : frame.partials) {
+  for (const PartialImage& partial : partials) {
     if (partial.rect.empty()) continue;
     PartialMetadata metadata;
     std::tie(metadata.brick_lo, metadata.brick_hi) = renderer.partition().world_bounds(partial.brick, volume);
@@ -33,16 +33,41 @@ void write_partials(const MultiDeviceRenderer& renderer, const MultiDeviceFrame&
     metadata.kd_path = paths[std::size_t(partial.brick)];
     metadata.camera = scene.camera;
     metadata.background = scene.render.background;
-    char name[32];
-    std::snprintf(name, sizeof(name), "brick_%04d.exr", partial.brick);
+    char name[48];
+    std::snprintf(name, sizeof(name), "brick_%04d%s.exr", partial.brick, suffix.c_str());
     write_partial_exr(partial, metadata, std::filesystem::path(folder) / name);
   }
 }
 
 }  // namespace
 
-Image render_sort_last(const Scene& scene, const Volume& volume, const vk::Instance& instance,
-                       const SortLastOptions& options, RenderReport& report) {
+namespace {
+
+// One eye (or the mono camera): its rays, and the camera whose eye is where those rays start, for
+// the visibility order and the partial files' metadata.
+struct EyeView {
+  CameraRays rays;
+  Camera camera;
+  std::string suffix;  // of partial file names: "", "_left" or "_right"
+};
+
+std::vector<EyeView> eye_views(const Scene& scene) {
+  if (scene.stereo.mode == StereoMode::mono)
+    return {{camera_rays(scene.camera, scene.width, scene.height), scene.camera, ""}};
+  StereoPair pair = stereo_pair(scene.camera, scene.width, scene.height, scene.stereo);
+  auto moved = [&](glm::dvec3 eye) {
+    Camera c = scene.camera;
+    c.target += eye - c.eye;  // the view axes stay parallel
+    c.eye = eye;
+    return c;
+  };
+  return {{pair.left, moved(pair.left_eye), "_left"}, {pair.right, moved(pair.right_eye), "_right"}};
+}
+
+}  // namespace
+
+RenderedViews render_sort_last(const Scene& scene, const Volume& volume, const vk::Instance& instance,
+                               const SortLastOptions& options, RenderReport& report) {
   auto start = std::chrono::steady_clock::now();
   MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
   MultiDeviceRenderer renderer(instance, volume, scene.transfer_function, devices);
@@ -55,35 +80,49 @@ Image render_sort_last(const Scene& scene, const Volume& volume, const vk::Insta
   for (const Brick& brick : renderer.partition().bricks()) report.empty_bricks += brick.empty;
   report.uploads = renderer.uploads();
 
-  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
-  std::vector<int> order = visibility_order(renderer.partition(), volume, scene.camera);
+  std::vector<EyeView> views = eye_views(scene);
+  std::vector<CameraRays> rays;
+  std::vector<std::vector<int>> orders;  // per eye: with a split plane between the eyes they differ
+  for (const EyeView& view : views) {
+    rays.push_back(view.rays);
+    orders.push_back(visibility_order(renderer.partition(), volume, view.camera));
+  }
   int dispatches_before = renderer.dispatches();
   std::optional<GpuCompositor> gpu_compositor;
   if (options.composite == CompositePath::gpu) gpu_compositor.emplace(renderer.final_image_device());
-  Image image;
+  RenderedViews images;
+  images.eyes.resize(views.size());
   Progress progress("frame", options.frames, options.quiet);
   for (int i = 0; i < options.frames; ++i) {
     MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
     auto composite_start = std::chrono::steady_clock::now();
-    std::vector<const PartialImage*> ordered;
-    for (int brick : order) ordered.push_back(&frame.partials[std::size_t(brick)]);
-    if (gpu_compositor)
-      image = gpu_compositor->composite(ordered, scene.width, scene.height);
-    else
-      composite_front_to_back(ordered, image, scene.width, scene.height);
+    for (std::size_t eye = 0; eye < views.size(); ++eye) {
+      const std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
+      std::vector<const PartialImage*> ordered;
+      for (int brick : orders[eye]) ordered.push_back(&partials[std::size_t(brick)]);
+      if (gpu_compositor)
+        images.eyes[eye] = gpu_compositor->composite(ordered, scene.width, scene.height);
+      else
+        composite_front_to_back(ordered, images.eyes[eye], scene.width, scene.height);
+    }
     report.frames.push_back({frame.render_ms, frame.readback_ms, ms_since(composite_start), frame.samples});
     for (const std::string& event : frame.events) {
       report.events.push_back(event);
       if (!options.quiet) std::cerr << "strata: " << event << "\n";
     }
     if (i + 1 == options.frames && !options.partials_dir.empty())
-      write_partials(renderer, frame, scene, volume, options.partials_dir);
+      for (std::size_t eye = 0; eye < views.size(); ++eye) {
+        Scene eye_scene = scene;
+        eye_scene.camera = views[eye].camera;
+        write_partials(renderer, eye == 0 ? frame.partials : frame.second_eye_partials, eye_scene, volume,
+                       options.partials_dir, views[eye].suffix);
+      }
     progress.update(i + 1, std::to_string(int(report.frames.back().frame_ms())) + " ms");
   }
   report.dispatches = renderer.dispatches() - dispatches_before;
   report.uploads = renderer.uploads();  // bricks moved to surviving devices upload again
   report.devices_lost = renderer.devices_lost();
-  return image;
+  return images;
 }
 
 }  // namespace strata::app

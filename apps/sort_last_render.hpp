@@ -2,6 +2,7 @@
 // The GPU path of `strata render`: bricks on one or more logical devices, composited in visibility
 // order, optionally writing each partial image for `strata composite`.
 #include <string>
+#include <vector>
 
 #include "image.hpp"
 #include "render_report.hpp"
@@ -22,7 +23,12 @@ struct SortLastOptions {
   bool quiet = false;
 };
 
-Image render_sort_last(const Scene& scene, const Volume& volume, const vk::Instance& instance,
-                       const SortLastOptions& options, RenderReport& report);
+// The composited image of each eye: one for mono, left and right for a stereo scene.
+struct RenderedViews {
+  std::vector<Image> eyes;
+};
+
+RenderedViews render_sort_last(const Scene& scene, const Volume& volume, const vk::Instance& instance,
+                               const SortLastOptions& options, RenderReport& report);
 
 }  // namespace strata::app

@@ -8,6 +8,8 @@ add_library(strata_engine STATIC
   ray_cast_setup.cpp
   reference_renderer.cpp
   screen_footprint.cpp
+  stereo.cpp
+  stereo_images.cpp
   multi_device_renderer.cpp
   raw_volume_file.cpp
   scene_json.cpp
@@ -17,6 +19,7 @@ add_library(strata_engine STATIC
   volume_files/file_series.cpp
   volume_files/invesalius_reader.cpp
   volume_files/metaimage_reader.cpp
+  volume_files/netcdf_classic_header.cpp
   volume_files/netcdf_reader.cpp
   volume_files/nifti_reader.cpp
   volume_files/nrrd_reader.cpp

@@ -166,8 +166,8 @@ void check_volume(const Volume& volume, int brick_count) {
 // Builds the tree depth first over the voxel flags; a friend so that it can fill the partition.
 class BrickPartitionBuilder {
  public:
-  BrickPartitionBuilder(const Volume& volume, std::vector<std::uint8_t> flags, BrickPartition& out)
-      : dims_(volume.dims), spacing_(volume.spacing), flags_(std::move(flags)), out_(out) {}
+  BrickPartitionBuilder(const Volume& volume, std::vector<std::uint8_t> flags, BrickPartition& out, int group_size)
+      : dims_(volume.dims), spacing_(volume.spacing), flags_(std::move(flags)), out_(out), group_size_(group_size) {}
 
   void run(int brick_count) {
     const glm::ivec3 zero(0);
@@ -224,18 +224,24 @@ class BrickPartitionBuilder {
   // geometry forbids it. With nl = min(cross-section, n - 1) any axis at least 2 voxels long is
   // feasible, so the search always ends.
   Cut choose_cut(glm::ivec3 lo, glm::ivec3 hi, int n) const {
+    // Above one group the counts move in whole groups, so no group straddles a cut.
+    const int unit = n > group_size_ ? group_size_ : 1;
+    const int units = n / unit;
     std::array<int, 3> axes{0, 1, 2};
     std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) {
       return double(hi[a] - lo[a]) * spacing_[a] > double(hi[b] - lo[b]) * spacing_[b];
     });
-    for (int delta = 0; delta < n; ++delta) {
+    for (int delta = 0; delta < units; ++delta) {
       for (int axis : axes) {
-        for (int left_count : {n / 2 - delta, n / 2 + delta}) {
+        for (int left_units : {units / 2 - delta, units / 2 + delta}) {
+          const int left_count = left_units * unit;
           if (left_count >= 1 && left_count < n && feasible(lo, hi, axis, left_count, n)) return {axis, left_count};
         }
       }
     }
-    throw std::logic_error("BrickPartition: no feasible cut");  // unreachable while n <= voxel count
+    // Unreachable while n <= voxel count for group_size 1; whole groups can fail on a tiny volume.
+    throw std::invalid_argument("BrickPartition: no cut leaves whole groups of " + std::to_string(group_size_) +
+                                " bricks on both sides of a " + std::to_string(box_voxels(lo, hi)) + "-voxel node");
   }
 
   static std::int64_t cross_section(glm::ivec3 lo, glm::ivec3 hi, int axis) {
@@ -296,12 +302,18 @@ class BrickPartitionBuilder {
   glm::dvec3 spacing_;
   std::vector<std::uint8_t> flags_;
   BrickPartition& out_;
+  int group_size_ = 1;
 };
 
-BrickPartition BrickPartition::build(const Volume& volume, const TransferFunction& tf, int brick_count) {
+BrickPartition BrickPartition::build(const Volume& volume, const TransferFunction& tf, int brick_count,
+                                     int group_size) {
   check_volume(volume, brick_count);
+  if (group_size < 1 || brick_count % group_size != 0)
+    throw std::invalid_argument("BrickPartition::build: group_size " + std::to_string(group_size) +
+                                " does not divide brick_count " + std::to_string(brick_count));
   BrickPartition partition;
-  BrickPartitionBuilder(volume, counting_voxels(volume, TransparentRanges(tf)), partition).run(brick_count);
+  BrickPartitionBuilder(volume, counting_voxels(volume, TransparentRanges(tf)), partition, group_size)
+      .run(brick_count);
   return partition;
 }
 

@@ -55,7 +55,14 @@ class BrickPartition {
   // numbered in depth-first, left-first order. Linear in the voxel count per tree level.
   // Throws std::invalid_argument if brick_count < 1, brick_count exceeds the voxel count, or the
   // volume's dims or data are inconsistent.
-  static BrickPartition build(const Volume& volume, const TransferFunction& tf, int brick_count);
+  //
+  // `group_size` (a divisor of brick_count) keeps groups of that many bricks in whole subtrees: while
+  // a node holds more than one group its cut leaves whole groups on each side (floor/ceil of the group
+  // count), so bricks [g * group_size, (g + 1) * group_size) are the leaves of one subtree and therefore
+  // consecutive in every visibility order. Sort-last across ranks gives each rank one group, so a rank
+  // composites its own bricks first and sends one layer. group_size 1 is the plain build.
+  // Throws std::invalid_argument if group_size does not divide brick_count.
+  static BrickPartition build(const Volume& volume, const TransferFunction& tf, int brick_count, int group_size = 1);
 
   const std::vector<KdNode>& nodes() const { return nodes_; }
   const std::vector<Brick>& bricks() const { return bricks_; }

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <exception>
+#include <stdexcept>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -48,8 +49,13 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, const Vol
                                          const TransferFunction& transfer_function, MultiDeviceOptions options)
     : volume_(volume),
       transfer_function_(transfer_function),
-      partition_(BrickPartition::build(volume, transfer_function, options.devices * options.bricks_per_device)),
+      partition_(BrickPartition::build(volume, transfer_function,
+                                       options.ranks * options.devices * options.bricks_per_device,
+                                       options.devices * options.bricks_per_device)),
       fault_(options.fault) {
+  if (options.rank < 0 || options.rank >= options.ranks)
+    throw std::invalid_argument("MultiDeviceRenderer: rank " + std::to_string(options.rank) + " of " +
+                                std::to_string(options.ranks));
   for (int i = 0; i < options.devices; ++i) {
     auto worker = std::make_unique<Worker>();
     worker->index = i;
@@ -60,9 +66,15 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, const Vol
   }
   // Consecutive bricks of the kd-tree (depth-first order) go to the same device: spatial neighbours
   // share a device, so its partials could be composited locally before the global exchange.
-  int count = int(partition_.bricks().size());
-  for (const Brick& brick : partition_.bricks())
-    if (!brick.empty) assign(brick.id, *workers_[std::size_t(brick.id * options.devices / count)]);
+  auto [first, last] = rank_bricks(options, options.rank);
+  for (int id = first; id < last; ++id)
+    if (!partition_.bricks()[std::size_t(id)].empty)
+      assign(id, *workers_[std::size_t((id - first) * options.devices / (last - first))]);
+}
+
+std::pair<int, int> rank_bricks(const MultiDeviceOptions& options, int rank) {
+  const int per_rank = options.devices * options.bricks_per_device;
+  return {rank * per_rank, (rank + 1) * per_rank};
 }
 
 MultiDeviceRenderer::~MultiDeviceRenderer() = default;
@@ -123,8 +135,14 @@ void MultiDeviceRenderer::reassign_bricks_of(Worker& failed, std::vector<std::st
 
 MultiDeviceFrame MultiDeviceRenderer::render(const CameraRays& rays, int width, int height,
                                              const RenderSettings& settings) {
+  return render(std::span(&rays, 1), width, height, settings);
+}
+
+MultiDeviceFrame MultiDeviceRenderer::render(std::span<const CameraRays> eyes, int width, int height,
+                                             const RenderSettings& settings) {
   MultiDeviceFrame frame;
   frame.partials.resize(partition_.bricks().size());
+  if (eyes.size() > 1) frame.second_eye_partials.resize(partition_.bricks().size());
   std::mutex mutex;
   std::exception_ptr unexpected;  // any other failure ends the frame, rethrown on this thread
   auto start = std::chrono::steady_clock::now();
@@ -141,13 +159,14 @@ MultiDeviceFrame MultiDeviceRenderer::render(const CameraRays& rays, int width, 
       for (const auto& [brick_id, handle] : worker.bricks) {
         if (done[std::size_t(brick_id)]) continue;
         auto [lo, hi] = partition_.world_bounds(brick_id, volume_);
+        std::vector<Rect> footprints;
+        for (const CameraRays& rays : eyes) footprints.push_back(screen_footprint(rays, width, height, lo, hi));
         FrameTimings timings;
-        PartialImage partial = worker.caster->render_partial(handle, rays, width, height,
-                                                             screen_footprint(rays, width, height, lo, hi), settings,
-                                                             &timings);
-        partial.brick = brick_id;
+        std::vector<PartialImage> partials =
+            worker.caster->render_partials(handle, eyes, width, height, footprints, settings, &timings);
         std::lock_guard lock(mutex);
-        frame.partials[std::size_t(brick_id)] = std::move(partial);
+        frame.partials[std::size_t(brick_id)] = std::move(partials[0]);
+        if (partials.size() > 1) frame.second_eye_partials[std::size_t(brick_id)] = std::move(partials[1]);
         frame.readback_ms += timings.readback_ms;
         frame.samples += timings.samples;
         done[std::size_t(brick_id)] = true;
@@ -183,6 +202,7 @@ MultiDeviceFrame MultiDeviceRenderer::render(const CameraRays& rays, int width, 
   frame.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   ++frames_rendered_;
   for (std::size_t i = 0; i < frame.partials.size(); ++i) frame.partials[i].brick = int(i);
+  for (std::size_t i = 0; i < frame.second_eye_partials.size(); ++i) frame.second_eye_partials[i].brick = int(i);
   return frame;
 }
 

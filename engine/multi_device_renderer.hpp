@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,13 +37,23 @@ struct FaultInjection {
 std::optional<FaultInjection> fault_from_environment();
 
 struct MultiDeviceOptions {
-  int devices = 1;
+  int devices = 1;  // on this rank
   int bricks_per_device = 1;
-  std::optional<FaultInjection> fault;
+  std::optional<FaultInjection> fault;  // device index on this rank
+  // Sort-last across processes: one kd-tree of ranks * devices * bricks_per_device bricks, built the
+  // same on every rank, with each rank's bricks one subtree (BrickPartition's group_size): rank r
+  // renders bricks [r * devices * bricks_per_device, (r + 1) * devices * bricks_per_device) only.
+  // Hook for a time-range partition: a rank would then own time steps, not bricks.
+  int rank = 0;
+  int ranks = 1;
 };
 
+// The bricks a rank renders under `options`: [first, last).
+std::pair<int, int> rank_bricks(const MultiDeviceOptions& options, int rank);
+
 struct MultiDeviceFrame {
-  std::vector<PartialImage> partials;  // indexed by brick id; empty bricks have an empty rect
+  std::vector<PartialImage> partials;  // indexed by brick id; empty bricks and other ranks' have an empty rect
+  std::vector<PartialImage> second_eye_partials;  // stereo: the right eye's, indexed likewise
   double render_ms = 0.0;              // wall time until every device finished its bricks
   double readback_ms = 0.0;            // summed over bricks
   uint64_t samples = 0;
@@ -56,6 +67,8 @@ class MultiDeviceRenderer {
   ~MultiDeviceRenderer();
 
   MultiDeviceFrame render(const CameraRays& rays, int width, int height, const RenderSettings& settings);
+  // A stereo pair (left, right) in one dispatch per brick, sharing the resident bricks.
+  MultiDeviceFrame render(std::span<const CameraRays> eyes, int width, int height, const RenderSettings& settings);
 
   const BrickPartition& partition() const { return partition_; }
   int devices_alive() const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace strata {
@@ -46,7 +47,15 @@ std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo,
 
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region, const CameraRays& rays,
                                            int width, int height, Rect footprint, const RenderSettings& settings) {
-  check_lattice_range(volume, rays, settings.step);
+  return make_ray_cast_params(volume, region, std::span(&rays, 1), width, height, std::span(&footprint, 1), settings);
+}
+
+shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region,
+                                           std::span<const CameraRays> eyes, int width, int height,
+                                           std::span<const Rect> footprints, const RenderSettings& settings) {
+  if (eyes.empty() || eyes.size() > 2 || footprints.size() != eyes.size())
+    throw std::invalid_argument("make_ray_cast_params: one or two eyes, each with a footprint");
+  for (const CameraRays& rays : eyes) check_lattice_range(volume, rays, settings.step);
   auto [brick_lo, brick_hi] = world_box(volume, region.voxels_lo, region.voxels_hi);
   auto [resident_lo, resident_hi] = world_box(volume, region.resident_lo, region.resident_hi);
   // A brick face on the volume's boundary is open: the samples clamped onto the boundary are the
@@ -61,12 +70,11 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   glm::dvec2 value_map = volume.texture_value_scale_offset();
 
   shared::RayCastParams p{};
-  p.origin = v4(rays.origin);
-  p.origin_du = v4(rays.origin_du);
-  p.origin_dv = v4(rays.origin_dv);
-  p.direction = v4(rays.direction);
-  p.direction_du = v4(rays.direction_du);
-  p.direction_dv = v4(rays.direction_dv);
+  for (std::size_t e = 0; e < eyes.size(); ++e) {
+    p.eye[e] = {v4(eyes[e].origin),    v4(eyes[e].origin_du),    v4(eyes[e].origin_dv),
+                v4(eyes[e].direction), v4(eyes[e].direction_du), v4(eyes[e].direction_dv)};
+    p.footprint[e] = glm::ivec4(footprints[e].x, footprints[e].y, footprints[e].width, footprints[e].height);
+  }
   p.volume_lo = v4(volume.box_lo());
   p.volume_hi = v4(volume.box_hi());
   p.owned_lo = v4(owned_lo);
@@ -75,14 +83,10 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   p.march_hi = v4(glm::min(brick_hi + pad, volume.box_hi()));
   p.texture_lo = v4(resident_lo);
   p.texel_from_world = v4(1.0 / (resident_hi - resident_lo));
-  p.voxel_from_world = v4(1.0 / volume.spacing);
-  p.volume_dims = v4(glm::dvec3(volume.dims));
-  p.resident_lo = glm::ivec4(region.resident_lo, 0);
   p.lattice = glm::vec4(glm::dvec4(settings.step, termination_depth(settings.ert_transmittance), value_map.x,
                                    value_map.y));
   p.transfer = glm::vec4(float(kTransferTableSize - 1), 0.0f, 0.0f, 0.0f);
-  p.image = glm::ivec4(width, height, 0, 0);
-  p.footprint = glm::ivec4(footprint.x, footprint.y, footprint.width, footprint.height);
+  p.image = glm::ivec4(width, height, int(eyes.size()), footprints[0].height);
   return p;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 // What the ray caster's shader is given for one view of one brick: rays, lattice, the brick's boxes,
 // value mapping and limits. The CPU reference takes the same numbers so that both walk one lattice.
+#include <span>
+
 #include "camera.hpp"
 #include "partial_image.hpp"
 #include "ray_cast_params.h"
@@ -34,6 +36,11 @@ std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo,
 // exceed 2^24 somewhere in the box.
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region, const CameraRays& rays,
                                            int width, int height, Rect footprint, const RenderSettings& settings);
+// Both eyes of a stereo pair (or one eye) in one dispatch: eyes and footprints have 1 or 2 entries.
+// Eye 1's pixels are stored below eye 0's in the output image, from row footprints[0].height.
+shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region,
+                                           std::span<const CameraRays> eyes, int width, int height,
+                                           std::span<const Rect> footprints, const RenderSettings& settings);
 // Early-termination depth -ln(T) for a transmittance threshold; 0 disables termination.
 double termination_depth(double ert_transmittance);
 

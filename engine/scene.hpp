@@ -10,6 +10,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "camera.hpp"
+#include "stereo.hpp"
 #include "transfer_function.hpp"
 #include "volume.hpp"
 
@@ -54,6 +55,7 @@ struct Scene {
   int width = 512;
   int height = 512;
   RenderSettings render;
+  StereoSettings stereo;
 };
 
 // Throws InputError naming `origin` (a file path, or "<built-in>") and the key path, e.g.

@@ -311,6 +311,22 @@ RenderSettings parse_render(const Reader& r, const json& j) {
   return render;
 }
 
+StereoSettings parse_stereo(const Reader& r, const json& j) {
+  r.allow_keys(j, "stereo", {"mode", "eye_separation", "convergence"});
+  StereoSettings stereo;
+  if (j.contains("mode")) {
+    try {
+      stereo.mode = parse_stereo_mode(r.string(j["mode"], "stereo.mode"));
+    } catch (const std::invalid_argument& e) {
+      r.fail("stereo.mode", e.what());
+    }
+  }
+  if (j.contains("eye_separation"))
+    stereo.eye_separation = r.in_range(j["eye_separation"], "stereo.eye_separation", 0.0, 1e30);
+  if (j.contains("convergence")) stereo.convergence = r.positive(j["convergence"], "stereo.convergence");
+  return stereo;
+}
+
 glm::dvec3 parse_spacing(const Reader& r, const json& j) {
   r.array(j, "spacing", 3, "[x, y, z], three positive numbers");
   return {r.positive(j[0], "spacing[0]"), r.positive(j[1], "spacing[1]"), r.positive(j[2], "spacing[2]")};
@@ -321,7 +337,7 @@ glm::dvec3 parse_spacing(const Reader& r, const json& j) {
 Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin) {
   Reader r(origin.string());
   if (!json.is_object()) r.fail("", std::string("expected a JSON object, got ") + json.type_name());
-  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render"});
+  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render", "stereo"});
   if (!json.contains("volume")) r.fail("volume", "missing (required)");
   Scene scene;
   scene.volume = parse_volume(r, json["volume"], origin);
@@ -332,6 +348,9 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   if (json.contains("camera")) scene.camera = parse_camera(r, json["camera"]);
   if (json.contains("image")) parse_image(r, json["image"], scene);
   if (json.contains("render")) scene.render = parse_render(r, json["render"]);
+  if (json.contains("stereo")) scene.stereo = parse_stereo(r, json["stereo"]);
+  if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
+    r.fail("stereo.mode", "stereo needs a perspective camera");
   return scene;
 }
 

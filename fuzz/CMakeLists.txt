@@ -1,6 +1,6 @@
-# libFuzzer targets, one per volume file reader (README.md). Built only with -DSTRATA_FUZZ=ON and clang;
-# the readers are compiled here again with the fuzzer's coverage and AddressSanitizer and
-# UndefinedBehaviorSanitizer, without the rest of the engine (no Vulkan, no shaders).
+# libFuzzer targets, one per volume file reader (docs/formats.md; fuzz/run builds and runs them). Built
+# only with -DSTRATA_FUZZ=ON and clang: the readers are compiled here again with the fuzzer's coverage,
+# AddressSanitizer and UndefinedBehaviorSanitizer, without the rest of the engine (no Vulkan, no shaders).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "STRATA_FUZZ=ON needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
 endif()

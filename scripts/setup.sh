@@ -8,6 +8,8 @@ packages=(
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers glslang-tools
   libglm-dev libglfw3-dev libopenexr-dev libgtest-dev
   nlohmann-json3-dev libcli11-dev libpng-dev
+  zlib1g-dev libnifti2-dev libnetcdf-dev netcdf-bin
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -29,34 +29,16 @@ vec4 transfer_function_at(float value) {
   return mix(texelFetch(transfer_function, i, 0), texelFetch(transfer_function, i + 1, 0), x - float(i));
 }
 
-// Trilinear interpolation by hand from eight texel fetches, in the whole volume's voxel coordinates.
-// The weights then depend only on the sample point, not on which brick's texture holds the voxels,
-// so a brick filters bit for bit as the whole volume does; and they are full floats, where lavapipe's
-// sampler quantizes them to 8 bits for 8-bit textures (docs/optics.md). Same formula as the
-// reference's VoxelGrid::trilinear.
-float sample_volume(vec3 p) {
-  vec3 g = clamp((p - params.volume_lo.xyz) * params.voxel_from_world.xyz - 0.5, vec3(0.0), params.volume_dims.xyz - 1.0);
-  ivec3 i = min(ivec3(g), max(ivec3(params.volume_dims.xyz) - 2, ivec3(0)));
-  ivec3 j = min(i + 1, ivec3(params.volume_dims.xyz) - 1);
-  vec3 f = g - vec3(i);
-  i -= params.resident_lo.xyz;
-  j -= params.resident_lo.xyz;
-  float c00 = mix(texelFetch(volume, ivec3(i.x, i.y, i.z), 0).r, texelFetch(volume, ivec3(j.x, i.y, i.z), 0).r, f.x);
-  float c10 = mix(texelFetch(volume, ivec3(i.x, j.y, i.z), 0).r, texelFetch(volume, ivec3(j.x, j.y, i.z), 0).r, f.x);
-  float c01 = mix(texelFetch(volume, ivec3(i.x, i.y, j.z), 0).r, texelFetch(volume, ivec3(j.x, i.y, j.z), 0).r, f.x);
-  float c11 = mix(texelFetch(volume, ivec3(i.x, j.y, j.z), 0).r, texelFetch(volume, ivec3(j.x, j.y, j.z), 0).r, f.x);
-  return mix(mix(c00, c10, f.y), mix(c01, c11, f.y), f.z);
-}
-
 bool owned(vec3 p) {
   return all(greaterThanEqual(p, params.owned_lo.xyz)) && all(lessThan(p, params.owned_hi.xyz));
 }
 
 // Returns (premultiplied radiance, alpha) of the samples this dispatch owns, and counts them.
-vec4 cast_ray(ivec2 pixel, inout uint samples) {
+vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
   vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
-  vec3 o = ray_origin(params.origin.xyz, params.origin_du.xyz, params.origin_dv.xyz, uv);
-  vec3 d = ray_direction(params.direction.xyz, params.direction_du.xyz, params.direction_dv.xyz, uv);
+  EyeRays rays = params.eye[eye];
+  vec3 o = ray_origin(rays.origin.xyz, rays.origin_du.xyz, rays.origin_dv.xyz, uv);
+  vec3 d = ray_direction(rays.direction.xyz, rays.direction_du.xyz, rays.direction_dv.xyz, uv);
   float t_enter, t_exit, march_enter, march_exit;
   if (!intersect_box(o, d, params.volume_lo.xyz, params.volume_hi.xyz, t_enter, t_exit)) return vec4(0.0);
   if (!intersect_box(o, d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return vec4(0.0);
@@ -93,16 +75,21 @@ void main() {
   if (gl_LocalInvocationIndex == 0) workgroup_samples = 0u;
   barrier();
 
+  // z is the eye: both eyes of a stereo pair share the dispatch, the resident brick and its upload.
+  uint eye = gl_GlobalInvocationID.z;
   ivec2 local = ivec2(gl_GlobalInvocationID.xy);
+  ivec4 footprint = params.footprint[eye];
   uint samples = 0u;
-  if (all(lessThan(local, params.footprint.zw))) {
-    imageStore(radiance_image, local, cast_ray(params.footprint.xy + local, samples));
+  if (all(lessThan(local, footprint.zw))) {
+    ivec2 stored = local + ivec2(0, eye == 0u ? 0 : params.image.w);
+    imageStore(radiance_image, stored, cast_ray(eye, footprint.xy + local, samples));
   }
 
   // One global write per workgroup: the host sums them, which no 32-bit counter could hold for large frames.
   atomicAdd(workgroup_samples, samples);
   barrier();
   if (gl_LocalInvocationIndex == 0) {
-    samples_per_workgroup[gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x] = workgroup_samples;
+    uint group = (gl_WorkGroupID.z * gl_NumWorkGroups.y + gl_WorkGroupID.y) * gl_NumWorkGroups.x + gl_WorkGroupID.x;
+    samples_per_workgroup[group] = workgroup_samples;
   }
 }

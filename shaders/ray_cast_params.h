@@ -10,13 +10,20 @@ using vec4 = glm::vec4;
 using ivec4 = glm::ivec4;
 #endif
 
-struct RayCastParams {
-  vec4 origin;        // xyz: see rays.h for the six camera vectors
+// One eye's rays: see rays.h for the six camera vectors.
+struct EyeRays {
+  vec4 origin;
   vec4 origin_du;
   vec4 origin_dv;
   vec4 direction;
   vec4 direction_du;
   vec4 direction_dv;
+};
+
+struct RayCastParams {
+  EyeRays eye[2];     // a stereo pair renders both eyes in one dispatch; mono uses eye[0]
+  ivec4 footprint[2]; // per eye: xy the first pixel of the rectangle rendered, zw its size
+  ivec4 image;        // xy: one eye's image size in pixels, z: eyes (1 or 2), w: output row of eye 1
   vec4 volume_lo;     // xyz: the whole volume's box; segment lengths are clipped to it
   vec4 volume_hi;
   vec4 owned_lo;      // xyz: samples whose point p has owned_lo <= p < owned_hi belong to this
@@ -25,13 +32,8 @@ struct RayCastParams {
   vec4 march_hi;
   vec4 texture_lo;    // xyz: the resident voxels' box (the brick plus ghost layers)
   vec4 texel_from_world;  // xyz: 1 / that box's extent: texture coordinate = (p - texture_lo) * this
-  vec4 voxel_from_world;  // xyz: 1 / spacing
-  vec4 volume_dims;   // xyz: the whole volume's dims, as floats
-  ivec4 resident_lo;  // xyz: the first resident voxel's index in the whole volume
   vec4 lattice;       // x: step, y: termination depth -ln(T_ert), z: value scale, w: value offset
   vec4 transfer;      // x: n - 1 for an n-texel transfer-function table
-  ivec4 image;        // xy: the whole image's size in pixels
-  ivec4 footprint;    // xy: first pixel of the rectangle this dispatch renders, zw: its size
 };
 
 #ifdef __cplusplus

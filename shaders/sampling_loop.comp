@@ -25,8 +25,9 @@ void main() {
   uint samples = 0u;
   if (all(lessThan(pixel, params.image.xy))) {
     vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
-    vec3 o = ray_origin(params.origin.xyz, params.origin_du.xyz, params.origin_dv.xyz, uv);
-    vec3 d = ray_direction(params.direction.xyz, params.direction_du.xyz, params.direction_dv.xyz, uv);
+    EyeRays rays = params.eye[0];
+    vec3 o = ray_origin(rays.origin.xyz, rays.origin_du.xyz, rays.origin_dv.xyz, uv);
+    vec3 d = ray_direction(rays.direction.xyz, rays.direction_du.xyz, rays.direction_dv.xyz, uv);
     vec3 lo = params.volume_lo.xyz;
     vec3 texture_lo = params.texture_lo.xyz;
     float t_enter, t_exit, sum = 0.0;

@@ -13,6 +13,7 @@ add_executable(strata_unit_tests
   test_brick_partition.cpp
   test_visibility_order.cpp
   test_direct_send.cpp
+  test_strategies.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 gtest_discover_tests(strata_unit_tests DISCOVERY_TIMEOUT 60)
@@ -25,6 +26,7 @@ add_executable(strata_vulkan_tests
   test_analytic_box.cpp
   test_gpu_vs_reference.cpp
   test_multi_device.cpp
+  test_stereo.cpp
   test_gpu_compositor.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)

@@ -53,6 +53,15 @@ check "the survivors' image equals one device's" "$strata" compare "$work/one.ex
 check "stats report the lost device" grep -q '"devices_lost": 1' "$work/lost.json"
 check "four devices, GPU compositing" "$strata" render "${small[@]}" --devices 4 --composite gpu --out "$work/gpu.exr"
 check "GPU compositing equals CPU compositing" "$strata" compare "$work/four.exr" "$work/gpu.exr" --tolerance 1e-6
+# Stereo outputs.
+check "stereo separate writes _left and _right" "$strata" render --width 32 --height 24 --quiet --stereo separate \
+  --out "$work/st.exr"
+check "left eye file" test -s "$work/st_left.exr"
+check "right eye file" test -s "$work/st_right.exr"
+check "stereo multiview" "$strata" render --width 32 --height 24 --quiet --stereo multiview --out "$work/mv.exr"
+check "multiview file has both views" grep -q "right.R" "$work/mv.exr"
+expect_error "multiview needs exr" 2 'multi-view EXR' render --quiet --stereo multiview --out "$work/mv.png"
+expect_error "unknown stereo mode" 2 'stereo' render --quiet --stereo sideways
 STRATA_FAULT=lost:x expect_error "a malformed fault" 2 'STRATA_FAULT' render --width 8 --height 8 --quiet
 
 # Bad input: one line, exit 2, nothing written.

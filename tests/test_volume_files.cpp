@@ -394,6 +394,19 @@ TEST(NetCdf, VariableTimeStepFlipsAndFill) {
   // The fill voxel, file (0, 0, 0, 0), is voxel (0, 1, 2): one range width below lo, v = -1.
   EXPECT_NEAR(step0.normalized(0, 1, 2), -1.0, 1e-5);
   EXPECT_EQ(load(file, {"SALT", 0}).dims, glm::ivec3(4, 2, 3));
+  // A classic file's description says where the raw (big-endian) data is: step 1's first value, file
+  // voxel (1, 0, 0, 0), is 100 at data.offset.
+  EXPECT_EQ(info.data.byte_order, ByteOrder::big);
+  std::ifstream in(file, std::ios::binary);
+  in.seekg(std::streamoff(info.data.file_offset()));
+  std::string raw(4, '\0');
+  in.read(raw.data(), 4);
+  std::reverse(raw.begin(), raw.end());
+  float first;
+  std::memcpy(&first, raw.data(), 4);
+  if constexpr (std::endian::native == std::endian::little) {
+    EXPECT_EQ(first, 100.0f);
+  }
   EXPECT_CONTAINS(load_error(file, {"PRES", 0}), "no variable \"PRES\" with 2 to 4 dimensions; it has TEMP, SALT");
 }
 
@@ -612,6 +625,9 @@ TEST(BadInput, TruncatedAndOverlongData) {
   EXPECT_CONTAINS(load_error(stub), "stub.nii.gz: not a NIfTI file");
   fs::path cut_nii = write_file(dir / "cut.nii", nifti1_header({1, 1, 1}, DT_UINT8, 8, {1, 1, 1}, ByteOrder::little).substr(0, 300));
   EXPECT_CONTAINS(load_error(cut_nii), "cut.nii: truncated: 300 bytes, but the NIfTI header needs 348");
+  fs::path nc = write_netcdf(dir / "t.nc", false);
+  fs::resize_file(nc, fs::file_size(nc) - 20);
+  EXPECT_CONTAINS(load_error(nc, {"TEMP", 0}), "t.nc: truncated: the data of TEMP ends at byte");
   std::string tar = tar_member("main.plist", inv3_plist("int16", shape_2_3_4)) + tar_member("matrix.dat", std::string(48, '\0'));
   std::string inv3 = gzip_bytes(tar);
   EXPECT_CONTAINS(load_error(write_file(dir / "t.inv3", inv3.substr(0, inv3.size() / 2))), "t.inv3: ");
@@ -815,6 +831,9 @@ TEST_F(RealData, OceanTemperatureOneTimeStepWithLandEmpty) {
   EXPECT_EQ(volume.file_info->time_steps, 12);
   EXPECT_EQ(volume.file_info->variable, "TEMP");
   EXPECT_EQ(volume.file_info->flipped, glm::bvec3(false, false, true));  // depth is positive down
+  EXPECT_EQ(volume.file_info->data.byte_order, ByteOrder::big);        // a classic file, raw at an offset
+  // Records interleave TEMP's slab with the TIME coordinate's 8 bytes.
+  EXPECT_EQ(volume.file_info->time_step_bytes, 180u * 90 * 19 * 4 + 8);
   EXPECT_EQ(volume.value_range, glm::dvec2(-2, 30));
   ASSERT_EQ(volume.warnings.size(), 2u);  // uneven depths, and the scene's spacing over the file's
   std::size_t land = 0;

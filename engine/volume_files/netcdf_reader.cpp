@@ -7,6 +7,7 @@
 
 #include <netcdf.h>
 
+#include "netcdf_classic_header.hpp"
 #include "reader_support.hpp"
 #include "scene.hpp"
 
@@ -32,126 +33,6 @@ class NcFile {
  private:
   std::string name_;
   int id_ = -1;
-};
-
-// Where each variable of a classic file sits: `begin` and the bytes of one record (or the whole
-// variable), big-endian.
-struct ClassicVariable {
-  std::string name;
-  std::uint64_t begin = 0, vsize = 0;
-  bool record = false;  // its first dimension is the unlimited one: one slab per record, interleaved
-};
-
-// A classic header walked before nc_open sees it: libnetcdf allocates whatever a header claims (a 4 KB
-// file claiming a billion dimensions of one variable asks for gigabytes), so every count is checked
-// against the bytes left in the file; and libnetcdf reads data past the end of a truncated file as fill
-// values, so each variable's data must lie within the file. Only the first max_checked_header bytes are
-// walked; a longer header is left to the library.
-class ClassicHeader {
- public:
-  ClassicHeader(std::string bytes, std::uint64_t file_size, char version, std::string name)
-      : bytes_(std::move(bytes)), file_size_(file_size), name_(std::move(name)),
-        width_(version == 5 ? 8 : 4), offset_width_(version == 1 ? 4 : 8) {}
-
-  // False if the header goes on past the bytes read (the counts seen so far were sound).
-  bool walk() {
-    try {
-      pos_ = 4;
-      numrecs_ = take(width_);
-      list(0x0A, [&] { name(), dim_lengths_.push_back(take(width_)); });
-      list(0x0C, [&] { attribute(); });
-      list(0x0B, [&] { variable(); });
-      return true;
-    } catch (const Incomplete&) {
-      return false;
-    }
-  }
-  void check_data_in_file() const {
-    bool streaming = numrecs_ == (width_ == 8 ? UINT64_MAX : 0xffffffffu);
-    std::uint64_t recsize = 0;
-    for (const ClassicVariable& v : variables_) recsize += v.record ? v.vsize : 0;
-    for (const ClassicVariable& v : variables_) {
-      if (v.vsize == 0xffffffffu || (v.record && (streaming || numrecs_ == 0))) continue;  // sizes the header cannot say
-      std::uint64_t end = v.begin + (v.record ? (numrecs_ - 1) * recsize : 0) + v.vsize;
-      // The last record of a file with one record variable is not padded to 4 bytes.
-      if (end > file_size_ + 3)
-        throw InputError(name_ + ": truncated: the data of " + v.name + " ends at byte " + std::to_string(end) +
-                         ", but the file has " + std::to_string(file_size_) + " bytes");
-    }
-  }
-  const std::vector<ClassicVariable>& variables() const { return variables_; }
-  std::uint64_t record_bytes() const {
-    std::uint64_t recsize = 0;
-    for (const ClassicVariable& v : variables_) recsize += v.record ? v.vsize : 0;
-    return recsize;
-  }
-
- private:
-  struct Incomplete {};
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(name_ + ": corrupt NetCDF header: " + what + " at byte " + std::to_string(pos_));
-  }
-  std::uint64_t left() const { return file_size_ - std::min(pos_, file_size_); }
-  std::uint64_t take(int width) {
-    if (pos_ + std::uint64_t(width) > bytes_.size()) {
-      if (bytes_.size() < file_size_) throw Incomplete{};
-      fail("the header ends early");
-    }
-    std::uint64_t value = 0;
-    for (int i = 0; i < width; ++i) value = value << 8 | static_cast<unsigned char>(bytes_[std::size_t(pos_++)]);
-    return value;
-  }
-  std::uint64_t count() {
-    std::uint64_t n = take(width_);
-    if (n > left()) fail("a count of " + std::to_string(n) + ", more than the file holds");
-    return n;
-  }
-  std::string skip(std::uint64_t n) {
-    std::uint64_t padded = (n + 3) / 4 * 4;
-    if (padded > left()) fail("an entry longer than the file");
-    if (pos_ + padded > bytes_.size()) throw Incomplete{};
-    std::string text = bytes_.substr(std::size_t(pos_), std::size_t(n));
-    pos_ += padded;
-    return text;
-  }
-  template <class Item>
-  void list(std::uint64_t tag, Item item) {
-    std::uint64_t t = take(4), n = count();
-    if (t == 0 && n == 0) return;
-    if (t != tag) fail("tag " + std::to_string(t) + " where " + std::to_string(tag) + " belongs");
-    for (std::uint64_t i = 0; i < n; ++i) item();
-  }
-  std::string name() { return skip(count()); }
-  void attribute() {
-    name();
-    static const int sizes[] = {0, 1, 1, 2, 4, 4, 8, 1, 2, 4, 8, 8};
-    std::uint64_t type = take(4), n = count();
-    if (type < 1 || type > 11) fail("attribute type " + std::to_string(type));
-    skip(n * std::uint64_t(sizes[type]));
-  }
-  void variable() {
-    ClassicVariable v;
-    v.name = name();
-    std::uint64_t dims = count();
-    for (std::uint64_t i = 0; i < dims; ++i) {
-      std::uint64_t id = take(width_);
-      if (id >= dim_lengths_.size()) fail("dimension id " + std::to_string(id));
-      if (i == 0) v.record = dim_lengths_[std::size_t(id)] == 0;
-    }
-    list(0x0C, [&] { attribute(); });
-    take(4);  // type
-    v.vsize = take(width_);
-    v.begin = take(offset_width_);
-    variables_.push_back(std::move(v));
-  }
-
-  std::string bytes_;
-  std::uint64_t file_size_;
-  std::string name_;
-  int width_, offset_width_;
-  std::uint64_t pos_ = 0, numrecs_ = 0;
-  std::vector<std::uint64_t> dim_lengths_;
-  std::vector<ClassicVariable> variables_;
 };
 
 constexpr std::size_t max_checked_header = std::size_t(1) << 20;

@@ -252,7 +252,8 @@ void RayCaster::ensure_output(int width, int height) {
                                       VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT});
   readback_ = vk::Buffer(device_, VkDeviceSize(width) * VkDeviceSize(height) * sizeof(glm::vec4),
                          VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::MemoryAccess::host_mapped);
-  sample_counts_ = vk::Buffer(device_, VkDeviceSize(group_count(width)) * group_count(height) * sizeof(uint32_t),
+  // Enough for two eyes whose rectangles together fill the output.
+  sample_counts_ = vk::Buffer(device_, 2 * VkDeviceSize(group_count(width)) * group_count(height) * sizeof(uint32_t),
                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryAccess::host_mapped);
   output_width_ = width;
   output_height_ = height;
@@ -269,7 +270,7 @@ void RayCaster::write_output_descriptors(const ResidentBrick& brick) {
   vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);
 }
 
-void RayCaster::record(const ResidentBrick& brick, Rect footprint) {
+void RayCaster::record(const ResidentBrick& brick, std::span<const Rect> footprints) {
   VkCommandBuffer cb = commands_.get();
   commands_.begin();
   // The previous frame's contents are discarded: UNDEFINED -> GENERAL, after the last copy read it.
@@ -278,14 +279,31 @@ void RayCaster::record(const ResidentBrick& brick, Rect footprint) {
                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_for(brick));
   vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &brick.set, 0, nullptr);
-  vkCmdDispatch(cb, group_count(footprint.width), group_count(footprint.height), 1);
+  int most_width = 0, most_height = 0;
+  for (const Rect& f : footprints) most_width = std::max(most_width, f.width), most_height = std::max(most_height, f.height);
+  vkCmdDispatch(cb, group_count(most_width), group_count(most_height), uint32_t(footprints.size()));
   vk::image_barrier(cb, output_image_.get(), VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  region.imageExtent = {uint32_t(footprint.width), uint32_t(footprint.height), 1};
-  vkCmdCopyImageToBuffer(cb, output_image_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), 1, &region);
+  // Each eye's rectangle is copied tightly packed, eye 1's after eye 0's (stored below it).
+  VkBufferImageCopy regions[2] = {};
+  uint32_t count = 0;
+  VkDeviceSize offset = 0;
+  int row = 0;
+  for (const Rect& f : footprints) {
+    if (!f.empty()) {
+      VkBufferImageCopy& region = regions[count++];
+      region.bufferOffset = offset;
+      region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+      region.imageOffset = {0, row, 0};
+      region.imageExtent = {uint32_t(f.width), uint32_t(f.height), 1};
+    }
+    offset += VkDeviceSize(f.area()) * sizeof(glm::vec4);
+    row += f.height;
+  }
+  if (count > 0)
+    vkCmdCopyImageToBuffer(cb, output_image_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), count,
+                           regions);
   // Both the copied pixels and the shader's sample counts are read by the host after the wait.
   vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                      VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
@@ -293,19 +311,23 @@ void RayCaster::record(const ResidentBrick& brick, Rect footprint) {
   commands_.end();
 }
 
-PartialImage RayCaster::render_partial(int brick_handle, const CameraRays& rays, int width, int height,
-                                       Rect footprint, const RenderSettings& settings, FrameTimings* timings) {
+std::vector<PartialImage> RayCaster::render_partials(int brick_handle, std::span<const CameraRays> eyes, int width,
+                                                     int height, std::span<const Rect> footprints,
+                                                     const RenderSettings& settings, FrameTimings* timings) {
   const ResidentBrick& brick = *bricks_.at(std::size_t(brick_handle));
-  PartialImage partial{brick_handle, footprint, {}};
-  if (footprint.empty()) {
-    if (timings != nullptr) *timings = {};
-    return partial;
+  std::vector<PartialImage> partials;
+  int most_width = 0, rows = 0;
+  for (const Rect& f : footprints) {
+    partials.push_back({brick_handle, f, {}});
+    most_width = std::max(most_width, f.width);
+    rows += f.height;
   }
-  shared::RayCastParams params =
-      make_ray_cast_params(brick.info, brick.region, rays, width, height, footprint, settings);
-  ensure_output(footprint.width, footprint.height);
+  if (timings != nullptr) *timings = {};
+  if (most_width == 0 || rows == 0) return partials;
+  shared::RayCastParams params = make_ray_cast_params(brick.info, brick.region, eyes, width, height, footprints, settings);
+  ensure_output(most_width, rows);
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  record(brick, footprint);
+  record(brick, footprints);
 
   auto start = std::chrono::steady_clock::now();
   device_.wait(device_.submit(commands_));
@@ -313,13 +335,25 @@ PartialImage RayCaster::render_partial(int brick_handle, const CameraRays& rays,
   double render_ms = elapsed_ms(start);
 
   start = std::chrono::steady_clock::now();
-  partial.pixels.resize(footprint.area());
-  std::memcpy(partial.pixels.data(), readback_.mapped(), partial.pixels.size() * sizeof(glm::vec4));
+  const glm::vec4* pixels = reinterpret_cast<const glm::vec4*>(readback_.mapped());
+  for (PartialImage& partial : partials) {
+    partial.pixels.assign(pixels, pixels + partial.rect.area());
+    pixels += partial.rect.area();
+  }
+  int most_height = 0;
+  for (const Rect& f : footprints) most_height = std::max(most_height, f.height);
   const auto* counts = reinterpret_cast<const uint32_t*>(sample_counts_.mapped());
-  std::size_t groups = std::size_t(group_count(footprint.width)) * group_count(footprint.height);
+  std::size_t groups = std::size_t(group_count(most_width)) * group_count(most_height) * footprints.size();
   uint64_t samples = std::accumulate(counts, counts + groups, uint64_t(0));
   if (timings != nullptr) *timings = {render_ms, elapsed_ms(start), samples};
-  return partial;
+  return partials;
+}
+
+PartialImage RayCaster::render_partial(int brick_handle, const CameraRays& rays, int width, int height,
+                                       Rect footprint, const RenderSettings& settings, FrameTimings* timings) {
+  return std::move(render_partials(brick_handle, std::span(&rays, 1), width, height, std::span(&footprint, 1),
+                                   settings, timings)
+                       .front());
 }
 
 Image RayCaster::render(const CameraRays& rays, int width, int height, const RenderSettings& settings,

@@ -4,6 +4,7 @@
 // and rendered one dispatch each into partial images. Used from one host thread at a time.
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "camera.hpp"
@@ -49,6 +50,10 @@ class RayCaster {
 
   PartialImage render_partial(int brick, const CameraRays& rays, int width, int height, Rect footprint,
                               const RenderSettings& settings, FrameTimings* timings = nullptr);
+  // Both eyes of a stereo pair in one dispatch (or one eye): a partial per eye, in the eyes' order.
+  std::vector<PartialImage> render_partials(int brick, std::span<const CameraRays> eyes, int width, int height,
+                                            std::span<const Rect> footprints, const RenderSettings& settings,
+                                            FrameTimings* timings = nullptr);
   // Brick 0 over the whole image.
   Image render(const CameraRays& rays, int width, int height, const RenderSettings& settings,
                FrameTimings* timings = nullptr);
@@ -59,7 +64,7 @@ class RayCaster {
   VkPipeline pipeline_for(const ResidentBrick& brick) const;
   void ensure_output(int width, int height);
   void write_output_descriptors(const ResidentBrick& brick);
-  void record(const ResidentBrick& brick, Rect footprint);
+  void record(const ResidentBrick& brick, std::span<const Rect> footprints);
   void warm_up(int brick);
 
   vk::Device& device_;

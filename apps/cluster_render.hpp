@@ -1,0 +1,29 @@
+#pragma once
+// `strata render --mpi` under mpirun: every rank renders its own kd subtree of bricks on its own
+// logical devices, blends them into one layer and composites across ranks with a sort-last strategy
+// (compositor/strategies/) over MPI; rank 0 writes the image and the stats (docs/cluster.md).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "scene.hpp"
+
+namespace strata::app {
+
+struct ClusterRenderRequest {
+  std::vector<std::string> outputs;
+  std::string stats;
+  int frames = 1;
+  bool quiet = false;
+  int devices = 1;  // per rank
+  int bricks_per_device = 1;
+  std::string composite = "auto";  // direct, binary-swap, radix-k, auto
+  int radix_k = 4;
+  std::function<Scene()> prepare_scene;  // may throw InputError: called after MPI is up, on every rank
+};
+
+// MPI_Init to MPI_Finalize. Returns the exit code; bad input (the same on every rank) is reported once,
+// by rank 0; any other failure aborts every rank (MPI_Abort), since the others would wait forever.
+int run_cluster_render(const ClusterRenderRequest& request);
+
+}  // namespace strata::app

@@ -1,0 +1,32 @@
+#pragma once
+// A Communicator that forwards to another and counts what this rank sends: the bytes-sent figure of
+// --stats and `strata bench composite-ranks`, the same for every transport.
+#include <cstdint>
+
+#include "communicator.hpp"
+
+namespace strata {
+
+class CountingCommunicator final : public Communicator {
+ public:
+  explicit CountingCommunicator(Communicator& inner) : inner_(inner) {}
+  int rank() const override { return inner_.rank(); }
+  int size() const override { return inner_.size(); }
+  void send(int to, std::vector<std::byte> message) override {
+    bytes_sent_ += message.size();
+    ++messages_sent_;
+    inner_.send(to, std::move(message));
+  }
+  std::vector<std::byte> receive(int from) override { return inner_.receive(from); }
+
+  uint64_t bytes_sent() const { return bytes_sent_; }
+  uint64_t messages_sent() const { return messages_sent_; }
+  void reset() { bytes_sent_ = messages_sent_ = 0; }
+
+ private:
+  Communicator& inner_;
+  uint64_t bytes_sent_ = 0;
+  uint64_t messages_sent_ = 0;
+};
+
+}  // namespace strata

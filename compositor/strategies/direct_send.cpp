@@ -1,0 +1,17 @@
+// Direct send (IceT's "direct send"; Hsu, "Segmented ray casting", 1993): one round, every active
+// rank owns 1 / P of the image and receives that piece from all the others. The fewest rounds, the
+// most messages (P * (P - 1)): best for few ranks or sparse layers.
+#include "exchange.hpp"
+#include "strategy.hpp"
+
+namespace strata {
+
+Image direct_send_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
+                           int width, int height) {
+  exchange::State state = exchange::begin(communicator, std::move(local), order, width, height);
+  const int factors[] = {int(state.ranks.size())};
+  exchange::rounds(communicator, state, factors);
+  return exchange::gather_on_root(communicator, state, width, height);
+}
+
+}  // namespace strata
