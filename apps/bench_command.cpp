@@ -69,6 +69,8 @@ int run_sampling_bench(const BenchOptions& options) {
 
 // `bench composite`, in bench_composite.cpp.
 Command add_bench_composite(CLI::App& bench);
+// `bench composite-ranks`, in bench_composite_ranks.cpp.
+Command add_bench_composite_ranks(CLI::App& bench);
 
 Command add_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
@@ -81,7 +83,9 @@ Command add_bench_command(CLI::App& app) {
                        "Override the scene's early termination (0: off, the same samples as the loop)");
   sampling->add_option("--frames", options->frames, "Timed frames of each program")->check(CLI::Range(1, 1000));
   Command composite = add_bench_composite(*sub);
-  return {sub, [options, composite] {
+  Command ranks = add_bench_composite_ranks(*sub);
+  return {sub, [options, composite, ranks] {
+            if (ranks.subcommand->parsed()) return ranks.run();
             return composite.subcommand->parsed() ? composite.run() : run_sampling_bench(*options);
           }};
 }

@@ -21,6 +21,7 @@ Command add_info_command(CLI::App& app);
 Command add_bench_command(CLI::App& app);
 Command add_composite_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
+Command add_view_command(CLI::App& app);  // apps/viewer/
 
 // Exit codes: 0 ok, 1 internal or Vulkan failure, 2 bad input (scene, volume, flags), 3 the validation
 // layer reported messages (only with STRATA_VALIDATION=1).

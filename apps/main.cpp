@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Strata: Vulkan compute volume rendering with a sort-last compositor"};
   app.require_subcommand(1);
   Command commands[] = {add_render_command(app), add_composite_command(app), add_compare_command(app),
-                        add_info_command(app), add_bench_command(app)};
+                        add_info_command(app), add_bench_command(app),
+                        add_view_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

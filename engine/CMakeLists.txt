@@ -33,6 +33,7 @@ add_library(strata_engine STATIC
   vulkan/device.cpp
   vulkan/gpu_resources.cpp
   vulkan/ray_caster.cpp
+  vulkan/swapchain.cpp
 )
 target_include_directories(strata_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(strata_engine

@@ -25,6 +25,11 @@ void check_lattice_range(const Volume& volume, const CameraRays& rays, double st
   if (!(step > 0.0) || farthest / step > double(1 << 24))
     throw InputError("render.step: " + std::to_string(step) + " is too small for this view: rays reach " +
                      std::to_string(farthest) + " world units, more than 2^24 steps");
+  double chord = glm::length(volume.extent()) / step + 2.0;
+  if (chord > double(STRATA_MAX_SAMPLES_PER_RAY))
+    throw InputError("render.step: " + std::to_string(step) + " is too small for this volume: a ray through it would " +
+                     "take " + std::to_string(std::llround(chord)) + " samples, more than the ray caster's " +
+                     std::to_string(STRATA_MAX_SAMPLES_PER_RAY));
 }
 
 }  // namespace

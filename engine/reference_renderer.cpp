@@ -74,13 +74,14 @@ struct RayMarcher {
     if (!shared::intersect_box(ray.origin, ray.direction, lo, hi, t_enter, t_exit)) return glm::dvec4(0.0);
     glm::dvec3 radiance(0.0);
     double depth = 0.0;
+    double depth_error = 0.0;
     double transmittance = 1.0;
     double k_first = shared::lattice_index_of(t_enter, step);
     for (double k = k_first; k < k_first + max_samples; k += 1.0) {
       glm::dvec2 segment = shared::lattice_segment(k, k_first, step, t_enter, t_exit);
       glm::dvec3 p = ray.origin + shared::lattice_sample_t(k, step, t_enter, t_exit) * ray.direction;
       glm::dvec4 optical = tf.evaluate(grid.trilinear((p - lo) / spacing - 0.5));
-      shared::accumulate_segment(radiance, depth, transmittance, glm::dvec3(optical), optical.w, segment.y - segment.x);
+      shared::accumulate_segment(radiance, depth, depth_error, transmittance, glm::dvec3(optical), optical.w, segment.y - segment.x);
       ++samples;
       if (segment.y >= t_exit || shared::ray_terminated(depth, stop_depth)) break;
     }

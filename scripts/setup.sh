@@ -7,7 +7,9 @@ packages=(
   cmake ninja-build g++ pkg-config
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers glslang-tools
   libglm-dev libglfw3-dev libopenexr-dev libgtest-dev
+  xvfb xdotool  # the viewer's tests: a virtual X display, and keys and clicks sent to the window
   nlohmann-json3-dev libcli11-dev libpng-dev
+  libopenmpi-dev openmpi-bin
   zlib1g-dev libnifti2-dev libnetcdf-dev netcdf-bin
   clang libclang-rt-14-dev
 )

@@ -31,15 +31,19 @@ STRATA_FN REAL step_alpha(REAL tau) {
 
 // The ray's state is its premultiplied radiance, the optical depth tau accumulated so far, and the
 // transmittance exp(-tau). The depth is a sum, never a running product of (1 - alpha): a product of
-// many factors close to 1 drifts (each rounds by up to half an ulp of 1; over 1e5 steps of thin fog
-// that is a 0.3% error), while a sum keeps full relative precision. The transmittance is recomputed
-// from the depth, one exp per step (the costliest operation after the texture fetch on lavapipe).
+// 1e5 factors 1 - 1e-7 in float is off by 20% (each factor rounds by up to half an ulp of 1). The sum
+// is compensated (Kahan): a plain float sum of 1e5 depths of 1e-7 is still off by 5e-4, because each
+// addition to a running total near 1e-2 rounds by up to 5e-10; with the carried error term it is
+// within 1e-7. The transmittance is recomputed from the depth, one exp per step.
 // A step's weight T_before * alpha is T_before - T_after, which cancels badly when alpha is small;
 // there the series of step_alpha takes over.
-STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL) optical_depth, INOUT(REAL) transmittance,
-                                  REAL3 emission, REAL sigma, REAL length) {
-  REAL tau = sigma * length;
-  optical_depth += tau;
+STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL) optical_depth, INOUT(REAL) depth_error,
+                                  INOUT(REAL) transmittance, REAL3 emission, REAL sigma, REAL length) {
+  PRECISE REAL tau = sigma * length;
+  PRECISE REAL corrected = tau - depth_error;
+  PRECISE REAL sum = optical_depth + corrected;
+  depth_error = (sum - optical_depth) - corrected;
+  optical_depth = sum;
   REAL after = exp(-optical_depth);
   REAL weight = tau < REAL(STRATA_ALPHA_SERIES_LIMIT) ? transmittance * step_alpha(tau) : transmittance - after;
   radiance += emission * weight;

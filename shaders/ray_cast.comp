@@ -33,6 +33,38 @@ bool owned(vec3 p) {
   return all(greaterThanEqual(p, params.owned_lo.xyz)) && all(lessThan(p, params.owned_hi.xyz));
 }
 
+// One ray's march in progress.
+struct March {
+  vec3 radiance;
+  float depth;
+  float depth_error;
+  float transmittance;
+  float segment_start;
+  float k;
+  uint samples;
+};
+
+// Takes sample k and advances; false once the ray is done (past its last sample, or terminated).
+bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, float k_last) {
+  if (m.k > k_last) return false;
+  float step = params.lattice.x;
+  // Carrying the start gives the same values as lattice_segment (see optics.h), one product cheaper.
+  float segment_end = clamp(lattice_segment_end(m.k, step), m.segment_start, t_exit);
+  vec3 p = o + lattice_sample_t(m.k, step, t_enter, t_exit) * d;
+  // A sample of another brick weighs nothing. Branch-free: lavapipe runs a divergent branch around a
+  // texture fetch slower than the fetch itself.
+  bool mine = !kBricked || owned(p);
+  float value = textureLod(volume, (p - params.texture_lo.xyz) * params.texel_from_world.xyz, 0.0).r *
+                    params.lattice.z + params.lattice.w;
+  vec4 optical = transfer_function_at(value);
+  accumulate_segment(m.radiance, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
+                     mine ? segment_end - m.segment_start : 0.0);
+  m.samples += mine ? 1u : 0u;
+  m.segment_start = segment_end;
+  m.k += 1.0;
+  return !ray_terminated(m.depth, params.lattice.y);
+}
+
 // Returns (premultiplied radiance, alpha) of the samples this dispatch owns, and counts them.
 vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
   vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
@@ -44,31 +76,22 @@ vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
   if (!intersect_box(o, d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return vec4(0.0);
 
   float step = params.lattice.x;
-  vec3 radiance = vec3(0.0);
-  float depth = 0.0;
-  float transmittance = 1.0;
   float k_first = lattice_index_of(t_enter, step);
   // The samples that can lie in the brick: from one before the march box's entry to one after its
-  // exit (the ownership test below is exact; this range only bounds the work).
+  // exit (the ownership test is exact; this range only bounds the work).
   float k = max(k_first, lattice_index_of(max(march_enter, t_enter), step) - 1.0);
   float k_last = min(lattice_index_of(t_exit, step), lattice_index_of(march_exit, step) + 1.0);
-  float segment_start = lattice_segment(k, k_first, step, t_enter, t_exit).x;
-  for (; k <= k_last; k += 1.0) {
-    // Carrying the start gives the same values as lattice_segment (see optics.h), one product cheaper.
-    float segment_end = clamp(lattice_segment_end(k, step), segment_start, t_exit);
-    vec3 p = o + lattice_sample_t(k, step, t_enter, t_exit) * d;
-    // A sample of another brick weighs nothing. Branch-free: lavapipe runs a divergent branch
-    // around a texture fetch slower than the fetch itself.
-    bool mine = !kBricked || owned(p);
-    float value = textureLod(volume, (p - params.texture_lo.xyz) * params.texel_from_world.xyz, 0.0).r * params.lattice.z +
-                  params.lattice.w;
-    vec4 optical = transfer_function_at(value);
-    accumulate_segment(radiance, depth, transmittance, optical.rgb, optical.a, mine ? segment_end - segment_start : 0.0);
-    samples += mine ? 1u : 0u;
-    if (ray_terminated(depth, params.lattice.y)) break;
-    segment_start = segment_end;
+  March m = March(vec3(0.0), 0.0, 0.0, 1.0, lattice_segment(k, k_first, step, t_enter, t_exit).x, k, 0u);
+  // Four samples an iteration: llvmpipe ends a shader's loops after 65535 iterations in all (its guard
+  // against runaway shaders), so one sample an iteration would cut rays of more than 65535 samples
+  // short; ray_cast_setup.cpp refuses steps that need more than this loop allows.
+  for (int i = 0; i < STRATA_MAX_MARCH_ITERATIONS; ++i) {
+    if (!march_sample(m, o, d, t_enter, t_exit, k_last) || !march_sample(m, o, d, t_enter, t_exit, k_last) ||
+        !march_sample(m, o, d, t_enter, t_exit, k_last) || !march_sample(m, o, d, t_enter, t_exit, k_last))
+      break;
   }
-  return vec4(radiance, step_alpha(depth));
+  samples += m.samples;
+  return vec4(m.radiance, step_alpha(m.depth));
 }
 
 void main() {

@@ -11,6 +11,11 @@ using ivec4 = glm::ivec4;
 #endif
 
 // One eye's rays: see rays.h for the six camera vectors.
+// The ray caster takes four samples per loop iteration and at most this many iterations (llvmpipe's
+// limit on a shader's loop iterations is 65535): 262,136 samples per ray.
+#define STRATA_MAX_MARCH_ITERATIONS 65534
+#define STRATA_MAX_SAMPLES_PER_RAY (4 * STRATA_MAX_MARCH_ITERATIONS)
+
 struct EyeRays {
   vec4 origin;
   vec4 origin_du;

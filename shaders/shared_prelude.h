@@ -20,6 +20,7 @@
 #define REAL4 glm::vec<4, real>
 #define INOUT(T) T&
 #define OUT(T) T&
+#define PRECISE  // C++ compilers do not reassociate floating point unless told to (no -ffast-math here)
 #define STRATA_NAMESPACE_BEGIN namespace strata::shared { \
   using glm::clamp; using glm::cross; using glm::dot; using glm::exp; using glm::floor; \
   using glm::max; using glm::min; using glm::normalize;
@@ -32,6 +33,7 @@
 #define REAL4 vec4
 #define INOUT(T) inout T
 #define OUT(T) out T
+#define PRECISE precise  // keeps the compensated sum from being simplified away
 #define STRATA_NAMESPACE_BEGIN
 #define STRATA_NAMESPACE_END
 #endif

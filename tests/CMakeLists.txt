@@ -53,3 +53,18 @@ set_tests_properties(fetch_real_data PROPERTIES FIXTURES_SETUP real_data TIMEOUT
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh $<TARGET_FILE:strata>
          ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+
+# The cluster renderer under mpirun on this machine: every rank count and strategy against one device.
+add_test(NAME mpi_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(mpi_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 900)
+
+# The viewer: its host-side parts (CPU), and `strata view` end to end under Xvfb with validation on
+# (viewer_tests.sh; it fails when xvfb-run is missing). png_diff compares its 8-bit screenshots.
+add_executable(strata_viewer_tests test_viewer_parts.cpp)
+target_link_libraries(strata_viewer_tests PRIVATE strata_viewer GTest::gtest_main)
+gtest_discover_tests(strata_viewer_tests DISCOVERY_TIMEOUT 60)
+add_executable(png_diff png_diff.cpp)
+target_link_libraries(png_diff PRIVATE strata_engine)
+add_test(NAME viewer_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_tests.sh $<TARGET_FILE:strata>
+         $<TARGET_FILE:png_diff>)
+set_tests_properties(viewer_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)

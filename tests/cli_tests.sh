@@ -51,7 +51,7 @@ check "a lost device is survived" env STRATA_FAULT=device-lost:2 "$strata" rende
   --out "$work/lost.exr" --stats "$work/lost.json"
 check "the survivors' image equals one device's" "$strata" compare "$work/one.exr" "$work/lost.exr" --tolerance 1e-5
 check "stats report the lost device" grep -q '"devices_lost": 1' "$work/lost.json"
-check "four devices, GPU compositing" "$strata" render "${small[@]}" --devices 4 --composite gpu --out "$work/gpu.exr"
+check "four devices, GPU compositing" "$strata" render "${small[@]}" --devices 4 --blend gpu --out "$work/gpu.exr"
 check "GPU compositing equals CPU compositing" "$strata" compare "$work/four.exr" "$work/gpu.exr" --tolerance 1e-6
 # Stereo outputs.
 check "stereo separate writes _left and _right" "$strata" render --width 32 --height 24 --quiet --stereo separate \
@@ -62,6 +62,8 @@ check "stereo multiview" "$strata" render --width 32 --height 24 --quiet --stere
 check "multiview file has both views" grep -q "right.R" "$work/mv.exr"
 expect_error "multiview needs exr" 2 'multi-view EXR' render --quiet --stereo multiview --out "$work/mv.png"
 expect_error "unknown stereo mode" 2 'stereo' render --quiet --stereo sideways
+expect_error "the old --composite gpu is now --blend gpu" 2 'composite' render --width 8 --height 8 --composite gpu
+expect_error "--blend gpu is refused with --mpi" 2 'blend gpu: not supported with --mpi' render --mpi --blend gpu
 STRATA_FAULT=lost:x expect_error "a malformed fault" 2 'STRATA_FAULT' render --width 8 --height 8 --quiet
 
 # Bad input: one line, exit 2, nothing written.

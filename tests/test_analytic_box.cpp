@@ -81,5 +81,23 @@ TEST_F(AnalyticBox, HighExtinctionSaturatesWithoutNaN) {
   EXPECT_LE(worst_error(caster, scene, volume), 1e-4);
 }
 
+TEST_F(AnalyticBox, ThinFogOverAHundredThousandStepsOnTheGpu) {
+  // sigma d = 1e-7 over 1e5 steps: the opacity must match the closed form to 1e-5 relative, which
+  // takes the compensated depth sum of optics.h (a plain float sum is off by 5e-4 here).
+  Scene scene = testing::constant_box_scene({1.0, 1.0, 1.0}, 5e-3);
+  scene.camera.projection = Projection::orthographic;
+  scene.camera.eye = {0.0, -4.0, 0.0};
+  scene.camera.ortho_height = 1.0;
+  scene.width = scene.height = 4;
+  scene.render.step = 2e-5;
+  Volume volume = make_volume(scene);
+  RayCaster caster(testing::test_device(), volume, scene.transfer_function);
+  FrameTimings timings;
+  Image image = caster.render(camera_rays(scene.camera, 4, 4), 4, 4, scene.render, &timings);
+  EXPECT_GE(timings.samples, 16u * 100000u);
+  double exact = -std::expm1(-5e-3 * 2.0);
+  for (const glm::vec4& pixel : image.pixels) EXPECT_NEAR(pixel.a / exact, 1.0, 1e-5);
+}
+
 }  // namespace
 }  // namespace strata

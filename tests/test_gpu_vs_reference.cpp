@@ -40,25 +40,25 @@ Comparison compare_with_reference(const Scene& scene) {
 
 using GpuVsReference = testing::VulkanTest;
 
-// Measured on lavapipe (Mesa 22.3): 8-bit volumes differ from the reference by up to about 1e-2 on
-// the same lattice because lavapipe filters UNORM8 textures with 8-bit interpolation weights; 16-bit
-// and float volumes are filtered in float and agree to about 5e-5.
+// Measured on lavapipe (Mesa 22.3). 8-bit volumes are stored as R16 (see VolumeStorage), so every
+// format is filtered in float and agrees with the reference to about 1e-4 on the same lattice; with R8,
+// lavapipe's 8-bit filter weights made that 9e-3.
 TEST_F(GpuVsReference, MarschnerLobb) {
   Comparison c = compare_with_reference(testing::marschner_lobb_scene(64, 96));
-  EXPECT_LT(c.same_lattice.max_abs, 1.5e-2);  // measured 8.8e-3
-  EXPECT_LT(c.same_lattice.rmse, 1e-3);       // measured 5.2e-4
-  EXPECT_LT(c.converged.max_abs, 2.5e-2);     // measured 1.3e-2
-  EXPECT_LT(c.converged.rmse, 1.5e-3);        // measured 7.4e-4
+  EXPECT_LT(c.same_lattice.max_abs, 2e-4);  // measured 3.7e-5
+  EXPECT_LT(c.same_lattice.rmse, 1e-5);     // measured 1.1e-6
+  EXPECT_LT(c.converged.max_abs, 2e-2);     // measured 9.2e-3
+  EXPECT_LT(c.converged.rmse, 1e-3);        // measured 5.5e-4
 }
 
 TEST_F(GpuVsReference, DefaultScene) {
   Scene scene = default_scene();
   scene.width = scene.height = 128;
   Comparison c = compare_with_reference(scene);
-  EXPECT_LT(c.same_lattice.max_abs, 3e-2);  // measured 1.8e-2
-  EXPECT_LT(c.same_lattice.rmse, 2e-3);     // measured 1.1e-3
-  EXPECT_LT(c.converged.max_abs, 3e-2);     // measured 1.9e-2
-  EXPECT_LT(c.converged.rmse, 2.5e-3);      // measured 1.3e-3
+  EXPECT_LT(c.same_lattice.max_abs, 5e-4);  // measured 1.2e-4
+  EXPECT_LT(c.same_lattice.rmse, 1e-5);     // measured 2.0e-6
+  EXPECT_LT(c.converged.max_abs, 2e-2);     // measured 8.4e-3
+  EXPECT_LT(c.converged.rmse, 1e-3);        // measured 5.3e-4
 }
 
 // A voxelized sphere has no exact chord (trilinear filtering blurs its edge over a voxel), so the

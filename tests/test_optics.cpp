@@ -44,8 +44,9 @@ TEST(AccumulateSegment, HomogeneousSegmentsSumToTheClosedForm) {
   const glm::dvec3 color(0.2, 0.5, 0.9);
   for (int n : {1, 2, 7, 100, 10000}) {
     glm::dvec3 radiance(0.0);
-    double depth = 0.0, transmittance = 1.0;
-    for (int i = 0; i < n; ++i) shared::accumulate_segment(radiance, depth, transmittance, color, sigma, length / n);
+    double depth = 0.0, error = 0.0, transmittance = 1.0;
+    for (int i = 0; i < n; ++i)
+      shared::accumulate_segment(radiance, depth, error, transmittance, color, sigma, length / n);
     double expected = 1.0 - std::exp(-sigma * length);
     EXPECT_NEAR(shared::step_alpha(depth), expected, 1e-12) << n;
     EXPECT_NEAR(radiance.z, color.z * expected, 1e-12) << n;
@@ -54,12 +55,29 @@ TEST(AccumulateSegment, HomogeneousSegmentsSumToTheClosedForm) {
 
 TEST(AccumulateSegment, FrontToBackOrderMatters) {
   glm::vec3 radiance(0.0f);
-  float depth = 0.0f, transmittance = 1.0f;
-  shared::accumulate_segment(radiance, depth, transmittance, glm::vec3(1, 0, 0), 1e3f, 1.0f);  // opaque red in front
-  shared::accumulate_segment(radiance, depth, transmittance, glm::vec3(0, 1, 0), 1e3f, 1.0f);  // hidden green
+  float depth = 0.0f, error = 0.0f, transmittance = 1.0f;
+  shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(1, 0, 0), 1e3f, 1.0f);  // opaque red
+  shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(0, 1, 0), 1e3f, 1.0f);  // hidden green
   EXPECT_NEAR(radiance.r, 1.0f, 1e-6f);
   EXPECT_NEAR(radiance.g, 0.0f, 1e-6f);
   EXPECT_TRUE(std::isfinite(depth));
+}
+
+TEST(AccumulateSegment, ThinFogOverAHundredThousandStepsMatchesTheClosedForm) {
+  // sigma d = 1e-7 over 1e5 steps, in float as the shader runs it.
+  float depth = 0.0f, error = 0.0f, transmittance = 1.0f;
+  glm::vec3 radiance(0.0f);
+  for (int i = 0; i < 100000; ++i)
+    shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(1.0f), 1e-2f, 1e-5f);
+  double tau = 1e5 * double(1e-2f * 1e-5f);
+  double exact = -std::expm1(-tau);
+  EXPECT_NEAR(shared::step_alpha(depth) / exact, 1.0, 1e-5);
+  EXPECT_NEAR(radiance.r / exact, 1.0, 1e-3);  // the radiance sum is not compensated: about 5e-4
+  // What the compensation and the depth state avoid:
+  float naive_depth = 0.0f, product = 1.0f;
+  for (int i = 0; i < 100000; ++i) naive_depth += 1e-2f * 1e-5f, product *= 1.0f - 1e-2f * 1e-5f;
+  EXPECT_GT(std::abs(shared::step_alpha(naive_depth) / exact - 1.0), 1e-4);
+  EXPECT_GT(std::abs((1.0f - product) / exact - 1.0), 1e-2);
 }
 
 TEST(Lattice, IndexOwnsTheSegmentAroundIt) {

@@ -50,7 +50,7 @@ void CommandBuffer::begin() {
 
 void CommandBuffer::end() { STRATA_VK(vkEndCommandBuffer(buffer_)); }
 
-Device::Device(const Instance& instance, std::size_t physical_device_index) {
+Device::Device(const Instance& instance, std::size_t physical_device_index, std::vector<std::string> extensions) {
   const auto& devices = instance.physical_devices();
   if (devices.empty())
     throw std::runtime_error("no Vulkan device found (on Debian, install mesa-vulkan-drivers for lavapipe)");
@@ -76,6 +76,10 @@ Device::Device(const Instance& instance, std::size_t physical_device_index) {
   VkDeviceCreateInfo create{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features12};
   create.queueCreateInfoCount = 1;
   create.pQueueCreateInfos = &queue;
+  std::vector<const char*> extension_names;
+  for (const std::string& name : extensions) extension_names.push_back(name.c_str());
+  create.enabledExtensionCount = uint32_t(extension_names.size());
+  create.ppEnabledExtensionNames = extension_names.data();
   STRATA_VK(vkCreateDevice(physical_, &create, nullptr, &device_));
   vkGetDeviceQueue(device_, compute_family_, 0, &compute_queue_);
 
@@ -105,18 +109,25 @@ Device::~Device() {
 
 CommandBuffer Device::allocate_command_buffer() const { return CommandBuffer(device_, command_pool_.get()); }
 
-SyncPoint Device::submit(const CommandBuffer& commands) {
-  VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-  signal.semaphore = timeline_.get();
-  signal.value = last_submitted_ + 1;
-  signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+SyncPoint Device::submit(const CommandBuffer& commands) { return submit(commands, {}, {}); }
+
+SyncPoint Device::submit(const CommandBuffer& commands, std::span<const VkSemaphoreSubmitInfo> waits,
+                         std::span<const VkSemaphoreSubmitInfo> signals) {
+  VkSemaphoreSubmitInfo timeline{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+  timeline.semaphore = timeline_.get();
+  timeline.value = last_submitted_ + 1;
+  timeline.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  std::vector<VkSemaphoreSubmitInfo> signal(signals.begin(), signals.end());
+  signal.push_back(timeline);
   VkCommandBufferSubmitInfo buffer{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
   buffer.commandBuffer = commands.get();
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+  submit.waitSemaphoreInfoCount = uint32_t(waits.size());
+  submit.pWaitSemaphoreInfos = waits.data();
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &buffer;
-  submit.signalSemaphoreInfoCount = 1;
-  submit.pSignalSemaphoreInfos = &signal;
+  submit.signalSemaphoreInfoCount = uint32_t(signal.size());
+  submit.pSignalSemaphoreInfos = signal.data();
   STRATA_VK(vkQueueSubmit2(compute_queue_, 1, &submit, VK_NULL_HANDLE));
   return SyncPoint{++last_submitted_};
 }

@@ -3,7 +3,9 @@
 // Submissions return a SyncPoint (a timeline value); waits and read-backs take one. A Device is used
 // from one host thread at a time.
 #include <cstdint>
+#include <span>
 #include <string>
+#include <vector>
 
 #include <vulkan/vulkan.h>
 
@@ -36,7 +38,8 @@ class CommandBuffer {
 
 class Device {
  public:
-  Device(const Instance& instance, std::size_t physical_device_index);
+  // `extensions`: device extensions beyond Strata's own (VK_KHR_swapchain for a viewer that presents).
+  Device(const Instance& instance, std::size_t physical_device_index, std::vector<std::string> extensions = {});
   ~Device();
   Device(const Device&) = delete;
   Device& operator=(const Device&) = delete;
@@ -45,11 +48,15 @@ class Device {
   VkPhysicalDevice physical() const { return physical_; }
   const std::string& name() const { return name_; }
   uint32_t compute_family() const { return compute_family_; }
+  VkQueue compute_queue() const { return compute_queue_; }
   const VkPhysicalDeviceLimits& limits() const { return properties_.limits; }
 
   CommandBuffer allocate_command_buffer() const;
   // Submits on the compute queue; the returned point is reached when the work has finished.
   SyncPoint submit(const CommandBuffer& commands);
+  // The same, also waiting for and signalling binary semaphores (a swapchain's acquire and present).
+  SyncPoint submit(const CommandBuffer& commands, std::span<const VkSemaphoreSubmitInfo> waits,
+                   std::span<const VkSemaphoreSubmitInfo> signals);
   void wait(SyncPoint point) const;
   // A memory type among type_bits with all of `required`; throws if there is none.
   uint32_t memory_type(uint32_t type_bits, VkMemoryPropertyFlags required) const;

@@ -73,16 +73,18 @@ Instance::Instance(InstanceCreateInfo info)
   features.pEnabledValidationFeatures = enables;
 
   const char* layers[] = {kValidationLayer};
-  const char* extensions[] = {VK_EXT_DEBUG_UTILS_EXTENSION_NAME};
+  std::vector<const char*> extensions;
+  for (const std::string& name : info.extensions) extensions.push_back(name.c_str());
   VkInstanceCreateInfo create{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   create.pApplicationInfo = &app;
   if (validation_) {
     create.pNext = &features;
     create.enabledLayerCount = 1;
     create.ppEnabledLayerNames = layers;
-    create.enabledExtensionCount = 1;
-    create.ppEnabledExtensionNames = extensions;
+    extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
+  create.enabledExtensionCount = uint32_t(extensions.size());
+  create.ppEnabledExtensionNames = extensions.data();
   STRATA_VK(vkCreateInstance(&create, nullptr, &instance_));
   if (validation_) create_messenger();
   enumerate_physical_devices();

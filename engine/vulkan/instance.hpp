@@ -12,6 +12,9 @@ namespace strata::vk {
 
 struct InstanceCreateInfo {
   bool validation = false;  // also turned on by STRATA_VALIDATION=1 in the environment
+  // Instance extensions beyond Strata's own, e.g. VK_KHR_surface and the window system's surface
+  // extension for a viewer that presents.
+  std::vector<std::string> extensions;
 };
 
 struct PhysicalDeviceInfo {

@@ -1,0 +1,93 @@
+#include "viewer/frame_loop.hpp"
+
+#include "viewer/display_pixels.hpp"
+
+namespace strata::viewer {
+namespace {
+
+constexpr glm::dvec2 kOrbitPerFrame{8.0, 0.0};  // pixels of left drag: 2 degrees a frame
+
+StereoMode next_stereo_mode(StereoMode mode, const Camera& camera) {
+  if (camera.projection != Projection::perspective) return StereoMode::mono;  // no eye point, no parallax
+  switch (mode) {
+    case StereoMode::mono: return StereoMode::side_by_side;
+    case StereoMode::side_by_side: return StereoMode::anaglyph;
+    default: return StereoMode::mono;
+  }
+}
+
+}  // namespace
+
+FrameLoop::FrameLoop(Window& window, Presenter& presenter, ViewRenderer& renderer, const Scene& scene,
+                     StereoMode mode, LoopOptions options)
+    : window_(window),
+      presenter_(presenter),
+      renderer_(renderer),
+      scene_(scene),
+      options_(options),
+      controller_(scene.camera),
+      mode_(mode),
+      settings_(scene.render) {}
+
+const FrameTimer& FrameLoop::run() {
+  bool last_was_half = false;
+  while (!window_.should_close() && (options_.frames == 0 || timer_.frames() < options_.frames)) {
+    // Sleep only when there is nothing to draw: no benchmark frames, no change, nothing to refine.
+    const bool idle = options_.frames == 0 && !redraw_ && !last_was_half;
+    bool moved = apply(window_.poll(idle));
+    if (options_.orbit) {
+      controller_.orbit(kOrbitPerFrame);
+      moved = true;
+    }
+    if (!moved && !redraw_ && !last_was_half && options_.frames == 0) continue;
+    const bool last = options_.frames > 0 && timer_.frames() + 1 == options_.frames;
+    if (!draw(moved, last && options_.keep_last)) {  // resized: draw again at the new size
+      redraw_ = true;
+      continue;
+    }
+    last_was_half = moved;
+    redraw_ = false;
+  }
+  return timer_;
+}
+
+bool FrameLoop::apply(const InputEvents& input) {
+  for (unsigned codepoint : input.typed) on_typed(codepoint);
+  if (input.orbit != glm::dvec2(0.0)) controller_.orbit(input.orbit);
+  if (input.pan != glm::dvec2(0.0)) controller_.pan(input.pan, int(presenter_.extent().height));
+  if (input.zoom != 0.0) controller_.zoom(input.zoom);
+  return input.orbit != glm::dvec2(0.0) || input.pan != glm::dvec2(0.0) || input.zoom != 0.0;
+}
+
+void FrameLoop::on_typed(unsigned codepoint) {
+  redraw_ = true;
+  switch (codepoint) {
+    case 's': case 'S': mode_ = next_stereo_mode(mode_, controller_.camera()); break;
+    case '[': settings_.step *= 0.5; break;
+    case ']': settings_.step *= 2.0; break;
+    case 't': case 'T': renderer_.next_transfer_function(); break;
+    // Space (play/pause) and '.' (one step) are for time-varying scenes; a scene has one time step
+    // today, so they change nothing. They are kept here so that the keys are taken when it has more.
+    case ' ': case '.': break;
+    default: redraw_ = false;
+  }
+}
+
+bool FrameLoop::draw(bool half_resolution, bool read_back) {
+  timer_.start_frame();
+  const VkExtent2D extent = presenter_.extent();
+  const ViewRequest request{controller_.camera(), mode_, int(extent.width), int(extent.height),
+                            half_resolution ? 2 : 1, settings_};
+  const Image& image = renderer_.render(request);
+  const vk::PixelOrder order = presenter_.format().order;
+  auto fill = [&](std::byte* pixels) {
+    encode_for_display(image, scene_.render.background, order, int(extent.width), int(extent.height), pixels);
+  };
+  if (!presenter_.present(fill, read_back, window_.framebuffer_size())) return false;
+  timer_.end_frame();
+  window_.set_title(window_title({timer_.recent_ms(), to_string(mode_), renderer_.transfer_function_name(),
+                                  settings_.step, half_resolution}));
+  return true;
+}
+
+}  // namespace strata::viewer

@@ -1,0 +1,44 @@
+#pragma once
+// The viewer's loop: gather input, move the camera, render (at half resolution while the camera
+// moves, then once more at full resolution when it stops), present, and put the frame time in the
+// title. With nothing moving and nothing to refine it sleeps until the next event.
+#include "scene.hpp"
+#include "viewer/frame_timer.hpp"
+#include "viewer/orbit_controller.hpp"
+#include "viewer/presenter.hpp"
+#include "viewer/view_renderer.hpp"
+#include "viewer/window.hpp"
+
+namespace strata::viewer {
+
+struct LoopOptions {
+  int frames = 0;        // stop after this many frames (0: when the window closes), drawing every one
+  bool orbit = false;    // turn the camera a little every frame, as a left drag would (the benchmark)
+  bool keep_last = false;  // read the last frame back from the swapchain image for a screenshot
+};
+
+class FrameLoop {
+ public:
+  FrameLoop(Window& window, Presenter& presenter, ViewRenderer& renderer, const Scene& scene, StereoMode mode,
+            LoopOptions options);
+  // Returns the frame timings once the window closes or options.frames frames are drawn.
+  const FrameTimer& run();
+
+ private:
+  bool apply(const InputEvents& input);  // true when the camera moved
+  void on_typed(unsigned codepoint);
+  bool draw(bool half_resolution, bool read_back);
+
+  Window& window_;
+  Presenter& presenter_;
+  ViewRenderer& renderer_;
+  const Scene& scene_;
+  LoopOptions options_;
+  OrbitController controller_;
+  StereoMode mode_;
+  RenderSettings settings_;
+  bool redraw_ = true;  // something other than the camera changed: draw at full resolution
+  FrameTimer timer_;
+};
+
+}  // namespace strata::viewer

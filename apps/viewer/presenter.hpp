@@ -1,0 +1,60 @@
+#pragma once
+// Puts host-made frames on the screen: each frame's bytes go into a host-visible staging buffer and
+// are copied into the acquired swapchain image, which is then presented. Two frames in flight, each
+// with its own staging buffer, command buffer and acquire semaphore; the host waits on the device's
+// timeline for a slot's previous use (never for the whole queue). Optionally the presented image is
+// copied back out of the swapchain image, for screenshots.
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "vulkan/device.hpp"
+#include "vulkan/gpu_resources.hpp"
+#include "vulkan/swapchain.hpp"
+
+namespace strata::viewer {
+
+struct Screenshot {
+  int width = 0, height = 0;
+  vk::PixelOrder order = vk::PixelOrder::bgra;
+  std::vector<std::byte> pixels;  // width * height * 4
+};
+
+class Presenter {
+ public:
+  Presenter(vk::Device& device, VkSurfaceKHR surface, VkExtent2D wanted);
+  ~Presenter();
+  Presenter(const Presenter&) = delete;
+  Presenter& operator=(const Presenter&) = delete;
+
+  VkExtent2D extent() const { return swapchain_->extent(); }
+  const vk::SwapchainFormat& format() const { return swapchain_->format(); }
+  VkPresentModeKHR present_mode() const { return swapchain_->present_mode(); }
+
+  // `fill` writes extent().width * extent().height * 4 bytes. Returns false when the window changed
+  // size: the swapchain was made anew for `wanted` and the frame should be made again at the new size.
+  using Fill = std::function<void(std::byte* pixels)>;
+  bool present(const Fill& fill, bool read_back, VkExtent2D wanted);
+  // The image of the last present() with read_back, as it is in the swapchain image.
+  const Screenshot& screenshot() const;
+
+ private:
+  struct Slot;
+  void make_slots();
+  void recreate(VkExtent2D wanted);
+  void record(Slot& slot, VkImage image, bool read_back) const;
+  void wait_until_presents_are_done() const;
+  void keep_screenshot(const Slot& slot);
+
+  vk::Device& device_;
+  VkSurfaceKHR surface_;
+  std::unique_ptr<vk::Swapchain> swapchain_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+  std::vector<vk::Owned<VkSemaphore>> ready_;  // per swapchain image: the copy is done, present it
+  std::size_t frame_ = 0;
+  std::optional<Screenshot> screenshot_;
+};
+
+}  // namespace strata::viewer

@@ -1,0 +1,113 @@
+// strata view: the interactive viewer (docs/viewer.md). A GLFW window presenting through a Vulkan
+// swapchain, rendering with the same devices and compositor as `strata render`.
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+#include "commands.hpp"
+#include "image_files.hpp"
+#include "scene.hpp"
+#include "viewer/display_pixels.hpp"
+#include "viewer/frame_loop.hpp"
+#include "vulkan/device.hpp"
+
+namespace strata::app {
+namespace {
+
+struct ViewOptions {
+  std::string scene;
+  std::optional<int> width, height;
+  std::optional<double> step;
+  int devices = 1;
+  int bricks_per_device = 1;
+  int frames = 0;
+  std::string screenshot;
+  std::string stereo = "mono";
+  std::optional<double> eye_separation, convergence;
+  bool orbit = false;
+  bool quiet = false;
+};
+
+Scene prepared_scene(const ViewOptions& options) {
+  Scene scene = options.scene.empty() ? default_scene() : load_scene_file(options.scene);
+  if (options.width) scene.width = *options.width;
+  if (options.height) scene.height = *options.height;
+  if (options.step) scene.render.step = *options.step;
+  scene.stereo.mode = parse_stereo_mode(options.stereo);
+  if (options.eye_separation) scene.stereo.eye_separation = *options.eye_separation;
+  if (options.convergence) scene.stereo.convergence = *options.convergence;
+  if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
+    throw InputError("--stereo: stereo needs a perspective camera");
+  if (!options.screenshot.empty() && options.frames == 0)
+    throw InputError("--screenshot: needs --frames N (the screenshot is the last of N frames)");
+  if (options.orbit && options.frames == 0) throw InputError("--orbit: needs --frames N");
+  return scene;
+}
+
+void report(const viewer::FrameTimer& timer, const viewer::Presenter& presenter, const ViewOptions& options) {
+  if (options.quiet || options.frames == 0) return;
+  const VkExtent2D extent = presenter.extent();
+  std::cout << "view: " << timer.frames() << " frames at " << extent.width << "x" << extent.height
+            << (options.orbit ? ", orbiting (half resolution while moving)" : ", still") << ": "
+            << timer.fps_after_first() << " fps after the first frame\n";
+}
+
+// Everything that lives between the instance and the window: the surface, the presenting device,
+// the renderer and the loop. Returns once the loop is done; the screenshot is written before.
+void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& scene, const ViewOptions& options) {
+  Volume volume = make_volume(scene);
+  vk::Surface surface = window.create_surface(instance);
+  vk::Device device(instance, 0, {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
+  viewer::Presenter presenter(device, surface.get(), window.framebuffer_size());
+  MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
+  viewer::ViewRenderer renderer(instance, scene, volume, devices);
+  viewer::LoopOptions loop{options.frames, options.orbit, !options.screenshot.empty()};
+  viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop);
+  const viewer::FrameTimer& timer = frames.run();
+  report(timer, presenter, options);
+  if (options.screenshot.empty()) return;
+  const viewer::Screenshot& shot = presenter.screenshot();
+  write_png(viewer::decode_display_pixels(shot.pixels.data(), shot.order, shot.width, shot.height),
+            glm::dvec4(0.0), options.screenshot);
+  if (!options.quiet) std::cout << "wrote " << options.screenshot << "\n";
+}
+
+int run_view(const ViewOptions& options) {
+  Scene scene = prepared_scene(options);
+  if (!options.screenshot.empty() && std::filesystem::path(options.screenshot).extension() != ".png")
+    throw InputError("--screenshot " + options.screenshot + ": the screenshot is a PNG; use a .png name");
+  viewer::Window window(scene.width, scene.height, "strata view");
+  vk::Instance instance({.extensions = viewer::Window::required_instance_extensions()});
+  view_in(window, instance, scene, options);
+  return validation_exit_code(instance);  // after every Vulkan object but the instance is gone
+}
+
+}  // namespace
+
+Command add_view_command(CLI::App& app) {
+  auto options = std::make_shared<ViewOptions>();
+  CLI::App* sub = app.add_subcommand("view", "Interactive viewer: a window, mouse orbit, zoom and pan (docs/viewer.md)");
+  sub->add_option("--scene", options->scene, "Scene file (JSON); without it, the built-in default scene")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--width", options->width, "Window width in pixels")->check(CLI::Range(1, 16384));
+  sub->add_option("--height", options->height, "Window height in pixels")->check(CLI::Range(1, 16384));
+  sub->add_option("--step", options->step, "Distance between samples along a ray, world units")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--devices", options->devices, "Logical devices, as for strata render")->check(CLI::Range(1, 64));
+  sub->add_option("--bricks-per-device", options->bricks_per_device, "Bricks of the kd-tree per device")
+      ->check(CLI::Range(1, 512));
+  sub->add_option("--frames", options->frames, "Draw this many frames, then quit (tests, benchmarks)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--screenshot", options->screenshot, "With --frames: save the last presented image (PNG)");
+  sub->add_option("--stereo", options->stereo, "Start in this stereo mode (the S key cycles them)")
+      ->check(CLI::IsMember({"mono", "side-by-side", "anaglyph"}));
+  sub->add_option("--eye-separation", options->eye_separation, "Distance between the eyes, world units")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--convergence", options->convergence, "Distance to the zero-parallax plane")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--orbit", options->orbit, "With --frames: turn the camera 2 degrees a frame (the benchmark)");
+  sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
+  return {sub, [options] { return run_view(*options); }};
+}
+
+}  // namespace strata::app

@@ -1,0 +1,48 @@
+#pragma once
+// What the viewer shows for a camera: the same MultiDeviceRenderer and CPU compositor as `strata
+// render` (bricks on --devices logical devices, each eye composited in its own visibility order),
+// laid out for the stereo mode. Mono and anaglyph eyes are the window's size; side by side, each eye
+// is half the window's width with its own aspect, so the window keeps its size.
+#include <memory>
+#include <vector>
+
+#include "image.hpp"
+#include "multi_device_renderer.hpp"
+#include "scene.hpp"
+#include "stereo.hpp"
+#include "viewer/transfer_presets.hpp"
+
+namespace strata::viewer {
+
+struct ViewRequest {
+  Camera camera;
+  StereoMode mode = StereoMode::mono;  // mono, side_by_side or anaglyph
+  int width = 0, height = 0;           // of the window
+  int divisor = 1;                     // 2 renders every eye at half resolution (while moving)
+  RenderSettings settings;
+};
+
+class ViewRenderer {
+ public:
+  ViewRenderer(const vk::Instance& instance, const Scene& scene, const Volume& volume, MultiDeviceOptions options);
+
+  // The image to present: width/divisor x height/divisor (rounded down, at least 1).
+  const Image& render(const ViewRequest& request);
+  // The next transfer-function preset: the renderer is made anew, because the bricks' emptiness and
+  // every device's lookup table depend on it.
+  void next_transfer_function();
+  const std::string& transfer_function_name() const { return presets_[preset_].name; }
+
+ private:
+  const vk::Instance& instance_;
+  const Scene& scene_;
+  const Volume& volume_;
+  MultiDeviceOptions options_;
+  std::vector<TransferPreset> presets_;  // never resized: the renderer holds a reference into it
+  std::size_t preset_ = 0;
+  std::unique_ptr<MultiDeviceRenderer> renderer_;
+  std::vector<Image> eyes_;  // reused across frames: the compositor writes into them
+  Image shown_;
+};
+
+}  // namespace strata::viewer

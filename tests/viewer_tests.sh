@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# strata view end to end under Xvfb (docs/viewer.md): its screenshots against `strata render` of the
+# same scene, camera and size, the stereo layouts by position, and the error without a display.
+# Screenshots are compared as 8-bit PNGs: at most 2/255 per channel (the two paths round the same
+# sRGB curve; measured difference 0). Xvfb is required: a missing xvfb-run fails, it does not skip.
+# Usage: viewer_tests.sh path/to/strata path/to/png_diff
+set -uo pipefail
+strata="$1"
+png_diff="$2"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+passes=0
+
+check() {  # check NAME COMMAND...: the command must succeed
+  local name="$1"; shift
+  if "$@" >"$work/out" 2>&1; then passes=$((passes + 1)); else
+    failures=$((failures + 1)); echo "FAIL: $name"; cat "$work/out"; fi
+}
+
+view() { xvfb-run -a "$strata" view --quiet "$@"; }
+
+expect_error() {  # expect_error NAME CODE PATTERN ARGS...: exit CODE, a one-line error matching PATTERN
+  local name="$1" code="$2" pattern="$3"; shift 3
+  "$@" >"$work/out" 2>"$work/err"
+  local got=$?
+  if [ "$got" -ne "$code" ] || ! grep -qE "$pattern" "$work/err" || [ "$(grep -c . "$work/err")" -ne 1 ]; then
+    failures=$((failures + 1)); echo "FAIL: $name (exit $got, wanted $code; stderr:)"; cat "$work/err"
+  else passes=$((passes + 1)); fi
+}
+
+# Without a display: one line that says how to run headless, exit 2.
+expect_error "no display" 2 "no display.*xvfb-run -a strata view" \
+  env -u DISPLAY -u WAYLAND_DISPLAY "$strata" view --frames 1
+expect_error "--screenshot needs --frames" 2 "needs --frames" "$strata" view --screenshot "$work/x.png"
+expect_error "--screenshot must be a PNG" 2 "use a .png name" "$strata" view --frames 1 --screenshot "$work/x.exr"
+expect_error "a stereo mode the viewer lacks is bad input" 2 "stereo" "$strata" view --frames 1 --stereo top-bottom
+
+if ! command -v xvfb-run >/dev/null; then
+  echo "FAIL: xvfb-run is not installed (Debian: xvfb; scripts/setup.sh installs it)"
+  exit 1
+fi
+
+# Mono: the screenshot is the render, on one device and on three with bricks split between them.
+check "render mono" "$strata" render --width 96 --height 80 --quiet --out "$work/render.png"
+check "view mono" view --frames 2 --width 96 --height 80 --screenshot "$work/view.png"
+check "view mono equals render" "$png_diff" "$work/view.png" "$work/render.png" --max-diff 2
+check "view on 3 devices" view --frames 2 --width 96 --height 80 --devices 3 --bricks-per-device 2 \
+  --screenshot "$work/view3.png"
+check "view on 3 devices equals render" "$png_diff" "$work/view3.png" "$work/render.png" --max-diff 2
+
+# Side by side: each half is that eye of `render --stereo separate` at half the width.
+check "render separate eyes" "$strata" render --width 96 --height 96 --quiet --stereo separate --out "$work/eye.png"
+check "view side by side" view --frames 2 --width 192 --height 96 --stereo side-by-side --screenshot "$work/sbs.png"
+check "left half is the left eye" "$png_diff" "$work/sbs.png" "$work/eye_left.png" --crop-a 0 0 96 96 --max-diff 2
+check "right half is the right eye" "$png_diff" "$work/sbs.png" "$work/eye_right.png" --crop-a 96 0 96 96 --max-diff 2
+check "the halves differ (parallax)" "$png_diff" "$work/sbs.png" "$work/eye_right.png" --crop-a 0 0 96 96 --min-diff 20
+
+# Anaglyph: the Dubois image of `render --stereo anaglyph`, and not the mono image.
+check "render anaglyph" "$strata" render --width 96 --height 80 --quiet --stereo anaglyph --out "$work/ana_r.png"
+check "view anaglyph" view --frames 2 --width 96 --height 80 --stereo anaglyph --screenshot "$work/ana_v.png"
+check "view anaglyph equals render" "$png_diff" "$work/ana_v.png" "$work/ana_r.png" --max-diff 2
+check "anaglyph is not mono" "$png_diff" "$work/ana_v.png" "$work/render.png" --min-diff 20
+
+# Orbiting (the benchmark mode): the camera moved, and the frame rate is printed.
+check "view orbiting" bash -c "xvfb-run -a '$strata' view --frames 4 --orbit --width 96 --height 80 \
+  --screenshot '$work/orbit.png' | grep -qE 'fps'"
+check "the orbit moved the camera" "$png_diff" "$work/orbit.png" "$work/render.png" --min-diff 20
+
+# Keys and mouse, read off the window title (xdotool drives the window).
+if command -v xdotool >/dev/null; then
+  check "keys: S, [, ], T, drag, Esc" xvfb-run -a "$(dirname "$0")/viewer_keys.sh" "$strata"
+else
+  failures=$((failures + 1)); echo "FAIL: xdotool is not installed (Debian: xdotool; scripts/setup.sh installs it)"
+fi
+
+echo "viewer tests: $passes passed, $failures failed"
+[ "$failures" -eq 0 ]
