@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "embedded_shaders.hpp"
+#include "vulkan/compute_pipeline.hpp"
 #include "vulkan/vk_check.hpp"
 
 namespace strata {
@@ -66,62 +67,21 @@ GpuCompositor::GpuCompositor(vk::Device& device) : device_(device) {
   composite({}, 1, 1);
 }
 
+// Bindings: every partial's pixels, the partials' rects and offsets, the output image.
+constexpr VkDescriptorType kBindings[] = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                          VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+
 void GpuCompositor::create_pipeline() {
   VkDevice device = device_.get();
-  VkDescriptorSetLayoutBinding bindings[3];
-  for (uint32_t b = 0; b < 3; ++b)
-    bindings[b] = {b, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
-  VkDescriptorSetLayoutCreateInfo layout{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  layout.bindingCount = 3;
-  layout.pBindings = bindings;
-  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateDescriptorSetLayout(device, &layout, nullptr, &set_layout));
-  set_layout_ = vk::Owned<VkDescriptorSetLayout>(device, set_layout);
-
-  VkPushConstantRange push{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PushConstants)};
-  VkPipelineLayoutCreateInfo pipeline_layout{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  pipeline_layout.setLayoutCount = 1;
-  pipeline_layout.pSetLayouts = &set_layout;
-  pipeline_layout.pushConstantRangeCount = 1;
-  pipeline_layout.pPushConstantRanges = &push;
-  VkPipelineLayout pipeline_layout_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreatePipelineLayout(device, &pipeline_layout, nullptr, &pipeline_layout_handle));
-  pipeline_layout_ = vk::Owned<VkPipelineLayout>(device, pipeline_layout_handle);
-
-  std::span<const uint32_t> code = shaders::composite();
-  VkShaderModuleCreateInfo module{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  module.codeSize = code.size_bytes();
-  module.pCode = code.data();
-  VkShaderModule module_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateShaderModule(device, &module, nullptr, &module_handle));
-  vk::Owned<VkShaderModule> shader(device, module_handle);
-
-  VkComputePipelineCreateInfo pipeline{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  pipeline.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-  pipeline.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  pipeline.stage.module = shader.get();
-  pipeline.stage.pName = "main";
-  pipeline.layout = pipeline_layout_handle;
-  VkPipeline pipeline_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipeline, nullptr, &pipeline_handle));
-  pipeline_ = vk::Owned<VkPipeline>(device, pipeline_handle);
+  set_layout_ = vk::make_descriptor_set_layout(device, kBindings);
+  pipeline_layout_ = vk::make_pipeline_layout(device, set_layout_.get(), sizeof(PushConstants));
+  pipeline_ = vk::make_compute_pipeline(device, pipeline_layout_.get(), shaders::composite());
 }
 
 void GpuCompositor::create_descriptor_set() {
-  VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 3};
-  VkDescriptorPoolCreateInfo pool{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool.maxSets = 1;
-  pool.poolSizeCount = 1;
-  pool.pPoolSizes = &size;
-  VkDescriptorPool pool_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateDescriptorPool(device_.get(), &pool, nullptr, &pool_handle));
-  pool_ = vk::Owned<VkDescriptorPool>(device_.get(), pool_handle);
-  VkDescriptorSetLayout set_layout = set_layout_.get();
-  VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  allocate.descriptorPool = pool_handle;
-  allocate.descriptorSetCount = 1;
-  allocate.pSetLayouts = &set_layout;
-  STRATA_VK(vkAllocateDescriptorSets(device_.get(), &allocate, &set_));
+  vk::DescriptorSet descriptors = vk::allocate_descriptor_set(device_.get(), set_layout_.get(), kBindings);
+  pool_ = std::move(descriptors.pool);
+  set_ = descriptors.set;
 }
 
 void GpuCompositor::check_limits(const Sizes& sizes, int width, int height) const {

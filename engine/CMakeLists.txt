@@ -32,6 +32,7 @@ add_library(strata_engine STATIC
   vulkan/instance.cpp
   vulkan/device.cpp
   vulkan/gpu_resources.cpp
+  vulkan/compute_pipeline.cpp
   vulkan/ray_caster.cpp
   vulkan/swapchain.cpp
 )

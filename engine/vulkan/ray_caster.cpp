@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "embedded_shaders.hpp"
+#include "vulkan/compute_pipeline.hpp"
 #include "vulkan/vk_check.hpp"
 
 namespace strata {
@@ -110,51 +111,23 @@ RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFun
 
 RayCaster::~RayCaster() = default;
 
+// Bindings: volume, transfer function, parameters, output image, per-workgroup sample counts.
+constexpr VkDescriptorType kBindings[] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                          VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+                                          VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+
 void RayCaster::create_pipelines(RayCastProgram program) {
   VkDevice device = device_.get();
-  VkDescriptorSetLayoutBinding bindings[] = {
-      {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-      {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-      {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-      {3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-      {4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr},
-  };
-  VkDescriptorSetLayoutCreateInfo layout{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  layout.bindingCount = 5;
-  layout.pBindings = bindings;
-  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateDescriptorSetLayout(device, &layout, nullptr, &set_layout));
-  set_layout_ = vk::Owned<VkDescriptorSetLayout>(device, set_layout);
-
-  VkPipelineLayoutCreateInfo pipeline_layout{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  pipeline_layout.setLayoutCount = 1;
-  pipeline_layout.pSetLayouts = &set_layout;
-  VkPipelineLayout pipeline_layout_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreatePipelineLayout(device, &pipeline_layout, nullptr, &pipeline_layout_handle));
-  pipeline_layout_ = vk::Owned<VkPipelineLayout>(device, pipeline_layout_handle);
-
+  set_layout_ = vk::make_descriptor_set_layout(device, kBindings);
+  pipeline_layout_ = vk::make_pipeline_layout(device, set_layout_.get());
   std::span<const uint32_t> code =
       program == RayCastProgram::emission_absorption ? shaders::ray_cast() : shaders::sampling_loop();
-  VkShaderModuleCreateInfo module{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  module.codeSize = code.size_bytes();
-  module.pCode = code.data();
-  VkShaderModule module_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateShaderModule(device, &module, nullptr, &module_handle));
-  vk::Owned<VkShaderModule> shader(device, module_handle);
-
   for (VkBool32 bricked : {VK_FALSE, VK_TRUE}) {
     VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
     VkSpecializationInfo specialization{1, &entry, sizeof(VkBool32), &bricked};
-    VkComputePipelineCreateInfo pipeline{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    pipeline.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    pipeline.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    pipeline.stage.module = shader.get();
-    pipeline.stage.pName = "main";
-    pipeline.stage.pSpecializationInfo = program == RayCastProgram::emission_absorption ? &specialization : nullptr;
-    pipeline.layout = pipeline_layout_handle;
-    VkPipeline pipeline_handle = VK_NULL_HANDLE;
-    STRATA_VK(vkCreateComputePipelines(device, VK_NULL_HANDLE, 1, &pipeline, nullptr, &pipeline_handle));
-    pipelines_[bricked] = vk::Owned<VkPipeline>(device, pipeline_handle);
+    pipelines_[bricked] = vk::make_compute_pipeline(
+        device, pipeline_layout_.get(), code,
+        program == RayCastProgram::emission_absorption ? &specialization : nullptr);
   }
 }
 
@@ -187,23 +160,9 @@ int RayCaster::add_brick(const Volume& volume, const BrickRegion& region) {
   vk::upload_image(device_, brick->image, resident_texels(volume, region, storage_));
   ++uploads_;
 
-  VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2},
-                                  {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1},
-                                  {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1}};
-  VkDescriptorPoolCreateInfo pool{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-  pool.maxSets = 1;
-  pool.poolSizeCount = 4;
-  pool.pPoolSizes = sizes;
-  VkDescriptorPool pool_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateDescriptorPool(device_.get(), &pool, nullptr, &pool_handle));
-  brick->pool = vk::Owned<VkDescriptorPool>(device_.get(), pool_handle);
-  VkDescriptorSetLayout set_layout = set_layout_.get();
-  VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-  allocate.descriptorPool = pool_handle;
-  allocate.descriptorSetCount = 1;
-  allocate.pSetLayouts = &set_layout;
-  STRATA_VK(vkAllocateDescriptorSets(device_.get(), &allocate, &brick->set));
+  vk::DescriptorSet descriptors = vk::allocate_descriptor_set(device_.get(), set_layout_.get(), kBindings);
+  brick->pool = std::move(descriptors.pool);
+  brick->set = descriptors.set;
 
   VkDescriptorImageInfo volume_info{sampler_.get(), brick->image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
   VkDescriptorImageInfo transfer{sampler_.get(), transfer_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
