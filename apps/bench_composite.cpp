@@ -94,7 +94,10 @@ void time_case(GpuCompositor& gpu, const CompositeBenchOptions& o, int count, bo
   std::vector<const PartialImage*> order;
   for (const PartialImage& p : partials) order.push_back(&p);
   double bytes = double(partial_bytes(order));
-  double cpu = median_ms(o.repetitions, [&] { composite_front_to_back(order, o.width, o.height); });
+  // Into one image reused across repetitions, as the renderer does: a fresh 16 MB image would time
+  // its page faults (1-2 GB/s on first write), not the compositor.
+  Image reused;
+  double cpu = median_ms(o.repetitions, [&] { composite_front_to_back(order, reused, o.width, o.height); });
   std::cout << "K=" << count << (half ? " half rects: " : " full rects: ") << bytes / 1e6 << " MB read; cpu "
             << cpu << " ms, " << bytes / (cpu * 1e6) << " GB/s; gpu ";
   try {

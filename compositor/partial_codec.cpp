@@ -26,7 +26,7 @@ class Reader {
     if (bytes > bytes_.size())
       throw std::runtime_error("partial message truncated: " + std::to_string(bytes) + " bytes wanted, " +
                                std::to_string(bytes_.size()) + " left");
-    std::memcpy(data, bytes_.data(), bytes);
+    if (bytes > 0) std::memcpy(data, bytes_.data(), bytes);  // memcpy with a null pointer is undefined, even for 0 bytes
     bytes_ = bytes_.subspan(bytes);
   }
   template <class T>

@@ -92,7 +92,8 @@ RunView::RunView(std::span<const std::byte> message) {
   const std::size_t run_bytes = std::size_t(header[5]) * sizeof(uint32_t);
   if (message.size() - sizeof(header) < run_bytes) throw std::runtime_error("run message: runs truncated");
   runs_copy_.resize(std::size_t(header[5]));
-  std::memcpy(runs_copy_.data(), message.data() + sizeof(header), run_bytes);
+  // memcpy with a null pointer (an empty vector's data()) is undefined even for 0 bytes.
+  if (run_bytes > 0) std::memcpy(runs_copy_.data(), message.data() + sizeof(header), run_bytes);
   uint64_t total = 0, active_pixels = 0;
   for (std::size_t i = 0; i < runs_copy_.size(); ++i) {
     total += runs_copy_[i];
@@ -103,7 +104,7 @@ RunView::RunView(std::span<const std::byte> message) {
     throw std::runtime_error("run message: " + std::to_string(total) + " pixels of runs for a rect of " +
                              std::to_string(rect_.area()) + ", " + std::to_string(pixel_bytes) + " bytes of pixels");
   pixels_copy_.resize(active_pixels);
-  std::memcpy(pixels_copy_.data(), message.data() + sizeof(header) + run_bytes, pixel_bytes);
+  if (pixel_bytes > 0) std::memcpy(pixels_copy_.data(), message.data() + sizeof(header) + run_bytes, pixel_bytes);
   runs_ = runs_copy_;
   pixels_ = pixels_copy_.data();
 }
