@@ -145,8 +145,7 @@ TEST(PartialCodec, RoundTripsBrickRectAndPixels) {
     EXPECT_EQ(decoded[i].brick, partials[i].brick);
     EXPECT_EQ(decoded[i].rect, partials[i].rect);
     ASSERT_EQ(decoded[i].pixels.size(), partials[i].pixels.size());
-    EXPECT_EQ(std::memcmp(decoded[i].pixels.data(), partials[i].pixels.data(),
-                          partials[i].pixels.size() * sizeof(glm::vec4)), 0);
+    EXPECT_EQ(decoded[i].pixels, partials[i].pixels);  // bit for bit: no NaN in random_partial
   }
   EXPECT_TRUE(decode_partials(encode_partials({})).empty());
 }
