@@ -68,3 +68,9 @@ target_link_libraries(png_diff PRIVATE strata_engine)
 add_test(NAME viewer_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_tests.sh $<TARGET_FILE:strata>
          $<TARGET_FILE:png_diff>)
 set_tests_properties(viewer_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+
+# The real datasets with --devices 4 against one device.
+add_test(NAME real_data_devices COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/real_data_devices.sh $<TARGET_FILE:strata>
+         ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(real_data_devices PROPERTIES FIXTURES_REQUIRED real_data ENVIRONMENT "STRATA_VALIDATION=1"
+                     TIMEOUT 600)

@@ -64,6 +64,10 @@ expect_error "multiview needs exr" 2 'multi-view EXR' render --quiet --stereo mu
 expect_error "unknown stereo mode" 2 'stereo' render --quiet --stereo sideways
 expect_error "the old --composite gpu is now --blend gpu" 2 'composite' render --width 8 --height 8 --composite gpu
 expect_error "--blend gpu is refused with --mpi" 2 'blend gpu: not supported with --mpi' render --mpi --blend gpu
+# Regression (found by fuzzing): a classic NetCDF header that made libnetcdf divide by zero.
+cp "$here/data/netcdf_record_dimension_not_first.nc" "$work/fpe.nc"
+echo '{"volume": {"file": "fpe.nc", "variable": "z"}}' >"$work/fpe.json"
+expect_error "NetCDF header that crashed libnetcdf" 2 'fpe.nc' render --scene "$work/fpe.json" --quiet
 STRATA_FAULT=lost:x expect_error "a malformed fault" 2 'STRATA_FAULT' render --width 8 --height 8 --quiet
 
 # Bad input: one line, exit 2, nothing written.

@@ -21,6 +21,10 @@ bool ClassicHeader::walk() {
     pos_ = 4;
     numrecs_ = take(width_);
     list(dimension_tag, [&] { name(), dim_lengths_.push_back(take(width_)); });
+    // Length 0 marks the one unlimited (record) dimension. libnetcdf 4.9 divides by a product of
+    // dimension lengths when it checks variable sizes, so a second zero-length dimension, or the record
+    // dimension anywhere but first in a variable, makes it die of a division by zero (found by fuzzing).
+    if (std::count(dim_lengths_.begin(), dim_lengths_.end(), 0) > 1) fail("more than one unlimited dimension");
     list(attribute_tag, [&] { attribute(); });
     list(variable_tag, [&] { variable(); });
     return true;
@@ -109,10 +113,13 @@ void ClassicHeader::variable() {
   for (std::uint64_t i = 0; i < dims; ++i) {
     std::uint64_t id = take(width_);
     if (id >= dim_lengths_.size()) fail("dimension id " + std::to_string(id));
-    if (i == 0) v.record = dim_lengths_[std::size_t(id)] == 0;
+    bool unlimited = dim_lengths_[std::size_t(id)] == 0;
+    if (i == 0) v.record = unlimited;
+    else if (unlimited) fail("the unlimited dimension is not the first of variable " + v.name);
   }
   list(attribute_tag, [&] { attribute(); });
-  take(4);  // type
+  std::uint64_t type = take(4);
+  if (type < 1 || type > 11) fail("variable type " + std::to_string(type));
   v.vsize = take(width_);
   v.begin = take(offset_width_);
   variables_.push_back(std::move(v));
