@@ -39,6 +39,7 @@ gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120
 add_executable(strata_volume_file_tests
   vulkan_test_support.cpp
   test_volume_files.cpp
+  test_real_datasets.cpp
 )
 target_link_libraries(strata_volume_file_tests PRIVATE strata_engine ZLIB::ZLIB netCDF::netcdf strata_nifti
                       GTest::gtest_main)
