@@ -4,24 +4,11 @@
 set -uo pipefail
 strata="$1"
 here="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
+source "$here/check_helpers.sh"
 
-check() {  # check NAME COMMAND...: the command must succeed
-  local name="$1"; shift
-  if "$@" >"$work/out" 2>&1; then passes=$((passes + 1)); else
-    failures=$((failures + 1)); echo "FAIL: $name"; cat "$work/out"; fi
-}
-
-expect_error() {  # expect_error NAME CODE PATTERN ARGS...: exit CODE, a one-line error matching PATTERN
+expect_error() {  # expect_error NAME CODE PATTERN ARGS...: strata ARGS exits CODE with a one-line error
   local name="$1" code="$2" pattern="$3"; shift 3
-  "$strata" "$@" >"$work/out" 2>"$work/err"
-  local got=$?
-  if [ "$got" -ne "$code" ] || ! grep -qE "$pattern" "$work/err" || [ "$(grep -c . "$work/err")" -ne 1 ]; then
-    failures=$((failures + 1)); echo "FAIL: $name (exit $got, wanted $code; stderr:)"; cat "$work/err"
-  else passes=$((passes + 1)); fi
+  expect_command_error "$name" "$code" "$pattern" "$strata" "$@"
 }
 
 # A small render with both outputs and stats.

@@ -1,6 +1,8 @@
 // Direct-send compositing over InProcessHub ranks on threads, and the partial-image wire format.
 #include <gtest/gtest.h>
 
+#include "random_partials.hpp"
+
 #include <cstring>
 #include <random>
 #include <stdexcept>
@@ -14,15 +16,7 @@
 namespace strata {
 namespace {
 
-PartialImage random_partial(int brick, Rect rect, std::mt19937& rng) {
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  PartialImage p{brick, rect, std::vector<glm::vec4>(rect.area())};
-  for (glm::vec4& v : p.pixels) {
-    float a = unit(rng);
-    v = {unit(rng) * a, unit(rng) * a, unit(rng) * a, a};
-  }
-  return p;
-}
+using testing::random_partial;
 
 // A rect inside the image, sometimes empty, sometimes the whole image.
 Rect random_rect(int width, int height, std::mt19937& rng) {

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
 #include <nlohmann/json.hpp>
 
 #include "scene.hpp"
@@ -48,20 +50,7 @@ std::string with_volume(const std::string& volume) { return R"({"volume": )" + v
 
 fs::path source_dir() { return fs::path(__FILE__).parent_path().parent_path(); }
 
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("strata_scene_test_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
+using testing::TempDir;
 
 void write_text(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 

@@ -2,6 +2,8 @@
 // mpirun: every strategy, rank count and image shape must give the single-process composite.
 #include <gtest/gtest.h>
 
+#include "random_partials.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -19,15 +21,9 @@
 namespace strata {
 namespace {
 
-// Random premultiplied pixels with transparent holes, so the run-length code has runs to skip.
+// Transparent holes in 30% of the pixels, so the run-length code has runs to skip.
 PartialImage random_partial(int brick, Rect rect, std::mt19937& rng) {
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  PartialImage p{brick, rect, std::vector<glm::vec4>(rect.area())};
-  for (glm::vec4& v : p.pixels) {
-    float a = unit(rng) < 0.3f ? 0.0f : unit(rng);
-    v = {unit(rng) * a, unit(rng) * a, unit(rng) * a, a};
-  }
-  return p;
+  return testing::random_partial(brick, rect, rng, 0.3f);
 }
 
 Rect random_rect(int width, int height, std::mt19937& rng) {

@@ -7,26 +7,12 @@
 set -uo pipefail
 strata="$1"
 png_diff="$2"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-passes=0
-
-check() {  # check NAME COMMAND...: the command must succeed
-  local name="$1"; shift
-  if "$@" >"$work/out" 2>&1; then passes=$((passes + 1)); else
-    failures=$((failures + 1)); echo "FAIL: $name"; cat "$work/out"; fi
-}
+source "$(dirname "$0")/check_helpers.sh"
 
 view() { xvfb-run -a "$strata" view --quiet "$@"; }
 
-expect_error() {  # expect_error NAME CODE PATTERN ARGS...: exit CODE, a one-line error matching PATTERN
-  local name="$1" code="$2" pattern="$3"; shift 3
-  "$@" >"$work/out" 2>"$work/err"
-  local got=$?
-  if [ "$got" -ne "$code" ] || ! grep -qE "$pattern" "$work/err" || [ "$(grep -c . "$work/err")" -ne 1 ]; then
-    failures=$((failures + 1)); echo "FAIL: $name (exit $got, wanted $code; stderr:)"; cat "$work/err"
-  else passes=$((passes + 1)); fi
+expect_error() {  # expect_error NAME CODE PATTERN COMMAND...: exits CODE with a one-line error
+  expect_command_error "$@"
 }
 
 # Without a display: one line that says how to run headless, exit 2.
