@@ -33,6 +33,7 @@ add_library(strata_engine STATIC
   vulkan/device.cpp
   vulkan/gpu_resources.cpp
   vulkan/compute_pipeline.cpp
+  vulkan/brick_texels.cpp
   vulkan/ray_caster.cpp
   vulkan/swapchain.cpp
 )

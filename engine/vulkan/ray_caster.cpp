@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "embedded_shaders.hpp"
+#include "vulkan/brick_texels.hpp"
 #include "vulkan/compute_pipeline.hpp"
 #include "vulkan/vk_check.hpp"
 
@@ -15,54 +16,6 @@ namespace strata {
 namespace {
 
 constexpr uint32_t kWorkgroupSize = 16;  // 16 x 16: the best or tied-best shape on lavapipe
-
-// 8-bit data is stored as R16_UNORM (v * 257: the same normalized values, exactly). Vulkan lets a
-// linear filter quantize its weights to subTexelPrecisionBits (8 on lavapipe, which does so for
-// R8 but filters 16-bit formats in float): with R8 a sample could be off by 1/256 of the step between
-// neighbours (up to 1e-2 in images), and bricks, whose texture coordinates round differently, would
-// not add up to the single-device image. On lavapipe R16 samples as fast as R8; it costs twice the
-// memory. VolumeStorage::native keeps R8 (for the bare sampling-loop baseline).
-VkFormat texture_format(VoxelType type, VolumeStorage storage) {
-  switch (type) {
-    case VoxelType::uint8: return storage == VolumeStorage::filter_exact ? VK_FORMAT_R16_UNORM : VK_FORMAT_R8_UNORM;
-    case VoxelType::uint16: return VK_FORMAT_R16_UNORM;
-    case VoxelType::int16: return VK_FORMAT_R16_UNORM;  // uploaded with the sign bit flipped
-    case VoxelType::float32: return VK_FORMAT_R32_SFLOAT;
-  }
-  throw std::logic_error("unknown voxel type");
-}
-
-// The region's resident voxels, tightly packed. int16 maps its full range to [0, 1]; flipping the
-// sign bit turns it into the uint16 that R16_UNORM samples to exactly that value, so no float copy
-// is needed.
-std::vector<std::byte> resident_texels(const Volume& volume, const BrickRegion& region, VolumeStorage storage) {
-  glm::ivec3 size = region.resident_hi - region.resident_lo;
-  std::size_t voxel = voxel_size(volume.type);
-  std::size_t row = std::size_t(size.x) * voxel;
-  std::vector<std::byte> out(row * std::size_t(size.y) * std::size_t(size.z));
-  std::byte* dst = out.data();
-  for (int z = region.resident_lo.z; z < region.resident_hi.z; ++z)
-    for (int y = region.resident_lo.y; y < region.resident_hi.y; ++y, dst += row) {
-      std::size_t index = (std::size_t(z) * volume.dims.y + y) * volume.dims.x + region.resident_lo.x;
-      std::memcpy(dst, volume.data.data() + index * voxel, row);
-    }
-  if (volume.type == VoxelType::uint8 && storage == VolumeStorage::filter_exact) {
-    std::vector<std::byte> wide(out.size() * 2);
-    for (std::size_t i = 0; i < out.size(); ++i) {
-      uint16_t v = uint16_t(uint16_t(out[i]) * 257u);
-      std::memcpy(&wide[2 * i], &v, 2);
-    }
-    return wide;
-  }
-  if (volume.type == VoxelType::int16)
-    for (std::size_t i = 0; i < out.size(); i += 2) {
-      uint16_t v;
-      std::memcpy(&v, &out[i], 2);
-      v ^= 0x8000u;
-      std::memcpy(&out[i], &v, 2);
-    }
-  return out;
-}
 
 uint32_t group_count(int pixels) { return (uint32_t(pixels) + kWorkgroupSize - 1) / kWorkgroupSize; }
 
@@ -157,7 +110,9 @@ int RayCaster::add_brick(const Volume& volume, const BrickRegion& region) {
   brick->image = vk::Image(device_, {VK_IMAGE_TYPE_3D, texture_format(volume.type, storage_),
                                      {uint32_t(size.x), uint32_t(size.y), uint32_t(size.z)},
                                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
-  vk::upload_image(device_, brick->image, resident_texels(volume, region, storage_));
+  std::vector<std::byte> texels(resident_bytes(volume, region, storage_, 0, size.z));
+  write_resident_texels(volume, region, storage_, 0, size.z, texels);
+  vk::upload_image(device_, brick->image, texels);
   ++uploads_;
 
   vk::DescriptorSet descriptors = vk::allocate_descriptor_set(device_.get(), set_layout_.get(), kBindings);

@@ -14,6 +14,7 @@
 #include "scene.hpp"
 #include "transfer_function.hpp"
 #include "volume.hpp"
+#include "vulkan/brick_texels.hpp"
 #include "vulkan/device.hpp"
 #include "vulkan/gpu_resources.hpp"
 
@@ -22,9 +23,6 @@ namespace strata {
 // Which compute program runs: the renderer, or the bare sampling loop it is benchmarked against.
 enum class RayCastProgram { emission_absorption, sampling_loop };
 
-// How voxels are stored on the device: filter_exact widens 8-bit data to 16 bits so that filtering
-// is exact on every driver (see ray_caster.cpp); native keeps the data's own width.
-enum class VolumeStorage { filter_exact, native };
 
 struct FrameTimings {
   double render_ms = 0.0;    // submit to completion of the dispatch and the copy to host memory
