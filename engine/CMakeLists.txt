@@ -31,6 +31,8 @@ add_library(strata_engine STATIC
   vulkan/vk_check.cpp
   vulkan/instance.cpp
   vulkan/device.cpp
+  vulkan/queue_selection.cpp
+  vulkan/transfer_queue.cpp
   vulkan/gpu_resources.cpp
   vulkan/compute_pipeline.cpp
   vulkan/brick_texels.cpp

@@ -1,16 +1,30 @@
 #include "vulkan/device.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "vulkan/vk_check.hpp"
 
 namespace strata::vk {
 namespace {
 
-uint32_t find_compute_family(const PhysicalDeviceInfo& info) {
-  for (uint32_t i = 0; i < info.queue_families.size(); ++i)
-    if (info.queue_families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) return i;
-  throw std::runtime_error(info.name + " has no compute queue");
+Owned<VkCommandPool> make_command_pool(VkDevice device, uint32_t family) {
+  VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  pool.queueFamilyIndex = family;
+  VkCommandPool handle = VK_NULL_HANDLE;
+  STRATA_VK(vkCreateCommandPool(device, &pool, nullptr, &handle));
+  return Owned<VkCommandPool>(device, handle);
+}
+
+Owned<VkSemaphore> make_timeline(VkDevice device) {
+  VkSemaphoreTypeCreateInfo timeline_type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
+  timeline_type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
+  VkSemaphoreCreateInfo semaphore{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &timeline_type};
+  VkSemaphore handle = VK_NULL_HANDLE;
+  STRATA_VK(vkCreateSemaphore(device, &semaphore, nullptr, &handle));
+  return Owned<VkSemaphore>(device, handle);
 }
 
 }  // namespace
@@ -61,84 +75,124 @@ Device::Device(const Instance& instance, std::size_t physical_device_index, std:
   vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
   if (properties_.apiVersion < VK_API_VERSION_1_3)
     throw std::runtime_error(name_ + " supports Vulkan " + info.api_version + "; Strata needs 1.3");
-  compute_family_ = find_compute_family(info);
+  queues_ = choose_queues(info.queue_families);
 
-  float priority = 1.0f;
-  VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-  queue.queueFamilyIndex = compute_family_;
-  queue.queueCount = 1;
-  queue.pQueuePriorities = &priority;
+  // One or two queue create infos: a family may appear only once, with all its queues.
+  const float priorities[2] = {1.0f, 1.0f};
+  VkDeviceQueueCreateInfo queues[2] = {{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO},
+                                       {VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO}};
+  queues[0].queueFamilyIndex = queues_.compute_family;
+  queues[0].queueCount = queues_.kind == TransferQueueKind::second_compute_queue ? 2 : 1;
+  queues[0].pQueuePriorities = priorities;
+  queues[1].queueFamilyIndex = queues_.transfer_family;
+  queues[1].queueCount = 1;
+  queues[1].pQueuePriorities = priorities;
   VkPhysicalDeviceVulkan13Features features13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
   features13.synchronization2 = VK_TRUE;
   features13.maintenance4 = VK_TRUE;  // SPIR-V 1.6 declares workgroup sizes with LocalSizeId
   VkPhysicalDeviceVulkan12Features features12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &features13};
   features12.timelineSemaphore = VK_TRUE;
   VkDeviceCreateInfo create{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &features12};
-  create.queueCreateInfoCount = 1;
-  create.pQueueCreateInfos = &queue;
+  create.queueCreateInfoCount = queues_.separate_family() ? 2 : 1;
+  create.pQueueCreateInfos = queues;
   std::vector<const char*> extension_names;
   for (const std::string& name : extensions) extension_names.push_back(name.c_str());
   create.enabledExtensionCount = uint32_t(extension_names.size());
   create.ppEnabledExtensionNames = extension_names.data();
   STRATA_VK(vkCreateDevice(physical_, &create, nullptr, &device_));
-  vkGetDeviceQueue(device_, compute_family_, 0, &compute_queue_);
+  vkGetDeviceQueue(device_, queues_.compute_family, 0, &compute_queue_);
+  vkGetDeviceQueue(device_, queues_.transfer_family, queues_.transfer_index, &transfer_queue_);
 
-  VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-  pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-  pool.queueFamilyIndex = compute_family_;
-  VkCommandPool pool_handle = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateCommandPool(device_, &pool, nullptr, &pool_handle));
-  command_pool_ = Owned<VkCommandPool>(device_, pool_handle);
-
-  VkSemaphoreTypeCreateInfo timeline_type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};
-  timeline_type.semaphoreType = VK_SEMAPHORE_TYPE_TIMELINE;
-  VkSemaphoreCreateInfo semaphore{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO, &timeline_type};
-  VkSemaphore timeline = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateSemaphore(device_, &semaphore, nullptr, &timeline));
-  timeline_ = Owned<VkSemaphore>(device_, timeline);
+  command_pool_ = make_command_pool(device_, queues_.compute_family);
+  transfer_pool_ = make_command_pool(device_, queues_.transfer_family);
+  for (Timeline& timeline : timelines_) timeline.semaphore = make_timeline(device_);
 }
 
 Device::~Device() {
   // Nothing may be destroyed while the queue still uses it; this is the one device-wide wait and it is
   // never on the render path.
   if (device_ != VK_NULL_HANDLE) vkDeviceWaitIdle(device_);
-  timeline_.reset();
+  for (Timeline& timeline : timelines_) timeline.semaphore.reset();
+  transfer_pool_.reset();
   command_pool_.reset();
   vkDestroyDevice(device_, nullptr);
 }
 
 CommandBuffer Device::allocate_command_buffer() const { return CommandBuffer(device_, command_pool_.get()); }
 
-SyncPoint Device::submit(const CommandBuffer& commands) { return submit(commands, {}, {}); }
+CommandBuffer Device::allocate_transfer_command_buffer() const {
+  return CommandBuffer(device_, transfer_pool_.get());
+}
+
+SyncPoint Device::submit(const CommandBuffer& commands, std::span<const SyncPoint> after) {
+  return submit_on(QueueRole::compute, commands, after, {}, {});
+}
+
+SyncPoint Device::submit_transfer(const CommandBuffer& commands, std::span<const SyncPoint> after) {
+  return submit_on(QueueRole::transfer, commands, after, {}, {});
+}
 
 SyncPoint Device::submit(const CommandBuffer& commands, std::span<const VkSemaphoreSubmitInfo> waits,
                          std::span<const VkSemaphoreSubmitInfo> signals) {
-  VkSemaphoreSubmitInfo timeline{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-  timeline.semaphore = timeline_.get();
-  timeline.value = last_submitted_ + 1;
-  timeline.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  return submit_on(QueueRole::compute, commands, {}, waits, signals);
+}
+
+SyncPoint Device::submit_on(QueueRole role, const CommandBuffer& commands, std::span<const SyncPoint> after,
+                            std::span<const VkSemaphoreSubmitInfo> waits,
+                            std::span<const VkSemaphoreSubmitInfo> signals) {
+  std::vector<VkSemaphoreSubmitInfo> wait(waits.begin(), waits.end());
+  for (SyncPoint point : after) {
+    if (point.value == 0) continue;
+    VkSemaphoreSubmitInfo info{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    info.semaphore = semaphore(point.queue);
+    info.value = point.value;
+    info.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    wait.push_back(info);
+  }
+  std::lock_guard lock(lock_for(role));
+  Timeline& timeline = timelines_[int(role)];
+  VkSemaphoreSubmitInfo signal_timeline{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+  signal_timeline.semaphore = timeline.semaphore.get();
+  signal_timeline.value = timeline.last_submitted + 1;
+  signal_timeline.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
   std::vector<VkSemaphoreSubmitInfo> signal(signals.begin(), signals.end());
-  signal.push_back(timeline);
+  signal.push_back(signal_timeline);
   VkCommandBufferSubmitInfo buffer{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
   buffer.commandBuffer = commands.get();
   VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-  submit.waitSemaphoreInfoCount = uint32_t(waits.size());
-  submit.pWaitSemaphoreInfos = waits.data();
+  submit.waitSemaphoreInfoCount = uint32_t(wait.size());
+  submit.pWaitSemaphoreInfos = wait.data();
   submit.commandBufferInfoCount = 1;
   submit.pCommandBufferInfos = &buffer;
   submit.signalSemaphoreInfoCount = uint32_t(signal.size());
   submit.pSignalSemaphoreInfos = signal.data();
-  STRATA_VK(vkQueueSubmit2(compute_queue_, 1, &submit, VK_NULL_HANDLE));
-  return SyncPoint{++last_submitted_};
+  VkQueue queue = role == QueueRole::transfer ? transfer_queue_ : compute_queue_;
+  STRATA_VK(vkQueueSubmit2(queue, 1, &submit, VK_NULL_HANDLE));
+  return SyncPoint{++timeline.last_submitted, role};
 }
 
 void Device::wait(SyncPoint point) const {
-  VkSemaphore semaphore = timeline_.get();
+  if (point.value == 0) return;
+  VkSemaphore handle = semaphore(point.queue);
   VkSemaphoreWaitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
   wait.semaphoreCount = 1;
-  wait.pSemaphores = &semaphore;
+  wait.pSemaphores = &handle;
   wait.pValues = &point.value;
   STRATA_VK(vkWaitSemaphores(device_, &wait, UINT64_MAX));
+}
+
+bool Device::reached(SyncPoint point) const {
+  uint64_t value = 0;
+  STRATA_VK(vkGetSemaphoreCounterValue(device_, semaphore(point.queue), &value));
+  return value >= point.value;
+}
+
+VkDeviceSize Device::device_local_bytes() const {
+  VkDeviceSize largest = 0;
+  for (uint32_t i = 0; i < memory_.memoryHeapCount; ++i)
+    if (memory_.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
+      largest = std::max(largest, memory_.memoryHeaps[i].size);
+  return largest;
 }
 
 uint32_t Device::memory_type(uint32_t type_bits, VkMemoryPropertyFlags required) const {

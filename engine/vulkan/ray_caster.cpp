@@ -25,17 +25,25 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
 
 }  // namespace
 
-struct RayCaster::ResidentBrick {
-  Volume info;  // dims, spacing, type and range of the whole volume; no voxels
-  BrickRegion region;
+struct RayCaster::BrickSlot {
   vk::Image image;
   vk::Owned<VkDescriptorPool> pool;
   VkDescriptorSet set = VK_NULL_HANDLE;
+  vk::SyncPoint uploaded;   // transfer timeline: the texels are in place
+  vk::SyncPoint last_read;  // compute timeline: the last render that samples this image
+  bool acquire_pending = false;  // the compute queue still has to take ownership (other family)
+  glm::dvec2 value_range{0.0, 1.0};  // of the step uploaded (float data maps each step's own range)
+};
+
+struct RayCaster::ResidentBrick {
+  Volume info;  // dims, spacing, type and range of the whole volume; no voxels
+  BrickRegion region;
+  std::vector<BrickSlot> slots;
 };
 
 RayCaster::RayCaster(vk::Device& device, const TransferFunction& transfer_function, RayCastProgram program,
                      VolumeStorage storage)
-    : device_(device), storage_(storage) {
+    : device_(device), storage_(storage), transfer_(device) {
   std::vector<glm::vec4> table = transfer_function.table(kTransferTableSize);
   transfer_image_ = vk::Image(device, {VK_IMAGE_TYPE_1D, VK_FORMAT_R32G32B32A32_SFLOAT,
                                        {uint32_t(kTransferTableSize), 1, 1},
@@ -98,6 +106,13 @@ VkWriteDescriptorSet descriptor_write(VkDescriptorSet set, uint32_t binding, VkD
 }  // namespace
 
 int RayCaster::add_brick(const Volume& volume, const BrickRegion& region) {
+  int handle = add_brick(volume, region, 1);
+  upload(handle, 0, volume);
+  warm_up(handle);
+  return handle;
+}
+
+int RayCaster::add_brick(const Volume& volume, const BrickRegion& region, int slots) {
   uint32_t max_3d = device_.limits().maxImageDimension3D;
   glm::ivec3 size = region.resident_hi - region.resident_lo;
   if (uint32_t(glm::max(size.x, glm::max(size.y, size.z))) > max_3d)
@@ -107,36 +122,72 @@ int RayCaster::add_brick(const Volume& volume, const BrickRegion& region) {
   auto brick = std::make_unique<ResidentBrick>();
   brick->info = Volume{volume.dims, volume.spacing, volume.type, volume.value_range, {}};
   brick->region = region;
-  brick->image = vk::Image(device_, {VK_IMAGE_TYPE_3D, texture_format(volume.type, storage_),
+  brick->slots.resize(std::size_t(std::max(slots, 1)));
+  for (BrickSlot& slot : brick->slots) {
+    slot.image = vk::Image(device_, {VK_IMAGE_TYPE_3D, texture_format(volume.type, storage_),
                                      {uint32_t(size.x), uint32_t(size.y), uint32_t(size.z)},
                                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
-  std::vector<std::byte> texels(resident_bytes(volume, region, storage_, 0, size.z));
-  write_resident_texels(volume, region, storage_, 0, size.z, texels);
-  vk::upload_image(device_, brick->image, texels);
-  ++uploads_;
-
-  vk::DescriptorSet descriptors = vk::allocate_descriptor_set(device_.get(), set_layout_.get(), kBindings);
-  brick->pool = std::move(descriptors.pool);
-  brick->set = descriptors.set;
-
-  VkDescriptorImageInfo volume_info{sampler_.get(), brick->image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkDescriptorImageInfo transfer{sampler_.get(), transfer_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkDescriptorBufferInfo params{params_.get(), 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[] = {descriptor_write(brick->set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
-                                   descriptor_write(brick->set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
-                                   descriptor_write(brick->set, 2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)};
-  writes[0].pImageInfo = &volume_info;
-  writes[1].pImageInfo = &transfer;
-  writes[2].pBufferInfo = &params;
-  vkUpdateDescriptorSets(device_.get(), 3, writes, 0, nullptr);
-  // A brick added after the first frame (moved from a failed device) needs the current output too.
-  if (output_image_.get() != VK_NULL_HANDLE) write_output_descriptors(*brick);
+    vk::DescriptorSet descriptors = vk::allocate_descriptor_set(device_.get(), set_layout_.get(), kBindings);
+    slot.pool = std::move(descriptors.pool);
+    slot.set = descriptors.set;
+    VkDescriptorImageInfo volume_info{sampler_.get(), slot.image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorImageInfo transfer{sampler_.get(), transfer_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorBufferInfo params{params_.get(), 0, VK_WHOLE_SIZE};
+    VkWriteDescriptorSet writes[] = {descriptor_write(slot.set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
+                                     descriptor_write(slot.set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
+                                     descriptor_write(slot.set, 2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)};
+    writes[0].pImageInfo = &volume_info;
+    writes[1].pImageInfo = &transfer;
+    writes[2].pBufferInfo = &params;
+    vkUpdateDescriptorSets(device_.get(), 3, writes, 0, nullptr);
+    // A brick added after the first frame (moved from a failed device) needs the current output too.
+    if (output_image_.get() != VK_NULL_HANDLE) write_output_descriptors(slot);
+  }
+  std::lock_guard lock(slots_mutex_);
   bricks_.push_back(std::move(brick));
-  int handle = int(bricks_.size()) - 1;
-  bool bricked = pipeline_for(*bricks_.back()) == pipelines_[1].get();
-  if (!warmed_up_[bricked]) warm_up(handle);
-  warmed_up_[bricked] = true;
-  return handle;
+  return int(bricks_.size()) - 1;
+}
+
+std::size_t RayCaster::slot_bytes(int brick_handle) const {
+  std::lock_guard lock(slots_mutex_);
+  const ResidentBrick& brick = *bricks_.at(std::size_t(brick_handle));
+  glm::ivec3 size = brick.region.resident_hi - brick.region.resident_lo;
+  return resident_bytes(brick.info, brick.region, storage_, 0, size.z);
+}
+
+vk::SyncPoint RayCaster::upload(int brick_handle, int slot_index, const Volume& volume) {
+  std::lock_guard one_upload_at_a_time(transfer_mutex_);
+  ResidentBrick* brick;
+  vk::SyncPoint last_read;
+  {
+    std::lock_guard lock(slots_mutex_);
+    brick = bricks_.at(std::size_t(brick_handle)).get();
+    last_read = brick->slots.at(std::size_t(slot_index)).last_read;
+  }
+  if (volume.dims != brick->info.dims || volume.type != brick->info.type)
+    throw std::invalid_argument("RayCaster::upload: a volume of other dims or type than the brick's");
+  const BrickRegion region = brick->region;
+  const std::size_t slice = resident_bytes(volume, region, storage_, 0, 1);
+  vk::SyncPoint done = transfer_.upload(
+      brick->slots[std::size_t(slot_index)].image, slice,
+      [&](int z_lo, int z_hi, std::span<std::byte> out) {
+        write_resident_texels(volume, region, storage_, z_lo, z_hi, out);
+      },
+      std::span(&last_read, 1));
+  {
+    std::lock_guard lock(slots_mutex_);
+    BrickSlot& slot = brick->slots[std::size_t(slot_index)];
+    slot.uploaded = done;
+    slot.acquire_pending = transfer_.releases_ownership();
+    slot.value_range = volume.value_range;
+  }
+  ++uploads_;
+  return done;
+}
+
+vk::UploadStats RayCaster::upload_stats() const {
+  std::lock_guard lock(transfer_mutex_);
+  return transfer_.stats();
 }
 
 // Lavapipe compiles a pipeline's shader at its first dispatch: pay that here, in start-up, so frame
@@ -146,14 +197,20 @@ VkPipeline RayCaster::pipeline_for(const ResidentBrick& brick) const {
   return pipelines_[whole ? 0 : 1].get();
 }
 
-void RayCaster::warm_up(int brick) {
-  const Volume& volume = bricks_[brick]->info;
+void RayCaster::warm_up(int brick, int slot) {
+  const ResidentBrick& resident = *bricks_.at(std::size_t(brick));
+  bool bricked = pipeline_for(resident) == pipelines_[1].get();
+  if (warmed_up_[bricked]) return;
+  warmed_up_[bricked] = true;
+  const Volume& volume = resident.info;
   Camera camera;
   camera.eye = glm::dvec3(0.0, -2.0 * glm::length(volume.extent()), 0.0);
   RenderSettings settings;
   settings.step = glm::length(volume.extent()) / 4.0;
   int dispatches = dispatches_;
-  render_partial(brick, camera_rays(camera, 1, 1), 1, 1, Rect{0, 0, 1, 1}, settings);
+  CameraRays rays = camera_rays(camera, 1, 1);
+  Rect pixel{0, 0, 1, 1};
+  render_partials(brick, slot, std::span(&rays, 1), 1, 1, std::span(&pixel, 1), settings);
   dispatches_ = dispatches;
 }
 
@@ -171,10 +228,11 @@ void RayCaster::ensure_output(int width, int height) {
                               VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::MemoryAccess::host_mapped);
   output_width_ = width;
   output_height_ = height;
-  for (const auto& brick : bricks_) write_output_descriptors(*brick);
+  for (const auto& brick : bricks_)
+    for (const BrickSlot& slot : brick->slots) write_output_descriptors(slot);
 }
 
-void RayCaster::write_output_descriptors(const ResidentBrick& brick) {
+void RayCaster::write_output_descriptors(const BrickSlot& brick) {
   VkDescriptorImageInfo output{VK_NULL_HANDLE, output_image_.view(), VK_IMAGE_LAYOUT_GENERAL};
   VkDescriptorBufferInfo counts{sample_counts_.get(), 0, VK_WHOLE_SIZE};
   VkWriteDescriptorSet writes[] = {descriptor_write(brick.set, 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
@@ -184,15 +242,17 @@ void RayCaster::write_output_descriptors(const ResidentBrick& brick) {
   vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);
 }
 
-void RayCaster::record(const ResidentBrick& brick, std::span<const Rect> footprints) {
+void RayCaster::record(const ResidentBrick& brick, const BrickSlot& slot, std::span<const Rect> footprints,
+                       bool acquire) {
   VkCommandBuffer cb = commands_.get();
   commands_.begin();
+  if (acquire) vk::acquire_uploaded_image(cb, device_, slot.image.get());
   // The previous frame's contents are discarded: UNDEFINED -> GENERAL, after the last copy read it.
   vk::image_barrier(cb, output_image_.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_for(brick));
-  vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &brick.set, 0, nullptr);
+  vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &slot.set, 0, nullptr);
   int most_width = 0, most_height = 0;
   for (const Rect& f : footprints) most_width = std::max(most_width, f.width), most_height = std::max(most_height, f.height);
   vkCmdDispatch(cb, group_count(most_width), group_count(most_height), uint32_t(footprints.size()));
@@ -228,7 +288,21 @@ void RayCaster::record(const ResidentBrick& brick, std::span<const Rect> footpri
 std::vector<PartialImage> RayCaster::render_partials(int brick_handle, std::span<const CameraRays> eyes, int width,
                                                      int height, std::span<const Rect> footprints,
                                                      const RenderSettings& settings, FrameTimings* timings) {
-  const ResidentBrick& brick = *bricks_.at(std::size_t(brick_handle));
+  return render_partials(brick_handle, 0, eyes, width, height, footprints, settings, timings);
+}
+
+std::vector<PartialImage> RayCaster::render_partials(int brick_handle, int slot_index,
+                                                     std::span<const CameraRays> eyes, int width, int height,
+                                                     std::span<const Rect> footprints,
+                                                     const RenderSettings& settings, FrameTimings* timings) {
+  warm_up(brick_handle, slot_index);
+  ResidentBrick* resident;
+  {
+    std::lock_guard lock(slots_mutex_);
+    resident = bricks_.at(std::size_t(brick_handle)).get();
+  }
+  const ResidentBrick& brick = *resident;
+  BrickSlot& slot = resident->slots.at(std::size_t(slot_index));
   std::vector<PartialImage> partials;
   int most_width = 0, rows = 0;
   for (const Rect& f : footprints) {
@@ -238,13 +312,35 @@ std::vector<PartialImage> RayCaster::render_partials(int brick_handle, std::span
   }
   if (timings != nullptr) *timings = {};
   if (most_width == 0 || rows == 0) return partials;
-  shared::RayCastParams params = make_ray_cast_params(brick.info, brick.region, eyes, width, height, footprints, settings);
+  vk::SyncPoint uploaded;
+  Volume info;
+  bool acquire = false;
+  {
+    std::lock_guard lock(slots_mutex_);
+    uploaded = slot.uploaded;
+    info = brick.info;
+    info.value_range = slot.value_range;
+    acquire = std::exchange(slot.acquire_pending, false);
+  }
+  if (uploaded.value == 0) throw std::logic_error("RayCaster: rendering a slot that was never uploaded");
+  // The device waits for the upload by itself; waiting here as well only measures how long the render
+  // could not start (an upload that was not done in time), which the residency benchmarks report.
+  auto wait_start = std::chrono::steady_clock::now();
+  device_.wait(uploaded);
+  double upload_wait_ms = elapsed_ms(wait_start);
+
+  shared::RayCastParams params = make_ray_cast_params(info, brick.region, eyes, width, height, footprints, settings);
   ensure_output(most_width, rows);
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  record(brick, footprints);
+  record(brick, slot, footprints, acquire);
 
   auto start = std::chrono::steady_clock::now();
-  device_.wait(device_.submit(commands_));
+  vk::SyncPoint rendered = device_.submit(commands_, std::span(&uploaded, 1));
+  {
+    std::lock_guard lock(slots_mutex_);
+    slot.last_read = rendered;
+  }
+  device_.wait(rendered);
   ++dispatches_;
   double render_ms = elapsed_ms(start);
 
@@ -259,7 +355,7 @@ std::vector<PartialImage> RayCaster::render_partials(int brick_handle, std::span
   const auto* counts = reinterpret_cast<const uint32_t*>(sample_counts_.mapped());
   std::size_t groups = std::size_t(group_count(most_width)) * group_count(most_height) * footprints.size();
   uint64_t samples = std::accumulate(counts, counts + groups, uint64_t(0));
-  if (timings != nullptr) *timings = {render_ms, elapsed_ms(start), samples};
+  if (timings != nullptr) *timings = {upload_wait_ms, render_ms, elapsed_ms(start), samples};
   return partials;
 }
 

@@ -1,9 +1,18 @@
 #pragma once
-// The GPU ray caster on one logical device. It owns the compute pipeline, the transfer-function table
-// and the per-frame output; bricks are added to it (each uploads only its voxels plus ghost layers)
-// and rendered one dispatch each into partial images. Used from one host thread at a time.
+// The GPU ray caster on one logical device. It owns the compute pipeline, the transfer-function table,
+// the per-frame output and the device's TransferQueue; bricks are added to it (each holds only its
+// voxels plus ghost layers) and rendered one dispatch each into partial images.
+//
+// A brick has one or more slots, each an image of the brick's resident voxels: a time-varying volume
+// keeps several time steps of a brick resident (a cache, or a ring being filled ahead of the render).
+// Uploads go through the transfer queue and are ordered by timeline semaphores: a render waits on the
+// device for its slot's upload, an upload into a slot waits on the device for the renders reading it.
+// upload() may run on an uploader thread while another thread renders; everything else is used from
+// one host thread at a time.
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -17,6 +26,7 @@
 #include "vulkan/brick_texels.hpp"
 #include "vulkan/device.hpp"
 #include "vulkan/gpu_resources.hpp"
+#include "vulkan/transfer_queue.hpp"
 
 namespace strata {
 
@@ -25,6 +35,7 @@ enum class RayCastProgram { emission_absorption, sampling_loop };
 
 
 struct FrameTimings {
+  double upload_wait_ms = 0.0;  // the render waited this long for its slot's upload to finish
   double render_ms = 0.0;    // submit to completion of the dispatch and the copy to host memory
   double readback_ms = 0.0;  // host copy out of the mapped buffer
   uint64_t samples = 0;      // lattice samples taken, summed over all rays
@@ -41,10 +52,22 @@ class RayCaster {
             VolumeStorage storage = VolumeStorage::filter_exact);
   ~RayCaster();
 
-  // Uploads the region's resident voxels; returns the brick's handle for render_partial.
+  // Uploads the region's resident voxels into slot 0 of a new brick; returns the brick's handle.
   int add_brick(const Volume& volume, const BrickRegion& region);
+  // A brick with `slots` empty slots; `volume` gives dims, spacing, type and range (its voxels are not
+  // read). Upload into a slot before rendering from it.
+  int add_brick(const Volume& volume, const BrickRegion& region, int slots);
+  // The brick's resident voxels of `volume` (same dims and type as the brick's) into `slot`: returns at
+  // once with the point the upload reaches on the transfer queue. Thread-safe against rendering.
+  vk::SyncPoint upload(int brick, int slot, const Volume& volume);
+  // Device memory of one slot of the brick, in bytes.
+  std::size_t slot_bytes(int brick) const;
   int uploads() const { return uploads_; }
   int dispatches() const { return dispatches_; }
+  vk::UploadStats upload_stats() const;
+  // Compiles the brick's pipeline with a one-pixel render from `slot` (lavapipe compiles at the first
+  // dispatch): start-up pays for it, not the first frame. Done by render_partials when not done before.
+  void warm_up(int brick, int slot = 0);
 
   PartialImage render_partial(int brick, const CameraRays& rays, int width, int height, Rect footprint,
                               const RenderSettings& settings, FrameTimings* timings = nullptr);
@@ -52,18 +75,21 @@ class RayCaster {
   std::vector<PartialImage> render_partials(int brick, std::span<const CameraRays> eyes, int width, int height,
                                             std::span<const Rect> footprints, const RenderSettings& settings,
                                             FrameTimings* timings = nullptr);
+  std::vector<PartialImage> render_partials(int brick, int slot, std::span<const CameraRays> eyes, int width,
+                                            int height, std::span<const Rect> footprints,
+                                            const RenderSettings& settings, FrameTimings* timings = nullptr);
   // Brick 0 over the whole image.
   Image render(const CameraRays& rays, int width, int height, const RenderSettings& settings,
                FrameTimings* timings = nullptr);
 
  private:
+  struct BrickSlot;
   struct ResidentBrick;
   void create_pipelines(RayCastProgram program);
   VkPipeline pipeline_for(const ResidentBrick& brick) const;
   void ensure_output(int width, int height);
-  void write_output_descriptors(const ResidentBrick& brick);
-  void record(const ResidentBrick& brick, std::span<const Rect> footprints);
-  void warm_up(int brick);
+  void write_output_descriptors(const BrickSlot& slot);
+  void record(const ResidentBrick& brick, const BrickSlot& slot, std::span<const Rect> footprints, bool acquire);
 
   vk::Device& device_;
   VolumeStorage storage_;
@@ -82,7 +108,12 @@ class RayCaster {
   vk::Buffer readback_;
   vk::Buffer sample_counts_;
   vk::CommandBuffer commands_;
-  int uploads_ = 0;
+  // slots_mutex_ guards the slots' points between an uploader thread and the renderer (held briefly);
+  // transfer_mutex_ keeps uploads one at a time (held for a whole upload).
+  mutable std::mutex slots_mutex_;
+  mutable std::mutex transfer_mutex_;
+  vk::TransferQueue transfer_;
+  std::atomic<int> uploads_ = 0;
   int dispatches_ = 0;
 };
 
