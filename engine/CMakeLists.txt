@@ -1,6 +1,7 @@
 # The engine: scene, volumes, the optical model's C++ side, the reference renderer, image files, and
 # the Vulkan layer (vulkan/) that ray casts on one logical device.
 add_library(strata_engine STATIC
+  brick_emptiness.cpp
   brick_partition.cpp
   camera.cpp
   default_scene.cpp
@@ -12,10 +13,12 @@ add_library(strata_engine STATIC
   stereo_images.cpp
   multi_device_renderer.cpp
   raw_volume_file.cpp
+  residency.cpp
   scene_json.cpp
   transfer_function.cpp
   volume.cpp
   volume_generators.cpp
+  volume_sequence.cpp
   volume_files/file_series.cpp
   volume_files/invesalius_reader.cpp
   volume_files/metaimage_reader.cpp

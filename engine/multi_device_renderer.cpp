@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "brick_emptiness.hpp"
 #include "ray_cast_setup.hpp"
 #include "screen_footprint.hpp"
 #include "vulkan/ray_caster.hpp"
@@ -21,9 +22,21 @@ struct MultiDeviceRenderer::Worker {
   std::unique_ptr<RayCaster> caster;
   std::map<int, int> bricks;  // partition brick id -> the caster's handle
   bool alive = true;
-  bool fault_pending = false;
   std::optional<FaultKind> fault;
   std::string failure;
+  int first_step = 0, last_step = 0;  // the steps it renders, [first, last)
+  // Per brick id and slot: the step resident there (-1: none) and whether it was empty (not uploaded).
+  struct Resident {
+    int step = -1;
+    bool empty = false;
+  };
+  std::mutex resident_mutex;  // between the uploader thread and the render thread
+  std::map<int, std::vector<Resident>> resident;
+  std::jthread uploader;  // async: uploads the next steps while this one renders
+  std::exception_ptr upload_failure;
+  ~Worker() {
+    if (uploader.joinable()) uploader.join();  // before the caster it uploads through goes
+  }
 };
 
 std::optional<FaultInjection> fault_from_environment() {
@@ -47,29 +60,123 @@ std::optional<FaultInjection> fault_from_environment() {
 
 MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume,
                                          const TransferFunction& transfer_function, MultiDeviceOptions options)
-    : volume_(volume),
+    : MultiDeviceRenderer(instance, std::make_unique<VolumeSequence>(volume), nullptr, transfer_function, std::nullopt,
+                          options) {}
+
+MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume,
+                                         const TransferFunction& transfer_function, BrickPartition partition,
+                                         MultiDeviceOptions options)
+    : MultiDeviceRenderer(instance, std::make_unique<VolumeSequence>(volume), nullptr, transfer_function,
+                          std::move(partition), options) {}
+
+MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, const VolumeSequence& sequence,
+                                         const TransferFunction& transfer_function, MultiDeviceOptions options)
+    : MultiDeviceRenderer(instance, nullptr, &sequence, transfer_function, std::nullopt, options) {}
+
+namespace {
+
+BrickPartition build_partition(const VolumeSequence& sequence, const TransferFunction& tf,
+                               const MultiDeviceOptions& options) {
+  std::shared_ptr<const Volume> first = sequence.load(0);
+  if (options.partition == Partition::time) return BrickPartition::build(*first, tf, 1);
+  return BrickPartition::build(*first, tf, options.ranks * options.devices * options.bricks_per_device,
+                               options.devices * options.bricks_per_device);
+}
+
+}  // namespace
+
+MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::unique_ptr<VolumeSequence> owned,
+                                         const VolumeSequence* sequence, const TransferFunction& transfer_function,
+                                         std::optional<BrickPartition> partition, MultiDeviceOptions options)
+    : owned_sequence_(std::move(owned)),
+      sequence_(owned_sequence_ ? *owned_sequence_ : *sequence),
+      volume_(sequence_.description()),
       transfer_function_(transfer_function),
-      partition_(BrickPartition::build(volume, transfer_function,
-                                       options.ranks * options.devices * options.bricks_per_device,
-                                       options.devices * options.bricks_per_device)),
+      partition_(partition ? std::move(*partition) : build_partition(sequence_, transfer_function, options)),
+      partition_mode_(options.partition),
       fault_(options.fault) {
+  const int expected = options.partition == Partition::time ? 1 : options.ranks * options.devices * options.bricks_per_device;
+  if (partition_.bricks().size() != std::size_t(expected))
+    throw std::invalid_argument("MultiDeviceRenderer: the partition has " + std::to_string(partition_.bricks().size()) +
+                                " bricks, not ranks * devices * bricks_per_device");
   if (options.rank < 0 || options.rank >= options.ranks)
     throw std::invalid_argument("MultiDeviceRenderer: rank " + std::to_string(options.rank) + " of " +
                                 std::to_string(options.ranks));
+  if (options.partition == Partition::time && options.ranks > 1)
+    throw InputError("--partition time: not supported with --mpi yet");
   for (int i = 0; i < options.devices; ++i) {
     auto worker = std::make_unique<Worker>();
     worker->index = i;
     worker->device = std::make_unique<vk::Device>(instance, std::size_t(i));  // round-robin over GPUs
     worker->caster = std::make_unique<RayCaster>(*worker->device, transfer_function);
     if (fault_ && fault_->device == i) worker->fault = fault_->kind;
+    // --partition time: contiguous ranges of steps, as even as the division allows.
+    const int steps = sequence_.steps();
+    bool by_time = options.partition == Partition::time;
+    worker->first_step = by_time ? steps * i / options.devices : 0;
+    worker->last_step = by_time ? steps * (i + 1) / options.devices : steps;
+    step_ranges_.push_back(worker->first_step);
     workers_.push_back(std::move(worker));
   }
-  // Consecutive bricks of the kd-tree (depth-first order) go to the same device: spatial neighbours
-  // share a device, so its partials could be composited locally before the global exchange.
+  step_ranges_.push_back(sequence_.steps());
+  plan_slots(options);
+  if (options.partition == Partition::time) {
+    for (auto& worker : workers_)
+      if (worker->last_step > worker->first_step) assign(0, *worker);
+  } else {
+    // Consecutive bricks of the kd-tree (depth-first order) go to the same device: spatial neighbours
+    // share a device, so its partials could be composited locally before the global exchange.
+    auto [first, last] = rank_bricks(options, options.rank);
+    for (int id = first; id < last; ++id)
+      if (!partition_.bricks()[std::size_t(id)].empty || sequence_.steps() > 1)
+        assign(id, *workers_[std::size_t((id - first) * options.devices / (last - first))]);
+  }
+  fill_initial_slots();
+}
+
+// The slots per brick, the same on every device: sized for the device holding the most.
+void MultiDeviceRenderer::plan_slots(const MultiDeviceOptions& options) {
+  std::uint64_t most_bytes = 0;
+  int most_device = 0, most_steps = 1;
   auto [first, last] = rank_bricks(options, options.rank);
-  for (int id = first; id < last; ++id)
-    if (!partition_.bricks()[std::size_t(id)].empty)
-      assign(id, *workers_[std::size_t((id - first) * options.devices / (last - first))]);
+  for (const auto& worker : workers_) {
+    std::uint64_t bytes = 0;
+    for (int id = 0; id < int(partition_.bricks().size()); ++id) {
+      bool mine = options.partition == Partition::time
+                      ? worker->last_step > worker->first_step
+                      : id >= first && id < last &&
+                            (id - first) * options.devices / (last - first) == worker->index;
+      if (!mine) continue;
+      const Brick& brick = partition_.bricks()[std::size_t(id)];
+      BrickRegion region = brick_region(volume_, brick.lo, brick.hi);
+      glm::ivec3 size = region.resident_hi - region.resident_lo;
+      bytes += resident_bytes(volume_, region, VolumeStorage::filter_exact, 0, size.z);
+    }
+    if (bytes > most_bytes) most_bytes = bytes, most_device = worker->index;
+    most_steps = std::max(most_steps, worker->last_step - worker->first_step);
+  }
+  std::uint64_t budget = options.device_memory ? *options.device_memory : workers_.front()->device->device_local_bytes();
+  Residency mode = sequence_.steps() == 1 ? Residency::cache : options.residency;
+  plan_ = plan_residency(mode, options.prefetch, most_steps, most_bytes, budget, most_device);
+  prefetch_ = plan_.mode == Residency::async ? plan_.slots - 1 : 0;
+  if (!plan_.note.empty() && sequence_.steps() > 1) notes_.push_back(plan_.note);
+}
+
+// Start-up fills what the mode keeps resident before the first frame: every step (cache), or the
+// first slots' worth (async, stream), and compiles each device's pipeline.
+void MultiDeviceRenderer::fill_initial_slots() {
+  for (auto& worker : workers_) {
+    if (worker->bricks.empty()) continue;
+    int count = std::min(plan_.slots, worker->last_step - worker->first_step);
+    for (int step = worker->first_step; step < worker->first_step + count; ++step) upload_step(*worker, step);
+    for (const auto& [id, handle] : worker->bricks) {
+      const Worker::Resident& r = worker->resident[id][std::size_t(slot_of(*worker, worker->first_step))];
+      if (!r.empty) {
+        worker->caster->warm_up(handle, slot_of(*worker, worker->first_step));
+        break;
+      }
+    }
+  }
 }
 
 std::pair<int, int> rank_bricks(const MultiDeviceOptions& options, int rank) {
@@ -81,7 +188,79 @@ MultiDeviceRenderer::~MultiDeviceRenderer() = default;
 
 void MultiDeviceRenderer::assign(int brick_id, Worker& worker) {
   const Brick& brick = partition_.bricks()[std::size_t(brick_id)];
-  worker.bricks[brick_id] = worker.caster->add_brick(volume_, brick_region(volume_, brick.lo, brick.hi));
+  worker.bricks[brick_id] = worker.caster->add_brick(volume_, brick_region(volume_, brick.lo, brick.hi), plan_.slots);
+  std::lock_guard lock(worker.resident_mutex);
+  worker.resident[brick_id] = std::vector<Worker::Resident>(std::size_t(plan_.slots));
+}
+
+int MultiDeviceRenderer::slot_of(const Worker& worker, int step) const {
+  return ((step - worker.first_step) % plan_.slots + plan_.slots) % plan_.slots;
+}
+
+// The steps the worker renders after `step`, as far ahead as the ring reaches; playback loops.
+std::vector<int> MultiDeviceRenderer::steps_after(const Worker& worker, int step) const {
+  std::vector<int> next;
+  const int count = worker.last_step - worker.first_step;
+  if (step < worker.first_step || step >= worker.last_step) return next;
+  for (int i = 1; i <= std::min(prefetch_, count - 1); ++i)
+    next.push_back(worker.first_step + (step - worker.first_step + i) % count);
+  return next;
+}
+
+bool MultiDeviceRenderer::brick_empty_at(int brick_id, int step, const Volume& volume) const {
+  (void)step;
+  const Brick& brick = partition_.bricks()[std::size_t(brick_id)];
+  // A static volume's partition judged every brick exactly; empty ones were never assigned.
+  if (sequence_.steps() == 1) return brick.empty;
+  return step_brick_empty(volume, transfer_function_, brick_region(volume_, brick.lo, brick.hi));
+}
+
+// Uploads the worker's bricks of `step` that are not resident yet (empty ones are only marked).
+void MultiDeviceRenderer::upload_step(Worker& worker, int step) {
+  std::shared_ptr<const Volume> volume;
+  for (const auto& [id, handle] : worker.bricks) {
+    const int slot = slot_of(worker, step);
+    {
+      std::lock_guard lock(worker.resident_mutex);
+      if (worker.resident[id][std::size_t(slot)].step == step) continue;
+    }
+    if (!volume) volume = sequence_.load(step);
+    bool empty = brick_empty_at(id, step, *volume);
+    if (!empty) worker.caster->upload(handle, slot, *volume);
+    std::lock_guard lock(worker.resident_mutex);
+    worker.resident[id][std::size_t(slot)] = {step, empty};
+  }
+}
+
+void MultiDeviceRenderer::start_prefetch(Worker& worker, int step) {
+  std::vector<int> next = steps_after(worker, step);
+  if (next.empty()) return;
+  worker.uploader = std::jthread([this, &worker, next] {
+    try {
+      for (int s : next) upload_step(worker, s);
+    } catch (...) {
+      worker.upload_failure = std::current_exception();
+    }
+  });
+}
+
+std::vector<std::string> MultiDeviceRenderer::transfer_queue_descriptions() const {
+  std::vector<std::string> lines;
+  for (const auto& w : workers_) {
+    if (!w->device) continue;
+    const vk::QueueChoice& q = w->device->queues();
+    lines.push_back("device " + std::to_string(w->index) + ": uploads on " + vk::to_string(q.kind) + " (family " +
+                    std::to_string(q.transfer_family) + ", queue " + std::to_string(q.transfer_index) +
+                    "; compute family " + std::to_string(q.compute_family) + ")");
+  }
+  return lines;
+}
+
+uint64_t MultiDeviceRenderer::uploaded_bytes() const {
+  uint64_t bytes = 0;
+  for (const auto& w : workers_)
+    if (w->caster) bytes += w->caster->upload_stats().bytes;
+  return bytes;
 }
 
 int MultiDeviceRenderer::devices_alive() const {
@@ -129,51 +308,122 @@ void MultiDeviceRenderer::reassign_bricks_of(Worker& failed, std::vector<std::st
     events.push_back("brick " + std::to_string(brick_id) + " moved to device " + std::to_string(to.index));
   }
   failed.bricks.clear();
+  if (failed.uploader.joinable()) failed.uploader.join();
   failed.caster.reset();  // its resources go before its device does
   failed.device.reset();
 }
 
 MultiDeviceFrame MultiDeviceRenderer::render(const CameraRays& rays, int width, int height,
                                              const RenderSettings& settings) {
-  return render(std::span(&rays, 1), width, height, settings);
+  return render_step(0, std::span(&rays, 1), width, height, settings);
 }
 
 MultiDeviceFrame MultiDeviceRenderer::render(std::span<const CameraRays> eyes, int width, int height,
                                              const RenderSettings& settings) {
+  return render_step(0, eyes, width, height, settings);
+}
+
+MultiDeviceFrame MultiDeviceRenderer::render_step(int step, std::span<const CameraRays> eyes, int width, int height,
+                                                  const RenderSettings& settings) {
+  return std::move(render_steps(std::span(&step, 1), eyes, width, height, settings).front());
+}
+
+std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_steps(std::span<const int> steps,
+                                                                std::span<const CameraRays> eyes, int width,
+                                                                int height, const RenderSettings& settings) {
+  for (int step : steps)
+    if (step < 0 || step >= sequence_.steps())
+      throw std::out_of_range("MultiDeviceRenderer: step " + std::to_string(step) + " of " +
+                              std::to_string(sequence_.steps()));
+  std::vector<MultiDeviceFrame> frames;
+  if (partition_mode_ == Partition::time) {
+    frames = render_time_ranges(steps, eyes, width, height, settings);
+  } else {
+    for (int step : steps) frames.push_back(render_bricks(step, eyes, width, height, settings));
+  }
+  uint64_t uploaded = uploaded_bytes();
+  frames.front().uploaded_bytes = uploaded - uploaded_reported_;
+  uploaded_reported_ = uploaded;
+  return frames;
+}
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void inject_fault(std::optional<FaultKind>& fault) {
+  FaultKind kind = *fault;
+  fault.reset();
+  if (kind == FaultKind::device_lost) throw vk::DeviceLostError(VK_ERROR_DEVICE_LOST, "injected: device lost");
+  throw vk::OutOfDeviceMemoryError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "injected: out of device memory");
+}
+
+bool device_failure(const vk::VulkanError& e) {
+  return e.result() == VK_ERROR_DEVICE_LOST || e.result() == VK_ERROR_OUT_OF_DEVICE_MEMORY ||
+         e.result() == VK_ERROR_OUT_OF_HOST_MEMORY;
+}
+
+}  // namespace
+
+// One worker's bricks of `step` into `frame`: waits for (or makes) the step's uploads, starts the
+// next steps' uploads, then renders. Bricks already in frame (rendered before a device failed) are
+// skipped.
+void MultiDeviceRenderer::render_on(Worker& worker, int step, std::span<const CameraRays> eyes, int width, int height,
+                                    const RenderSettings& settings, MultiDeviceFrame& frame, std::mutex& mutex) {
+  if (worker.fault && fault_->frame == frames_rendered_) inject_fault(worker.fault);
+  auto wait_start = std::chrono::steady_clock::now();
+  if (worker.uploader.joinable()) worker.uploader.join();
+  if (worker.upload_failure) std::rethrow_exception(std::exchange(worker.upload_failure, nullptr));
+  upload_step(worker, step);
+  double upload_wait_ms = ms_since(wait_start);
+  start_prefetch(worker, step);
+  const int slot = slot_of(worker, step);
+  for (const auto& [brick_id, handle] : worker.bricks) {
+    {
+      std::lock_guard lock(mutex);
+      if (!frame.partials[std::size_t(brick_id)].rect.empty() || frame.partials[std::size_t(brick_id)].brick == -2)
+        continue;
+    }
+    Worker::Resident resident;
+    {
+      std::lock_guard lock(worker.resident_mutex);
+      resident = worker.resident[brick_id][std::size_t(slot)];
+    }
+    if (resident.empty) continue;
+    auto [lo, hi] = partition_.world_bounds(brick_id, volume_);
+    std::vector<Rect> footprints;
+    for (const CameraRays& rays : eyes) footprints.push_back(screen_footprint(rays, width, height, lo, hi));
+    FrameTimings timings;
+    std::vector<PartialImage> partials =
+        worker.caster->render_partials(handle, slot, eyes, width, height, footprints, settings, &timings);
+    upload_wait_ms += timings.upload_wait_ms;
+    std::lock_guard lock(mutex);
+    frame.partials[std::size_t(brick_id)] = std::move(partials[0]);
+    frame.partials[std::size_t(brick_id)].brick = -2;  // done this frame (renumbered at the end)
+    if (partials.size() > 1) frame.second_eye_partials[std::size_t(brick_id)] = std::move(partials[1]);
+    frame.readback_ms += timings.readback_ms;
+    frame.samples += timings.samples;
+  }
+  std::lock_guard lock(mutex);
+  frame.upload_wait_ms = std::max(frame.upload_wait_ms, upload_wait_ms);
+}
+
+MultiDeviceFrame MultiDeviceRenderer::render_bricks(int step, std::span<const CameraRays> eyes, int width, int height,
+                                                    const RenderSettings& settings) {
   MultiDeviceFrame frame;
+  frame.step = step;
   frame.partials.resize(partition_.bricks().size());
   if (eyes.size() > 1) frame.second_eye_partials.resize(partition_.bricks().size());
   std::mutex mutex;
   std::exception_ptr unexpected;  // any other failure ends the frame, rethrown on this thread
   auto start = std::chrono::steady_clock::now();
-  // Bricks already rendered this frame are not rendered again after a device fails.
-  std::vector<bool> done(partition_.bricks().size(), false);
   auto run_worker = [&](Worker& worker) {
     try {
-      if (worker.fault && fault_->frame == frames_rendered_) {
-        FaultKind kind = *worker.fault;
-        worker.fault.reset();
-        if (kind == FaultKind::device_lost) throw vk::DeviceLostError(VK_ERROR_DEVICE_LOST, "injected: device lost");
-        throw vk::OutOfDeviceMemoryError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "injected: out of device memory");
-      }
-      for (const auto& [brick_id, handle] : worker.bricks) {
-        if (done[std::size_t(brick_id)]) continue;
-        auto [lo, hi] = partition_.world_bounds(brick_id, volume_);
-        std::vector<Rect> footprints;
-        for (const CameraRays& rays : eyes) footprints.push_back(screen_footprint(rays, width, height, lo, hi));
-        FrameTimings timings;
-        std::vector<PartialImage> partials =
-            worker.caster->render_partials(handle, eyes, width, height, footprints, settings, &timings);
-        std::lock_guard lock(mutex);
-        frame.partials[std::size_t(brick_id)] = std::move(partials[0]);
-        if (partials.size() > 1) frame.second_eye_partials[std::size_t(brick_id)] = std::move(partials[1]);
-        frame.readback_ms += timings.readback_ms;
-        frame.samples += timings.samples;
-        done[std::size_t(brick_id)] = true;
-      }
+      render_on(worker, step, eyes, width, height, settings, frame, mutex);
     } catch (const vk::VulkanError& e) {
-      if (e.result() != VK_ERROR_DEVICE_LOST && e.result() != VK_ERROR_OUT_OF_DEVICE_MEMORY &&
-          e.result() != VK_ERROR_OUT_OF_HOST_MEMORY) {
+      if (!device_failure(e)) {
         std::lock_guard lock(mutex);
         if (!unexpected) unexpected = std::current_exception();
         return;
@@ -199,11 +449,87 @@ MultiDeviceFrame MultiDeviceRenderer::render(std::span<const CameraRays> eyes, i
         again = true;
       }
   }
-  frame.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  frame.render_ms = ms_since(start);
   ++frames_rendered_;
   for (std::size_t i = 0; i < frame.partials.size(); ++i) frame.partials[i].brick = int(i);
   for (std::size_t i = 0; i < frame.second_eye_partials.size(); ++i) frame.second_eye_partials[i].brick = int(i);
   return frame;
+}
+
+MultiDeviceRenderer::Worker& MultiDeviceRenderer::owner_of(int step) {
+  for (const auto& w : workers_)
+    if (w->alive && step >= w->first_step && step < w->last_step) return *w;
+  for (const auto& w : workers_)
+    if (w->alive) return *w;
+  throw std::runtime_error("no device is left");
+}
+
+// --partition time: each device renders its own steps of the list, one after another, while the
+// others render theirs. A device that fails leaves its steps to a survivor.
+std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_time_ranges(std::span<const int> steps,
+                                                                      std::span<const CameraRays> eyes, int width,
+                                                                      int height, const RenderSettings& settings) {
+  std::vector<MultiDeviceFrame> frames(steps.size());
+  std::vector<bool> done(steps.size(), false);
+  std::mutex mutex;
+  std::exception_ptr unexpected;
+  std::vector<std::string> events;
+  for (bool again = true; again;) {
+    std::map<Worker*, std::vector<std::size_t>> work;
+    for (std::size_t i = 0; i < steps.size(); ++i)
+      if (!done[i]) work[&owner_of(steps[i])].push_back(i);
+    std::vector<std::jthread> threads;
+    for (auto& [worker, indices] : work)
+      threads.emplace_back([&, worker = worker, indices = indices] {
+        try {
+          if (worker->bricks.empty()) assign(0, *worker);
+          for (std::size_t i : indices) {
+            MultiDeviceFrame& frame = frames[i];
+            frame = MultiDeviceFrame{};
+            frame.step = steps[i];
+            frame.device = worker->index;
+            frame.partials.resize(1);
+            if (eyes.size() > 1) frame.second_eye_partials.resize(1);
+            auto start = std::chrono::steady_clock::now();
+            std::mutex frame_mutex;
+            render_on(*worker, steps[i], eyes, width, height, settings, frame, frame_mutex);
+            frame.render_ms = ms_since(start);
+            frame.partials[0].brick = 0;
+            if (eyes.size() > 1) frame.second_eye_partials[0].brick = 0;
+            std::lock_guard lock(mutex);
+            done[i] = true;
+          }
+        } catch (const vk::VulkanError& e) {
+          std::lock_guard lock(mutex);
+          if (!device_failure(e)) {
+            if (!unexpected) unexpected = std::current_exception();
+            return;
+          }
+          worker->alive = false;
+          worker->failure = e.what();
+        } catch (...) {
+          std::lock_guard lock(mutex);
+          if (!unexpected) unexpected = std::current_exception();
+        }
+      });
+    threads.clear();
+    if (unexpected) std::rethrow_exception(unexpected);
+    again = false;
+    for (const auto& w : workers_)
+      if (!w->alive && w->caster) {
+        events.push_back("device " + std::to_string(w->index) + " dropped: " + w->failure +
+                         "; its time steps go to another device");
+        w->bricks.clear();
+        if (w->uploader.joinable()) w->uploader.join();
+        w->caster.reset();
+        w->device.reset();
+        again = true;
+      }
+    if (again && devices_alive() == 0) throw std::runtime_error("every device failed; the last: " + events.back());
+  }
+  ++frames_rendered_;
+  frames.front().events = std::move(events);
+  return frames;
 }
 
 }  // namespace strata

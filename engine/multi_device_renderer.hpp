@@ -5,6 +5,13 @@
 // neither uploaded nor dispatched. A device that fails mid-frame (device lost, out of memory) is
 // dropped and its bricks go to the survivors, so the frame still completes with the same image.
 // Compositing the partials is the compositor's job (compositor/).
+//
+// Time-varying volumes (VolumeSequence): the partition is built once, from the first step, and every
+// step of every brick is judged empty or not again before it is uploaded. `--partition bricks` splits
+// each step across the devices; `--partition time` gives each device a contiguous range of steps,
+// which it renders whole. Residency (residency.hpp) decides how many steps of a brick a device holds;
+// in async mode an uploader thread per device fills the next steps on the transfer queue while the
+// current one renders.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -15,9 +22,11 @@
 #include "brick_partition.hpp"
 #include "camera.hpp"
 #include "partial_image.hpp"
+#include "residency.hpp"
 #include "scene.hpp"
 #include "transfer_function.hpp"
 #include "volume.hpp"
+#include "volume_sequence.hpp"
 #include "vulkan/device.hpp"
 #include "vulkan/instance.hpp"
 
@@ -43,19 +52,26 @@ struct MultiDeviceOptions {
   // Sort-last across processes: one kd-tree of ranks * devices * bricks_per_device bricks, built the
   // same on every rank, with each rank's bricks one subtree (BrickPartition's group_size): rank r
   // renders bricks [r * devices * bricks_per_device, (r + 1) * devices * bricks_per_device) only.
-  // Hook for a time-range partition: a rank would then own time steps, not bricks.
   int rank = 0;
   int ranks = 1;
+  Residency residency = Residency::automatic;
+  int prefetch = 2;  // async: steps uploaded ahead of the one rendering
+  Partition partition = Partition::bricks;
+  std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
 };
 
 // The bricks a rank renders under `options`: [first, last).
 std::pair<int, int> rank_bricks(const MultiDeviceOptions& options, int rank);
 
 struct MultiDeviceFrame {
+  int step = 0;                        // the time step rendered
+  int device = -1;                     // --partition time: the device that rendered it
   std::vector<PartialImage> partials;  // indexed by brick id; empty bricks and other ranks' have an empty rect
   std::vector<PartialImage> second_eye_partials;  // stereo: the right eye's, indexed likewise
   double render_ms = 0.0;              // wall time until every device finished its bricks
   double readback_ms = 0.0;            // summed over bricks
+  double upload_wait_ms = 0.0;         // the longest any device waited for this step's uploads
+  uint64_t uploaded_bytes = 0;         // texels uploaded since the previous frame, all devices
   uint64_t samples = 0;
   std::vector<std::string> events;     // what happened (devices dropped, bricks moved)
 };
@@ -64,11 +80,35 @@ class MultiDeviceRenderer {
  public:
   MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume, const TransferFunction& transfer_function,
                       MultiDeviceOptions options);
+  // With a partition built elsewhere (from a coarse cost grid, when `volume` holds only this rank's
+  // bricks and ghosts: Volume::data_lo): ranks * devices * bricks_per_device bricks, each rank's one
+  // subtree. Throws std::invalid_argument for another brick count.
+  MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume, const TransferFunction& transfer_function,
+                      BrickPartition partition, MultiDeviceOptions options);
+  // A time-varying volume; the sequence must outlive the renderer. Throws InputError when the steps do
+  // not fit the memory budget as the residency asks.
+  MultiDeviceRenderer(const vk::Instance& instance, const VolumeSequence& sequence,
+                      const TransferFunction& transfer_function, MultiDeviceOptions options);
   ~MultiDeviceRenderer();
 
   MultiDeviceFrame render(const CameraRays& rays, int width, int height, const RenderSettings& settings);
   // A stereo pair (left, right) in one dispatch per brick, sharing the resident bricks.
   MultiDeviceFrame render(std::span<const CameraRays> eyes, int width, int height, const RenderSettings& settings);
+  // Time step `step` (0 <= step < steps()).
+  MultiDeviceFrame render_step(int step, std::span<const CameraRays> eyes, int width, int height,
+                               const RenderSettings& settings);
+  // Several steps: with --partition bricks one after another on every device; with --partition time
+  // each by the device that owns it, the devices in parallel. Frames in the order of `steps`.
+  std::vector<MultiDeviceFrame> render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width,
+                                             int height, const RenderSettings& settings);
+  int steps() const { return sequence_.steps(); }
+  Partition partition_mode() const { return partition_mode_; }
+  // --partition time: the first step each device owns, and one past the last device's.
+  const std::vector<int>& step_ranges() const { return step_ranges_; }
+  const ResidencyPlan& residency() const { return plan_; }
+  std::vector<std::string> notes() const { return notes_; }  // choices made for the user, said once
+  // How each device uploads (its transfer queue), one line per device.
+  std::vector<std::string> transfer_queue_descriptions() const;
 
   const BrickPartition& partition() const { return partition_; }
   int devices_alive() const;
@@ -81,15 +121,41 @@ class MultiDeviceRenderer {
 
  private:
   struct Worker;
+  MultiDeviceRenderer(const vk::Instance& instance, std::unique_ptr<VolumeSequence> owned,
+                      const VolumeSequence* sequence, const TransferFunction& transfer_function,
+                      std::optional<BrickPartition> partition, MultiDeviceOptions options);
   void assign(int brick, Worker& worker);
   void reassign_bricks_of(Worker& failed, std::vector<std::string>& events);
+  void plan_slots(const MultiDeviceOptions& options);
+  void fill_initial_slots();
+  int slot_of(const Worker& worker, int step) const;
+  std::vector<int> steps_after(const Worker& worker, int step) const;
+  bool brick_empty_at(int brick_id, int step, const Volume& volume) const;
+  void upload_step(Worker& worker, int step);
+  void start_prefetch(Worker& worker, int step);
+  void render_on(Worker& worker, int step, std::span<const CameraRays> eyes, int width, int height,
+                 const RenderSettings& settings, MultiDeviceFrame& frame, std::mutex& mutex);
+  MultiDeviceFrame render_bricks(int step, std::span<const CameraRays> eyes, int width, int height,
+                                 const RenderSettings& settings);
+  std::vector<MultiDeviceFrame> render_time_ranges(std::span<const int> steps, std::span<const CameraRays> eyes,
+                                                   int width, int height, const RenderSettings& settings);
+  uint64_t uploaded_bytes() const;
+  Worker& owner_of(int step);
 
-  const Volume& volume_;
+  std::unique_ptr<VolumeSequence> owned_sequence_;  // a static volume wrapped as one step
+  const VolumeSequence& sequence_;
+  const Volume& volume_;  // description of every step: dims, spacing, type; no voxels
   const TransferFunction& transfer_function_;
   BrickPartition partition_;
+  Partition partition_mode_ = Partition::bricks;
+  std::vector<int> step_ranges_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::optional<FaultInjection> fault_;
+  ResidencyPlan plan_;
+  int prefetch_ = 0;
+  std::vector<std::string> notes_;
   int frames_rendered_ = 0;
+  uint64_t uploaded_reported_ = 0;
 };
 
 }  // namespace strata

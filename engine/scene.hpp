@@ -22,12 +22,17 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-enum class Generator { marschner_lobb, constant, sphere };
+enum class Generator { marschner_lobb, constant, sphere, blobs };
 
 struct VolumeSource {
-  // Exactly one of generator or file is set.
+  // Exactly one of generator, file or files is set.
   std::optional<Generator> generator;
   std::filesystem::path file;  // absolute, resolved against the scene file's folder
+  // A time-varying volume, one file per step: a printf-style pattern with one integer conversion
+  // ("steps/t%03d.raw"), absolute, and the inclusive range of step numbers it is formatted with.
+  std::filesystem::path files;
+  glm::ivec2 file_steps{0, 0};
+  int steps = 1;                            // blobs: the time steps of one period
   glm::ivec3 dims{0};
   VoxelType type = VoxelType::uint8;        // of the file, or the generator's output (default uint8)
   std::optional<glm::dvec2> range;          // float data: the values that map to 0 and 1
@@ -38,6 +43,7 @@ struct VolumeSource {
   // A file whose header gives dims and type leaves dims at 0 (docs/formats.md).
   std::string variable;                     // NetCDF: the variable to render; empty: the only gridded one
   int time_step = 0;                        // the time step of a time-varying file or series of files
+  bool time_step_given = false;             // "time_step" was in the scene: render that step alone
 };
 
 struct RenderSettings {
@@ -65,7 +71,10 @@ Scene load_scene_file(const std::filesystem::path& path);
 // The built-in default scene of `strata render` without --scene.
 Scene default_scene();
 
-// Generates or reads the scene's volume. A file's header gives its spacing unless the scene gives one
+// The file of step `step` (counted from 0) of a "files" pattern.
+std::filesystem::path step_file(const VolumeSource& source, int step);
+
+// Generates or reads the scene's volume (of a time-varying volume, source.time_step). A file's header gives its spacing unless the scene gives one
 // (then Volume::warnings says so). Throws InputError for a missing, short or corrupt file, NaN or Inf
 // voxels in float data that are not the declared fill value, or an absurd size.
 Volume make_volume(const Scene& scene);

@@ -13,6 +13,7 @@
 #include "scene.hpp"
 #include "volume_files/volume_file.hpp"
 #include "volume_generators.hpp"
+#include "volume_sequence.hpp"
 
 namespace strata {
 
@@ -123,7 +124,8 @@ Generator parse_generator(const Reader& r, const json& j, const std::string& pat
   if (name == "marschner-lobb") return Generator::marschner_lobb;
   if (name == "constant") return Generator::constant;
   if (name == "sphere") return Generator::sphere;
-  r.fail(path, "unknown generator \"" + name + "\", expected marschner-lobb, constant or sphere");
+  if (name == "blobs") return Generator::blobs;
+  r.fail(path, "unknown generator \"" + name + "\", expected marschner-lobb, constant, sphere or blobs");
 }
 
 std::string dims_text(glm::ivec3 d) {
@@ -143,15 +145,17 @@ glm::ivec3 parse_dims(const Reader& r, const json& j, const std::string& path, V
 }
 
 void check_volume_keys(const Reader& r, const json& j, const VolumeSource& source) {
-  r.allow_keys(j, "volume", {"generator", "file", "dims", "type", "range", "value", "value_inside",
-                             "value_outside", "radius", "variable", "time_step"});
+  r.allow_keys(j, "volume", {"generator", "file", "files", "dims", "type", "range", "value", "value_inside",
+                             "value_outside", "radius", "variable", "time_step", "time_steps"});
   auto allowed = [&](const std::string& key) {
-    if (key == "generator" || key == "file" || key == "dims" || key == "type") return true;
-    if (!source.generator) return key == "range" || key == "variable" || key == "time_step";
+    if (key == "generator" || key == "file" || key == "files" || key == "dims" || key == "type") return true;
+    if (!source.generator)
+      return key == "range" || key == "variable" || key == "time_step" || (key == "time_steps" && j.contains("files"));
     switch (*source.generator) {
       case Generator::marschner_lobb: return false;
       case Generator::constant: return key == "value";
       case Generator::sphere: return key == "value_inside" || key == "value_outside" || key == "radius";
+      case Generator::blobs: return key == "time_steps" || key == "time_step";
     }
     return false;
   };
@@ -183,10 +187,27 @@ glm::dvec2 parse_range(const Reader& r, const json& j, std::optional<VoxelType> 
   return range;
 }
 
-std::filesystem::path resolve_file(const Reader& r, const json& j, const std::filesystem::path& origin) {
-  std::string name = r.string(j, "volume.file");
-  if (name.empty()) r.fail("volume.file", "must not be empty");
+std::filesystem::path resolve_file(const Reader& r, const json& j, const std::filesystem::path& origin,
+                                   const std::string& key = "volume.file") {
+  std::string name = r.string(j, key);
+  if (name.empty()) r.fail(key, "must not be empty");
   return std::filesystem::absolute(origin.parent_path() / std::filesystem::path(name)).lexically_normal();
+}
+
+// "files": a pattern and "time_steps": [first, last], the step numbers it is formatted with.
+void parse_file_pattern(const Reader& r, const json& j, const std::filesystem::path& origin, VolumeSource& source) {
+  source.files = resolve_file(r, j["files"], origin, "volume.files");
+  try {
+    format_step_pattern(source.files.string(), 0);
+  } catch (const std::invalid_argument& e) {
+    r.fail("volume.files", e.what());
+  }
+  if (!j.contains("time_steps")) r.fail("volume.time_steps", "missing: \"files\" needs [first, last] step numbers");
+  r.array(j["time_steps"], "volume.time_steps", 2, "[first, last], two integers");
+  int first = r.integer(j["time_steps"][0], "volume.time_steps[0]", 0, 99999999);
+  int last = r.integer(j["time_steps"][1], "volume.time_steps[1]", first, first + 99999);
+  source.file_steps = {first, last};
+  source.steps = last - first + 1;
 }
 
 // A file whose name says its format (a header gives dims and type) takes neither from the scene; only
@@ -208,17 +229,31 @@ void parse_file_values(const Reader& r, const json& j, VolumeSource& source) {
     if (source.variable.empty()) r.fail("volume.variable", "must not be empty");
   }
   if (j.contains("time_step")) source.time_step = r.integer(j["time_step"], "volume.time_step", 0, 65535);
+  source.time_step_given = j.contains("time_step");
+}
+
+void parse_time_steps(const Reader& r, const json& j, VolumeSource& source) {
+  if (source.generator == Generator::blobs) {
+    source.steps = 16;
+    if (j.contains("time_steps")) source.steps = r.integer(j["time_steps"], "volume.time_steps", 1, 100000);
+  }
+  if ((source.generator || !source.files.empty()) && source.time_step >= source.steps)
+    r.fail("volume.time_step", "must be below the " + std::to_string(source.steps) + " time steps, got " +
+                                   std::to_string(source.time_step));
 }
 
 VolumeSource parse_volume(const Reader& r, const json& j, const std::filesystem::path& origin) {
   r.expect_object(j, "volume");
   VolumeSource source;
-  bool has_generator = j.contains("generator"), has_file = j.contains("file");
-  if (has_generator == has_file) r.fail("volume", "needs exactly one of \"generator\" or \"file\"");
+  bool has_generator = j.contains("generator"), has_files = j.contains("files");
+  bool has_file = j.contains("file") || has_files;
+  if (has_generator == has_file || (j.contains("file") && has_files))
+    r.fail("volume", "needs exactly one of \"generator\", \"file\" or \"files\"");
   if (has_generator) source.generator = parse_generator(r, j["generator"], "volume.generator");
   check_volume_keys(r, j, source);
-  if (has_file) source.file = resolve_file(r, j["file"], origin);
-  if (has_file) check_file_keys(r, j, source.file);
+  if (j.contains("file")) source.file = resolve_file(r, j["file"], origin);
+  if (has_files) parse_file_pattern(r, j, origin, source);
+  if (has_file) check_file_keys(r, j, has_files ? source.files : source.file);
   if (j.contains("type")) source.type = parse_voxel_type(r, j["type"], "volume.type");
   bool described = has_generator || j.contains("dims");  // dims and type from the scene, not a header
   if (has_generator && !j.contains("dims")) r.fail("volume.dims", "missing (required)");
@@ -227,6 +262,7 @@ VolumeSource parse_volume(const Reader& r, const json& j, const std::filesystem:
     source.range = parse_range(r, j["range"], described ? std::optional(source.type) : std::nullopt);
   parse_file_values(r, j, source);
   parse_generator_values(r, j, source);
+  parse_time_steps(r, j, source);
   return source;
 }
 
@@ -369,7 +405,13 @@ Scene load_scene_file(const std::filesystem::path& path) {
 
 Volume make_volume(const Scene& scene) {
   const VolumeSource& source = scene.volume;
-  if (source.generator) return generate_volume(source, scene.spacing);
+  if (source.generator) return generate_volume(source, scene.spacing, source.time_step);
+  if (!source.files.empty()) {
+    VolumeSource step = source;
+    step.file = step_file(source, source.time_step);
+    step.time_step = 0;
+    return load_volume_file(step, scene.spacing, scene.spacing_from_scene);
+  }
   return load_volume_file(source, scene.spacing, scene.spacing_from_scene);
 }
 

@@ -116,9 +116,22 @@ void fill_sphere(Volume& volume, const VolumeSource& source) {
 
 }  // namespace
 
+double blobs(glm::dvec3 p, double phase) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    double a = two_pi * (phase + i / 3.0);
+    glm::dvec3 centre(0.5 * std::cos(a), 0.5 * std::sin(a), 0.4 * std::sin(2.0 * a));
+    double radius = 0.22 * (1.0 + 0.3 * std::sin(a));
+    glm::dvec3 d = p - centre;
+    sum += std::exp(-glm::dot(d, d) / (2.0 * radius * radius));
+  }
+  return std::min(sum, 1.0);
+}
+
 double marschner_lobb(double x, double y, double z) { return ml_combine(ml_axial(z), ml_radial(x, y)); }
 
-Volume generate_volume(const VolumeSource& source, glm::dvec3 spacing) {
+Volume generate_volume(const VolumeSource& source, glm::dvec3 spacing, int step) {
   if (!source.generator) throw InputError("generate_volume: the volume source has no generator");
   check_size(source);
   Volume volume = empty_volume(source, spacing);
@@ -130,6 +143,14 @@ Volume generate_volume(const VolumeSource& source, glm::dvec3 spacing) {
       break;
     }
     case Generator::sphere: fill_sphere(volume, source); break;
+    case Generator::blobs: {
+      const glm::ivec3 d = volume.dims;
+      const double phase = double(step) / double(source.steps);
+      fill(volume, [d, phase](int i, int j, int k) {
+        return blobs({centre_coordinate(i, d.x), centre_coordinate(j, d.y), centre_coordinate(k, d.z)}, phase);
+      });
+      break;
+    }
   }
   return volume;
 }

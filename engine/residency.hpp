@@ -1,0 +1,35 @@
+#pragma once
+// Where the time steps of a time-varying volume live on a device, and how many fit. A device holds
+// each of its bricks in a number of slots (RayCaster): `cache` keeps every step it renders resident,
+// `stream` uploads each step into one slot and then renders it, `async` keeps a ring of prefetch + 1
+// slots, filled on the transfer queue by an uploader thread while the step before renders. The memory
+// budget counts the volume slots only (outputs and tables are small beside them).
+#include <cstdint>
+#include <string>
+
+namespace strata {
+
+enum class Residency { automatic, cache, stream, async };
+enum class Partition { bricks, time };
+
+std::string to_string(Residency residency);
+std::string to_string(Partition partition);
+// "auto", "cache", "stream", "async"; throws std::invalid_argument.
+Residency parse_residency(const std::string& name);
+// "bricks", "time"; throws std::invalid_argument.
+Partition parse_partition(const std::string& name);
+
+struct ResidencyPlan {
+  Residency mode = Residency::cache;  // never automatic
+  int slots = 1;                      // per brick
+  std::string note;                   // a choice made for the user (auto, a ring shrunk to fit), or empty
+};
+
+// `steps`: the time steps the device renders; `step_bytes`: its bricks' voxels of one step;
+// `budget`: bytes the device may use for them. automatic is cache when every step fits, else async.
+// async shrinks its ring to what fits (down to stream). Throws InputError (scene.hpp) when even one
+// step does not fit, or cache was asked for and the steps do not, saying what would fit.
+ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint64_t step_bytes,
+                             std::uint64_t budget, int device);
+
+}  // namespace strata
