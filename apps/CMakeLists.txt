@@ -4,6 +4,8 @@ add_executable(strata
   render_report.cpp
   sort_last_render.cpp
   cluster_render.cpp
+  cluster_volume.cpp
+  eye_views.cpp
   view_outputs.cpp
   composite_command.cpp
   compare_command.cpp
@@ -12,8 +14,16 @@ add_executable(strata
   bench_composite.cpp
   viewer/view_command.cpp
   bench_composite_ranks.cpp
+  bench_sweep.cpp
+  bench_sweep_scenes.cpp
+  bench_sweep_metrics.cpp
+  bench_sweep_outputs.cpp
+  bench_sweep_plot.cpp
+  error_estimate.cpp
 )
 add_subdirectory(viewer)
 target_link_libraries(strata PRIVATE strata_viewer strata_mpi strata_compositor strata_engine CLI11::CLI11)
+# `bench sweep` finds its standard scenes (ml256, sparse, tf-bands, ct-head) in the repository.
+target_compile_definitions(strata PRIVATE STRATA_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 # The command is build/strata, as the README shows.
 set_target_properties(strata PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

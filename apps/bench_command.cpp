@@ -71,6 +71,8 @@ int run_sampling_bench(const BenchOptions& options) {
 Command add_bench_composite(CLI::App& bench);
 // `bench composite-ranks`, in bench_composite_ranks.cpp.
 Command add_bench_composite_ranks(CLI::App& bench);
+// `bench sweep`, in bench_sweep.cpp.
+Command add_bench_sweep(CLI::App& bench);
 
 Command add_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
@@ -84,8 +86,10 @@ Command add_bench_command(CLI::App& app) {
   sampling->add_option("--frames", options->frames, "Timed frames of each program")->check(CLI::Range(1, 1000));
   Command composite = add_bench_composite(*sub);
   Command ranks = add_bench_composite_ranks(*sub);
-  return {sub, [options, composite, ranks] {
+  Command sweep = add_bench_sweep(*sub);
+  return {sub, [options, composite, ranks, sweep] {
             if (ranks.subcommand->parsed()) return ranks.run();
+            if (sweep.subcommand->parsed()) return sweep.run();
             return composite.subcommand->parsed() ? composite.run() : run_sampling_bench(*options);
           }};
 }

@@ -1,7 +1,9 @@
 #pragma once
 // `strata render --mpi` under mpirun: every rank renders its own kd subtree of bricks on its own
 // logical devices, blends them into one layer and composites across ranks with a sort-last strategy
-// (compositor/strategies/) over MPI; rank 0 writes the image and the stats (docs/cluster.md).
+// (compositor/strategies/) over MPI, each stereo eye in its own visibility order; rank 0 writes the
+// views and the stats. A raw volume file is read by offset, each rank its own box (cluster_volume.hpp,
+// docs/cluster.md).
 #include <functional>
 #include <string>
 #include <vector>

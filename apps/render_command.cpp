@@ -5,6 +5,7 @@
 
 #include "cluster_render.hpp"
 #include "commands.hpp"
+#include "error_estimate.hpp"
 #include "reference_renderer.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
@@ -22,6 +23,7 @@ struct RenderOptions {
   int frames = 1;
   std::string stats;
   bool reference = false;
+  bool error_estimate = false;
   bool quiet = false;
   SortLastOptions sort_last;
   std::string blend = "cpu";  // where one process blends its partials
@@ -91,9 +93,25 @@ ClusterRenderRequest cluster_request(const RenderOptions& options) {
   if (options.blend != "cpu") throw InputError("--blend gpu: not supported with --mpi (ranks blend on the CPU)");
   if (!options.sort_last.partials_dir.empty()) throw InputError("--partials: not supported with --mpi");
   if (options.reference) throw InputError("--reference: not supported with --mpi");
+  if (options.error_estimate) throw InputError("--error-estimate: not supported with --mpi");
   return {options.outputs, options.stats, options.frames, options.quiet, options.sort_last.devices,
           options.sort_last.bricks_per_device, options.composite, options.radix_k,
           [&options] { return prepared_scene(options); }};
+}
+
+// The early-termination bound of the settings that ran, and with --error-estimate the step error of
+// the first eye (for stereo: the left, whose rays camera_rays or stereo_pair made).
+void report_error_bounds(const Scene& scene, const Volume& volume, const vk::Instance* instance,
+                         const RenderedViews& views, const RenderOptions& options, RenderReport& report) {
+  double ert = options.reference ? converged_settings(volume, scene.render).ert_transmittance
+                                 : scene.render.ert_transmittance;
+  report.ert_error_bound = ert_error_bound(scene.transfer_function, ert, report.bricks);
+  if (!options.error_estimate) return;
+  if (instance == nullptr) throw InputError("--error-estimate: not supported with --reference (it is converged)");
+  CameraRays rays = scene.stereo.mode == StereoMode::mono
+                        ? camera_rays(scene.camera, scene.width, scene.height)
+                        : stereo_pair(scene.camera, scene.width, scene.height, scene.stereo).left;
+  report.step_error = estimate_render_step_error(*instance, scene, volume, rays, views.eyes.front());
 }
 
 int run_render(const RenderOptions& options) {
@@ -123,6 +141,7 @@ int run_render(const RenderOptions& options) {
     sort_last.composite = options.blend == "gpu" ? CompositePath::gpu : CompositePath::cpu;
     views = render_sort_last(scene, volume, *instance, sort_last, report);
   }
+  report_error_bounds(scene, volume, instance ? &*instance : nullptr, views, options, report);
   std::vector<std::string> written = write_views(views, scene.stereo.mode, scene.render.background, options.outputs);
   if (!options.stats.empty()) write_stats_json(report, options.stats);
   if (!options.quiet) {
@@ -172,6 +191,9 @@ Command add_render_command(CLI::App& app) {
                   "Distance to the zero-parallax plane (default: eye to target)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--reference", options->reference, "Render with the CPU double-precision reference (ground truth)");
+  sub->add_flag("--error-estimate", options->error_estimate,
+                "Estimate the step-size error for --stats: a centred tile rendered again at half the step")
+      ->excludes("--reference");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
   sub->add_flag("--mpi", options->mpi,
                 "Render as one rank of an MPI job (mpirun -np R strata render --mpi ...): --devices per rank, "

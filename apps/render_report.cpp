@@ -65,12 +65,23 @@ void write_stats_json(const RenderReport& report, const std::filesystem::path& p
       {"samples", samples},
       {"samples_per_second", frame_ms > 0.0 ? double(samples) / (frame_ms * 1e-3) : 0.0},
   };
+  stats["ert_error_bound"] = report.ert_error_bound;
+  if (report.step_error) {
+    const StepErrorRecord& e = *report.step_error;
+    const Rect& tile = e.estimate.tile;
+    stats["error_estimate"] = {{"method", "richardson"}, {"order", kStepErrorOrder}, {"half_step", e.half_step},
+                               {"tile", {tile.x, tile.y, tile.width, tile.height}}, {"rmse", e.estimate.rmse},
+                               {"max_abs", e.estimate.max_abs}, {"ms", e.ms}};
+  }
   if (!report.ranks.empty()) {
     stats["composite_strategy"] = report.composite_strategy;
     stats["mpi_ranks"] = report.ranks.size();
+    stats["volume_bytes"] = report.volume_bytes;
+    stats["volume_voxels"] = report.volume_voxels;
     for (const RankRecord& r : report.ranks)
       stats["ranks"].push_back({{"rank", r.rank}, {"render_ms", r.render_ms}, {"composite_ms", r.composite_ms},
-                                {"bytes_sent", r.bytes_sent}});
+                                {"bytes_sent", r.bytes_sent}, {"bytes_read", r.bytes_read},
+                                {"voxels_held", r.voxels_held}});
   }
   std::ofstream out(path);
   if (!out) throw InputError(path.string() + ": cannot write the stats file");

@@ -3,12 +3,14 @@
 // progress on a terminal, and the image files.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "image.hpp"
+#include "render_error.hpp"
 
 namespace strata::app {
 
@@ -26,6 +28,15 @@ struct RankRecord {
   double render_ms = 0.0;
   double composite_ms = 0.0;  // its own devices' layer and the exchange across ranks
   double bytes_sent = 0.0;    // per frame, by the compositing exchange
+  double bytes_read = 0.0;    // voxel bytes taken from the volume file (coarse pass and own box)
+  double voxels_held = 0.0;   // voxels it holds for its bricks: its box, or the whole volume
+};
+
+// --error-estimate: the step-size error from a half-step render of a tile (render_error.hpp).
+struct StepErrorRecord {
+  StepErrorEstimate estimate;
+  double half_step = 0.0;
+  double ms = 0.0;  // the tile's render, outside the frame timings
 };
 
 struct RenderReport {
@@ -40,6 +51,9 @@ struct RenderReport {
   std::vector<FrameRecord> frames;
   std::string composite_strategy;  // across MPI ranks; empty in one process
   std::vector<RankRecord> ranks;   // under MPI, on rank 0
+  double volume_bytes = 0.0, volume_voxels = 0.0;  // under MPI: one whole time step, for comparison
+  double ert_error_bound = 0.0;    // per channel, from early termination (render_error.hpp)
+  std::optional<StepErrorRecord> step_error;
 };
 
 double median(std::vector<double> values);

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "composite.hpp"
+#include "eye_views.hpp"
 #include "gpu_compositor.hpp"
 #include "multi_device_renderer.hpp"
 #include "partial_files.hpp"
@@ -37,31 +38,6 @@ void write_partials(const MultiDeviceRenderer& renderer, const std::vector<Parti
     std::snprintf(name, sizeof(name), "brick_%04d%s.exr", partial.brick, suffix.c_str());
     write_partial_exr(partial, metadata, std::filesystem::path(folder) / name);
   }
-}
-
-}  // namespace
-
-namespace {
-
-// One eye (or the mono camera): its rays, and the camera whose eye is where those rays start, for
-// the visibility order and the partial files' metadata.
-struct EyeView {
-  CameraRays rays;
-  Camera camera;
-  std::string suffix;  // of partial file names: "", "_left" or "_right"
-};
-
-std::vector<EyeView> eye_views(const Scene& scene) {
-  if (scene.stereo.mode == StereoMode::mono)
-    return {{camera_rays(scene.camera, scene.width, scene.height), scene.camera, ""}};
-  StereoPair pair = stereo_pair(scene.camera, scene.width, scene.height, scene.stereo);
-  auto moved = [&](glm::dvec3 eye) {
-    Camera c = scene.camera;
-    c.target += eye - c.eye;  // the view axes stay parallel
-    c.eye = eye;
-    return c;
-  };
-  return {{pair.left, moved(pair.left_eye), "_left"}, {pair.right, moved(pair.right_eye), "_right"}};
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ add_library(strata_compositor STATIC
   visibility_order.cpp
   composite.cpp
   communicator.cpp
+  all_gather.cpp
   in_process_communicator.cpp
   partial_codec.cpp
   direct_send.cpp

@@ -3,6 +3,7 @@
 add_library(strata_engine STATIC
   brick_partition.cpp
   camera.cpp
+  coarse_cost_grid.cpp
   default_scene.cpp
   image_files.cpp
   ray_cast_setup.cpp
@@ -24,6 +25,7 @@ add_library(strata_engine STATIC
   volume_files/nifti_reader.cpp
   volume_files/nrrd_reader.cpp
   volume_files/reader_support.cpp
+  volume_files/region_reader.cpp
   volume_files/sidecar_reader.cpp
   volume_files/voxel_decode.cpp
   volume_files/voxel_stream.cpp

@@ -1,5 +1,6 @@
 #include "brick_partition.hpp"
 
+#include "coarse_cost_grid.hpp"
 #include "ray_cast_setup.hpp"
 
 #include <algorithm>
@@ -146,6 +147,120 @@ std::vector<std::uint8_t> counting_voxels(const Volume& volume, const Transparen
   return flags;
 }
 
+// Which voxels count, as the builder asks: per-slice counts over a box.
+class CountingVoxels {
+ public:
+  virtual ~CountingVoxels() = default;
+  // counts[s] = counting voxels of box [lo, hi) in slice lo[axis] + s along `axis`.
+  virtual std::vector<std::int64_t> slice_counts(glm::ivec3 lo, glm::ivec3 hi, int axis) const = 0;
+};
+
+// Every voxel's flag (counting_voxels).
+class VoxelFlags final : public CountingVoxels {
+ public:
+  VoxelFlags(glm::ivec3 dims, std::vector<std::uint8_t> flags) : dims_(dims), flags_(std::move(flags)) {}
+
+  std::vector<std::int64_t> slice_counts(glm::ivec3 lo, glm::ivec3 hi, int axis) const override {
+    std::vector<std::int64_t> slices(std::size_t(hi[axis] - lo[axis]), 0);
+    for (int z = lo.z; z < hi.z; ++z) {
+      for (int y = lo.y; y < hi.y; ++y) {
+        const std::uint8_t* row = flags_.data() + voxel_index(dims_, 0, y, z);
+        if (axis == 0) {
+          for (int x = lo.x; x < hi.x; ++x) slices[std::size_t(x - lo.x)] += row[x];
+        } else {
+          std::int64_t sum = 0;
+          for (int x = lo.x; x < hi.x; ++x) sum += row[x];
+          slices[std::size_t(axis == 1 ? y - lo.y : z - lo.z)] += sum;
+        }
+      }
+    }
+    return slices;
+  }
+
+ private:
+  glm::ivec3 dims_;
+  std::vector<std::uint8_t> flags_;
+};
+
+// Flags from a coarse grid. Along each axis, voxels that touch the same (one or two) macro cells form
+// a segment, and a voxel's flag depends only on its segments, so counts are sums over segment boxes:
+// memory and time follow the macro-cell count, not the voxel count.
+class CoarseFlags final : public CountingVoxels {
+ public:
+  CoarseFlags(const CoarseCostGrid& grid, const TransparentRanges& transparent) {
+    for (int a = 0; a < 3; ++a) segments_[a] = axis_segments(grid.volume_dims[a], grid.cell_size, grid.cells[a]);
+    std::vector<std::uint8_t> contributes(grid.lo.size());
+    for (std::size_t c = 0; c < grid.lo.size(); ++c)
+      contributes[c] = grid.lo[c] > grid.hi[c] ? 0 : !transparent.contains(grid.lo[c], grid.hi[c]);
+    const auto& [sx, sy, sz] = segments_;
+    flags_.resize(sx.size() * sy.size() * sz.size());
+    std::size_t n = 0;
+    for (const Segment& z : sz)
+      for (const Segment& y : sy)
+        for (const Segment& x : sx) {
+          std::uint8_t any = 0;
+          for (int cz : {z.cells[0], z.cells[1]})
+            for (int cy : {y.cells[0], y.cells[1]})
+              for (int cx : {x.cells[0], x.cells[1]}) any |= contributes[grid.index(cx, cy, cz)];
+          flags_[n++] = any;
+        }
+  }
+
+  std::vector<std::int64_t> slice_counts(glm::ivec3 lo, glm::ivec3 hi, int axis) const override {
+    const auto& [sx, sy, sz] = segments_;
+    // Counting voxels per segment along `axis`, per voxel of that segment's slices.
+    std::vector<std::int64_t> per_slice(segments_[axis].size(), 0);
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < sz.size(); ++k)
+      for (std::size_t j = 0; j < sy.size(); ++j)
+        for (std::size_t i = 0; i < sx.size(); ++i, ++n) {
+          if (!flags_[n]) continue;
+          const std::array<std::int64_t, 3> len{overlap(sx[i], lo.x, hi.x), overlap(sy[j], lo.y, hi.y),
+                                                overlap(sz[k], lo.z, hi.z)};
+          if (len[0] == 0 || len[1] == 0 || len[2] == 0) continue;
+          const std::size_t along = axis == 0 ? i : axis == 1 ? j : k;
+          per_slice[along] += len[0] * len[1] * len[2] / len[std::size_t(axis)];
+        }
+    std::vector<std::int64_t> slices(std::size_t(hi[axis] - lo[axis]), 0);
+    for (std::size_t s = 0; s < segments_[axis].size(); ++s) {
+      const Segment& seg = segments_[axis][s];
+      for (int t = std::max(seg.first, lo[axis]); t < std::min(seg.end, hi[axis]); ++t)
+        slices[std::size_t(t - lo[axis])] = per_slice[s];
+    }
+    return slices;
+  }
+
+ private:
+  struct Segment {
+    int first = 0, end = 0;    // voxels [first, end)
+    std::array<int, 2> cells;  // the macro cells they touch (equal when one)
+  };
+
+  // A voxel's box touches trilinear cells i - 1 and i (clamped); those lie in these macro cells.
+  static std::vector<Segment> axis_segments(int voxels, int cell_size, int cells) {
+    std::vector<Segment> out;
+    const int last_cell = cell_count(voxels) - 1;
+    for (int v = 0; v < voxels; ++v) {
+      std::array<int, 2> touch{std::min(std::max(v - 1, 0), last_cell) / cell_size,
+                               std::min(v, last_cell) / cell_size};
+      touch[0] = std::min(touch[0], cells - 1), touch[1] = std::min(touch[1], cells - 1);
+      if (!out.empty() && out.back().cells == touch) {
+        out.back().end = v + 1;
+      } else {
+        out.push_back({v, v + 1, touch});
+      }
+    }
+    return out;
+  }
+
+  static std::int64_t overlap(const Segment& s, int lo, int hi) {
+    return std::max(0, std::min(s.end, hi) - std::max(s.first, lo));
+  }
+
+  std::array<std::vector<Segment>, 3> segments_;
+  std::vector<std::uint8_t> flags_;  // per segment box, x fastest
+};
+
 std::int64_t box_voxels(glm::ivec3 lo, glm::ivec3 hi) {
   return std::int64_t(hi.x - lo.x) * std::int64_t(hi.y - lo.y) * std::int64_t(hi.z - lo.z);
 }
@@ -166,13 +281,14 @@ void check_volume(const Volume& volume, int brick_count) {
 // Builds the tree depth first over the voxel flags; a friend so that it can fill the partition.
 class BrickPartitionBuilder {
  public:
-  BrickPartitionBuilder(const Volume& volume, std::vector<std::uint8_t> flags, BrickPartition& out, int group_size)
-      : dims_(volume.dims), spacing_(volume.spacing), flags_(std::move(flags)), out_(out), group_size_(group_size) {}
+  BrickPartitionBuilder(glm::ivec3 dims, glm::dvec3 spacing, const CountingVoxels& counting, BrickPartition& out,
+                        int group_size)
+      : dims_(dims), spacing_(spacing), counting_(counting), out_(out), group_size_(group_size) {}
 
   void run(int brick_count) {
     const glm::ivec3 zero(0);
     std::int64_t flagged = 0;
-    for (std::uint8_t f : flags_) flagged += f;
+    for (std::int64_t n : counting_.slice_counts(zero, dims_, 2)) flagged += n;
     build_node(zero, dims_, brick_count, flagged);
   }
 
@@ -261,19 +377,7 @@ class BrickPartitionBuilder {
 
   // prefix[s] = counting voxels in slices lo[axis] .. lo[axis] + s - 1 of the node.
   std::vector<std::int64_t> flagged_prefix(glm::ivec3 lo, glm::ivec3 hi, int axis) const {
-    std::vector<std::int64_t> slices(std::size_t(hi[axis] - lo[axis]), 0);
-    for (int z = lo.z; z < hi.z; ++z) {
-      for (int y = lo.y; y < hi.y; ++y) {
-        const std::uint8_t* row = flags_.data() + voxel_index(dims_, 0, y, z);
-        if (axis == 0) {
-          for (int x = lo.x; x < hi.x; ++x) slices[std::size_t(x - lo.x)] += row[x];
-        } else {
-          std::int64_t sum = 0;
-          for (int x = lo.x; x < hi.x; ++x) sum += row[x];
-          slices[std::size_t(axis == 1 ? y - lo.y : z - lo.z)] += sum;
-        }
-      }
-    }
+    const std::vector<std::int64_t> slices = counting_.slice_counts(lo, hi, axis);
     std::vector<std::int64_t> prefix(slices.size() + 1, 0);
     for (std::size_t s = 0; s < slices.size(); ++s) prefix[s + 1] = prefix[s] + slices[s];
     return prefix;
@@ -300,7 +404,7 @@ class BrickPartitionBuilder {
 
   glm::ivec3 dims_;
   glm::dvec3 spacing_;
-  std::vector<std::uint8_t> flags_;
+  const CountingVoxels& counting_;
   BrickPartition& out_;
   int group_size_ = 1;
 };
@@ -312,8 +416,30 @@ BrickPartition BrickPartition::build(const Volume& volume, const TransferFunctio
     throw std::invalid_argument("BrickPartition::build: group_size " + std::to_string(group_size) +
                                 " does not divide brick_count " + std::to_string(brick_count));
   BrickPartition partition;
-  BrickPartitionBuilder(volume, counting_voxels(volume, TransparentRanges(tf)), partition, group_size)
-      .run(brick_count);
+  const VoxelFlags flags(volume.dims, counting_voxels(volume, TransparentRanges(tf)));
+  BrickPartitionBuilder(volume.dims, volume.spacing, flags, partition, group_size).run(brick_count);
+  return partition;
+}
+
+BrickPartition BrickPartition::build(const CoarseCostGrid& grid, glm::dvec3 spacing, const TransferFunction& tf,
+                                     int brick_count, int group_size) {
+  const glm::ivec3 d = grid.volume_dims;
+  const std::uint64_t voxels = volume_bytes(d, VoxelType::uint8);
+  const glm::ivec3 cells(coarse_cells(d.x, grid.cell_size), coarse_cells(d.y, grid.cell_size),
+                         coarse_cells(d.z, grid.cell_size));
+  if (voxels == 0 || grid.cell_size < 1 || grid.cells != cells ||
+      grid.lo.size() != std::size_t(cells.x) * std::size_t(cells.y) * std::size_t(cells.z) ||
+      grid.hi.size() != grid.lo.size())
+    throw std::invalid_argument("BrickPartition::build: the coarse grid does not match its volume dims");
+  if (brick_count < 1 || std::uint64_t(brick_count) > voxels)
+    throw std::invalid_argument("BrickPartition::build: brick_count must be in [1, voxel count], got " +
+                                std::to_string(brick_count));
+  if (group_size < 1 || brick_count % group_size != 0)
+    throw std::invalid_argument("BrickPartition::build: group_size " + std::to_string(group_size) +
+                                " does not divide brick_count " + std::to_string(brick_count));
+  BrickPartition partition;
+  const CoarseFlags flags(grid, TransparentRanges(tf));
+  BrickPartitionBuilder(d, spacing, flags, partition, group_size).run(brick_count);
   return partition;
 }
 

@@ -20,6 +20,8 @@
 
 namespace strata {
 
+struct CoarseCostGrid;  // coarse_cost_grid.hpp
+
 // The weight of a voxel that cannot contribute, relative to 1 for one that can.
 inline constexpr double empty_voxel_cost = 0.05;
 
@@ -63,6 +65,14 @@ class BrickPartition {
   // composites its own bricks first and sends one layer. group_size 1 is the plain build.
   // Throws std::invalid_argument if group_size does not divide brick_count.
   static BrickPartition build(const Volume& volume, const TransferFunction& tf, int brick_count, int group_size = 1);
+
+  // The same build from a coarse cost grid (coarse_cost_grid.hpp) instead of every voxel, for a volume
+  // no process holds whole: a voxel counts when a macro cell touching its box can contribute. A
+  // brick the voxel build calls non-empty is non-empty here too, so skipping empty bricks stays safe;
+  // costs are coarser. With cell_size 1 the grid is exact and the tree equals build(volume, ...).
+  // `spacing` is the volume's. Throws std::invalid_argument as build does, or for a malformed grid.
+  static BrickPartition build(const CoarseCostGrid& grid, glm::dvec3 spacing, const TransferFunction& tf,
+                              int brick_count, int group_size = 1);
 
   const std::vector<KdNode>& nodes() const { return nodes_; }
   const std::vector<Brick>& bricks() const { return bricks_; }

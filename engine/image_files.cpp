@@ -234,6 +234,10 @@ Image read_png_file(const std::filesystem::path& path) {
 
 }  // namespace
 
+std::vector<std::uint8_t> srgb8_pixels(const Image& image, glm::dvec4 background) {
+  return encode_png_pixels(image, background);
+}
+
 double srgb_encode(double linear) {
   return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
 }

@@ -1,9 +1,11 @@
 #pragma once
 // Image files: OpenEXR (32-bit float, premultiplied, lossless: the renderer's real output and the
 // compositor's partial images) and PNG (8-bit sRGB, straight alpha: for people and screenshot tests).
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -38,6 +40,10 @@ ExrImage read_exr(const std::filesystem::path& path);
 // in [0, 1]), un-premultiplied, clamped, sRGB encoded, rounded to nearest; alpha stays linear.
 // Throws std::runtime_error naming the path if writing fails.
 void write_png(const Image& image, glm::dvec4 background, const std::filesystem::path& path);
+
+// The bytes write_png stores, without the file: straight 8-bit sRGB RGBA over `background`, 4 per
+// pixel, row-major. For measuring errors on what people see (strata bench sweep).
+std::vector<std::uint8_t> srgb8_pixels(const Image& image, glm::dvec4 background);
 
 // Reads a PNG (8-bit RGB/RGBA sRGB; other PNG formats are converted by libpng) into linear
 // premultiplied float, the inverse of write_png up to quantization (the background is not

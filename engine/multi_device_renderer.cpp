@@ -47,12 +47,19 @@ std::optional<FaultInjection> fault_from_environment() {
 
 MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume,
                                          const TransferFunction& transfer_function, MultiDeviceOptions options)
-    : volume_(volume),
-      transfer_function_(transfer_function),
-      partition_(BrickPartition::build(volume, transfer_function,
-                                       options.ranks * options.devices * options.bricks_per_device,
-                                       options.devices * options.bricks_per_device)),
-      fault_(options.fault) {
+    : MultiDeviceRenderer(instance, volume, transfer_function,
+                          BrickPartition::build(volume, transfer_function,
+                                                options.ranks * options.devices * options.bricks_per_device,
+                                                options.devices * options.bricks_per_device),
+                          options) {}
+
+MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume,
+                                         const TransferFunction& transfer_function, BrickPartition partition,
+                                         MultiDeviceOptions options)
+    : volume_(volume), transfer_function_(transfer_function), partition_(std::move(partition)), fault_(options.fault) {
+  if (partition_.bricks().size() != std::size_t(options.ranks * options.devices * options.bricks_per_device))
+    throw std::invalid_argument("MultiDeviceRenderer: the partition has " + std::to_string(partition_.bricks().size()) +
+                                " bricks, not ranks * devices * bricks_per_device");
   if (options.rank < 0 || options.rank >= options.ranks)
     throw std::invalid_argument("MultiDeviceRenderer: rank " + std::to_string(options.rank) + " of " +
                                 std::to_string(options.ranks));

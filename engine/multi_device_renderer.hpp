@@ -64,6 +64,11 @@ class MultiDeviceRenderer {
  public:
   MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume, const TransferFunction& transfer_function,
                       MultiDeviceOptions options);
+  // With a partition built elsewhere (from a coarse cost grid, when `volume` holds only this rank's
+  // bricks and ghosts: Volume::data_lo): ranks * devices * bricks_per_device bricks, each rank's one
+  // subtree. Throws std::invalid_argument for another brick count.
+  MultiDeviceRenderer(const vk::Instance& instance, const Volume& volume, const TransferFunction& transfer_function,
+                      BrickPartition partition, MultiDeviceOptions options);
   ~MultiDeviceRenderer();
 
   MultiDeviceFrame render(const CameraRays& rays, int width, int height, const RenderSettings& settings);

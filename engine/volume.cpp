@@ -51,7 +51,7 @@ std::size_t Volume::voxel_count() const {
 }
 
 double Volume::normalized(std::size_t x, std::size_t y, std::size_t z) const {
-  return normalized(x + std::size_t(dims.x) * (y + std::size_t(dims.y) * z));
+  return normalized(index(x, y, z));
 }
 
 double Volume::normalized(std::size_t index) const {

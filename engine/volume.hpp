@@ -32,21 +32,33 @@ struct Volume {
   glm::dvec3 spacing{1.0};
   VoxelType type = VoxelType::uint8;
   glm::dvec2 value_range{0.0, 1.0};  // float32 only
-  std::vector<std::byte> data;       // x fastest, then y, then z; native byte order
+  std::vector<std::byte> data;       // x fastest, then y, then z; native byte order; the held box only
   // Said while reading the file (a scene's spacing overriding the header's, an unevenly spaced axis):
   // apps/ prints them, engine/ does not.
   std::vector<std::string> warnings;
   // Where the voxels came from (format, file, byte offset, encoding); null for generated volumes.
   std::shared_ptr<const VolumeFileInfo> file_info;
+  // The box of voxels `data` holds, [data_lo, data_lo + data_dims): an MPI rank reads only its bricks
+  // and their ghosts (docs/cluster.md). data_dims 0 means the whole volume. dims, extent and box stay
+  // the whole volume's, so world coordinates do not depend on what is held.
+  glm::ivec3 data_lo{0};
+  glm::ivec3 data_dims{0};
 
   std::size_t voxel_count() const;
   glm::dvec3 extent() const { return glm::dvec3(dims) * spacing; }
   glm::dvec3 box_lo() const { return -0.5 * extent(); }
   glm::dvec3 box_hi() const { return 0.5 * extent(); }
 
+  glm::ivec3 held_dims() const { return data_dims.x > 0 ? data_dims : dims; }
+  // The position in `data` (in voxels) of voxel (x, y, z) of the whole volume, which must be held.
+  std::size_t index(std::size_t x, std::size_t y, std::size_t z) const {
+    const glm::ivec3 held = held_dims();
+    return (x - std::size_t(data_lo.x)) +
+           std::size_t(held.x) * ((y - std::size_t(data_lo.y)) + std::size_t(held.y) * (z - std::size_t(data_lo.z)));
+  }
   // The normalized value v of voxel (x, y, z), as the transfer function sees it.
   double normalized(std::size_t x, std::size_t y, std::size_t z) const;
-  double normalized(std::size_t index) const;
+  double normalized(std::size_t index) const;  // by position in `data`
   // The affine map from the value a GPU texture returns (UNORM in [0, 1], or the raw float) to v.
   glm::dvec2 texture_value_scale_offset() const;
 };

@@ -14,6 +14,7 @@ add_executable(strata_unit_tests
   test_visibility_order.cpp
   test_direct_send.cpp
   test_strategies.cpp
+  test_region_reader.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 gtest_discover_tests(strata_unit_tests DISCOVERY_TIMEOUT 60)
@@ -28,6 +29,7 @@ add_executable(strata_vulkan_tests
   test_multi_device.cpp
   test_stereo.cpp
   test_gpu_compositor.cpp
+  test_hard_cases.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120
@@ -54,6 +56,16 @@ set_tests_properties(fetch_real_data PROPERTIES FIXTURES_SETUP real_data TIMEOUT
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh $<TARGET_FILE:strata>
          ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+
+# `strata bench sweep` (a tiny sweep) and `strata render --stats --error-estimate`, end to end with
+# validation on: the files exist, parse, and hold sane numbers.
+add_executable(strata_accuracy_command_tests test_accuracy_commands.cpp)
+target_link_libraries(strata_accuracy_command_tests PRIVATE strata_engine GTest::gtest_main)
+target_compile_definitions(strata_accuracy_command_tests PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>"
+                           STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(strata_accuracy_command_tests strata)
+gtest_discover_tests(strata_accuracy_command_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 60)
 
 # The cluster renderer under mpirun on this machine: every rank count and strategy against one device.
 add_test(NAME mpi_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.sh $<TARGET_FILE:strata>)

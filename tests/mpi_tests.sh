@@ -77,6 +77,93 @@ for size in "1 1" "17 5" "1023 1"; do
   done
 done
 
+# Stereo: each eye composites across ranks in its own visibility order; rank 0 writes the pair as one
+# process does (side by side in one file, or x_left / x_right).
+stereo_one() {  # stereo_one SCENE MODE: the single-process stereo render
+  check "one process, $1 stereo $2" "$strata" render --scene "$work/$1.json" --quiet --stereo "$2" \
+    --out "$work/$1_stereo_$2_one.exr"
+}
+stereo_many() {  # stereo_many NAME SCENE MODE RANKS STRATEGY: both eyes on R ranks equal one process
+  local name="$1" s="$2" mode="$3" r="$4" strategy="$5"
+  local out="$work/${name}_${mode}_${r}_${strategy}.exr" eye
+  check "$name: $mode, $r ranks, $strategy" "${mpi[@]}" -np "$r" "$strata" render --mpi --scene "$work/$s.json" \
+    --quiet --stereo "$mode" --composite "$strategy" --out "$out"
+  if [ "$mode" = separate ]; then
+    for eye in left right; do
+      check "$name: $mode, $r ranks, $strategy, $eye eye equals one process" "$strata" compare \
+        "$work/${s}_stereo_${mode}_one_$eye.exr" "${out%.exr}_$eye.exr" --tolerance 1e-5
+    done
+  else
+    check "$name: $mode, $r ranks, $strategy equals one process" "$strata" compare \
+      "$work/${s}_stereo_${mode}_one.exr" "$out" --tolerance 1e-5
+  fi
+}
+for mode in side-by-side separate; do
+  stereo_one oblique "$mode"
+  for r in 2 3 5; do
+    for strategy in binary-swap radix-k; do stereo_many "Stereo" oblique "$mode" "$r" "$strategy"; done
+  done
+done
+# StereoEyesOnBothSidesOfASplitPlane: the eyes sit at x = -1 and x = +1 and the first cut is x = 0,
+# so the two eyes see the bricks in different orders.
+stereo_one plane side-by-side
+for r in 2 4; do stereo_many "StereoEyesOnBothSidesOfASplitPlane" plane side-by-side "$r" direct; done
+
+# Volume files read by offset: each rank scans a z-slab for the coarse cost grid and then reads only
+# its own box. Written here with awk (smooth blobs, 40x36x28): big-endian uint16 NRRD with its header
+# attached, and uint8 raw after 16 bytes of something else, described by a sidecar.
+blobs() {  # blobs BYTES-PER-VOXEL: the voxels, little-endian except 2-byte big-endian
+  LC_ALL=C awk -v bpv="$1" 'BEGIN {
+    for (z = 0; z < 28; z++) for (y = 0; y < 36; y++) for (x = 0; x < 40; x++) {
+      v = 0.5 + 0.5 * sin(x * 0.31) * cos(y * 0.23) * sin(z * 0.37 + 1.0)
+      if (bpv == 1) printf "%c", int(v * 255 + 0.5)
+      else { q = int(v * 65535 + 0.5); printf "%c%c", int(q / 256), q % 256 }
+    } }'
+}
+nrrd_header() {  # nrrd_header ENCODING
+  printf 'NRRD0004\ntype: uint16\ndimension: 3\nsizes: 40 36 28\nendian: big\nencoding: %s\n\n' "$1"
+}
+{ nrrd_header raw; blobs 2; } >"$work/blobs.nrrd"
+{ nrrd_header gzip; blobs 2 | gzip -c; } >"$work/blobs_gz.nrrd"
+{ head -c 16 /dev/zero; blobs 1; } >"$work/blobs.raw"
+echo '{"dims": [40, 36, 28], "type": "uint8", "offset": 16}' >"$work/blobs.raw.json"
+file_scene() {  # file_scene NAME FILE
+  echo "{\"volume\": {\"file\": \"$2\"},
+    \"transfer_function\": {\"points\": [[0.0, 0, 0, 0, 0], [0.55, 0.2, 0.4, 1.0, 0.0], [1.0, 1.0, 0.9, 0.6, 0.1]]},
+    \"camera\": {\"eye\": [60, 40, 50], \"target\": [0, 0, 0], \"up\": [0, 0, 1], \"fov_y_deg\": 40},
+    \"image\": {\"width\": 64, \"height\": 48}, \"render\": {\"step\": 0.5, \"ert_transmittance\": 0}}" >"$work/$1.json"
+}
+file_scene nrrd blobs.nrrd
+file_scene sidecar blobs.raw
+file_scene gzip blobs_gz.nrrd
+# Every rank holds less than 0.4 of the voxels and read less than 0.75 of the file (its slab, then its box).
+read_own_share() {  # read_own_share STATS
+  awk '/"volume_bytes"/ {vb = $2 + 0} /"volume_voxels"/ {vv = $2 + 0}
+       /"bytes_read"/ {br[n++] = $2 + 0} /"voxels_held"/ {vh[m++] = $2 + 0}
+       END { if (n == 0 || n != m || vb == 0) exit 1
+             for (i = 0; i < n; i++) if (br[i] >= 0.75 * vb || vh[i] >= 0.4 * vv) exit 1 }' "$1"
+}
+for s in nrrd sidecar; do
+  one "$s"
+  for r in 2 4; do many "ReadByOffset $s" "$s" "$r" binary-swap; done
+  check "ReadByOffset $s: 4 ranks each read only their share" read_own_share "$work/last.json"
+done
+one gzip
+many "CompressedFileReadWhole" gzip 2 radix-k
+"${mpi[@]}" -np 2 "$strata" render --mpi --scene "$work/gzip.json" --out "$work/gzip_2.exr" >"$work/out" 2>"$work/err"
+check "CompressedFileReadWhole: one warning, from rank 0" test "$(grep -c 'cannot be read by offset' "$work/err")" -eq 1
+
+# ABadVoxelInAnotherRanksSlab: a NaN only rank 1 scans; every rank stops with exit 2, none waits.
+LC_ALL=C awk 'BEGIN { for (i = 0; i < 320; i++) printf (i == 300 ? "%c%c%c%c" : "%c%c%c%c"), 0, 0, (i == 300 ? 192 : 0), (i == 300 ? 127 : 63) }' \
+  >"$work/nan.raw"
+echo '{"volume": {"file": "nan.raw", "dims": [4, 4, 20], "type": "float32"}, "image": {"width": 8, "height": 8}}' \
+  >"$work/nan.json"
+timeout 60 "${mpi[@]}" -np 2 "$strata" render --mpi --scene "$work/nan.json" --quiet --out "$work/nan.exr" \
+  >"$work/out" 2>"$work/err"
+code=$?
+check "ABadVoxelInAnotherRanksSlab: exit 2" test "$code" -eq 2
+check "ABadVoxelInAnotherRanksSlab: names the voxel" grep -q 'nan.raw: voxel (0, 3, 18) is NaN' "$work/err"
+
 # Bad input under MPI: one line from rank 0, exit 2.
 "${mpi[@]}" -np 2 "$strata" render --mpi --quiet --composite binary-swap --radix-k 1 >"$work/out" 2>"$work/err"
 check "a bad --radix-k is refused" grep -q 'radix-k' "$work/err"

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "brick_partition.hpp"
+#include "coarse_cost_grid.hpp"
 #include "ray_cast_setup.hpp"
 #include "reference_renderer.hpp"
 
@@ -362,6 +363,86 @@ TEST(BrickPartition, RejectsBadInput) {
   Volume short_data = v;
   short_data.data.pop_back();
   EXPECT_THROW(BrickPartition::build(short_data, zero_below(0.5), 1), std::invalid_argument);
+}
+
+
+// The coarse-grid build (cluster ranks, docs/cluster.md): macro cells of 1 trilinear cell are the
+// voxel model itself, so the tree must be the same, brick for brick.
+TEST(BrickPartitionFromCoarseGrid, CellSizeOneGivesTheVoxelTree) {
+  const Volume v = blob_volume({37, 20, 11}, 3, 6, {1.0, 1.5, 0.7});
+  const TransferFunction tf = zero_below(0.5);
+  const CoarseCostGrid grid = coarse_cost_grid(v, 1);
+  for (auto [count, group] : {std::pair{1, 1}, {5, 1}, {8, 2}, {12, 4}, {16, 1}}) {
+    SCOPED_TRACE(count);
+    const BrickPartition fine = BrickPartition::build(v, tf, count, group);
+    const BrickPartition coarse = BrickPartition::build(grid, v.spacing, tf, count, group);
+    ASSERT_EQ(coarse.bricks().size(), fine.bricks().size());
+    for (std::size_t i = 0; i < fine.bricks().size(); ++i) {
+      EXPECT_EQ(coarse.bricks()[i].lo, fine.bricks()[i].lo);
+      EXPECT_EQ(coarse.bricks()[i].hi, fine.bricks()[i].hi);
+      EXPECT_EQ(coarse.bricks()[i].empty, fine.bricks()[i].empty);
+      EXPECT_EQ(coarse.bricks()[i].cost, fine.bricks()[i].cost);
+    }
+  }
+}
+
+// Skipping a brick the coarse grid calls empty must never lose anything: no trilinear cell touching
+// it can contribute (the voxel cost model, brute force).
+TEST(BrickPartitionFromCoarseGrid, EmptyBricksAreEmptyForEveryVoxel) {
+  const TransferFunction tf = zero_below(0.5);
+  int empties = 0;
+  for (unsigned seed : {1u, 2u, 3u, 4u}) {
+    const Volume v = blob_volume({41, 29, 23}, seed, 4);
+    for (int cell_size : {2, 3, 8}) {
+      const CoarseCostGrid grid = coarse_cost_grid(v, cell_size);
+      for (int count : {4, 9, 16}) {
+        SCOPED_TRACE(::testing::Message() << "seed " << seed << ", cells of " << cell_size << ", " << count);
+        const BrickPartition p = BrickPartition::build(grid, v.spacing, tf, count);
+        expect_exact_cover(p, v, count);
+        for (const Brick& b : p.bricks()) {
+          const BruteCost cost = brute_cost(v, tf, b.lo, b.hi);
+          if (b.empty) {
+            EXPECT_EQ(cost.counting, 0) << "brick " << b.id;
+          }
+          empties += b.empty;
+        }
+      }
+    }
+  }
+  EXPECT_GT(empties, 0) << "the blobs leave room for empty bricks; the test must see some";
+}
+
+TEST(BrickPartitionFromCoarseGrid, SameInputSameTreeAndRanksKeepWholeSubtrees) {
+  const Volume v = blob_volume({40, 36, 28}, 5, 5);
+  const TransferFunction tf = zero_below(0.4);
+  const BrickPartition a = BrickPartition::build(coarse_cost_grid(v), v.spacing, tf, 12, 3);
+  const BrickPartition b = BrickPartition::build(coarse_cost_grid(v), v.spacing, tf, 12, 3);
+  ASSERT_EQ(a.nodes().size(), b.nodes().size());
+  for (std::size_t i = 0; i < a.nodes().size(); ++i) {
+    EXPECT_EQ(a.nodes()[i].axis, b.nodes()[i].axis);
+    EXPECT_EQ(a.nodes()[i].split, b.nodes()[i].split);
+    EXPECT_EQ(a.nodes()[i].lo, b.nodes()[i].lo);
+    EXPECT_EQ(a.nodes()[i].hi, b.nodes()[i].hi);
+  }
+  // Each group of 3 consecutive bricks tiles one box (a subtree): a rank reads one box.
+  for (int g = 0; g < 4; ++g) {
+    glm::ivec3 lo(1 << 30), hi(-1);
+    std::int64_t voxels = 0;
+    for (int id = 3 * g; id < 3 * g + 3; ++id) {
+      const Brick& brick = a.bricks()[std::size_t(id)];
+      lo = glm::min(lo, brick.lo), hi = glm::max(hi, brick.hi);
+      voxels += std::int64_t(brick.hi.x - brick.lo.x) * (brick.hi.y - brick.lo.y) * (brick.hi.z - brick.lo.z);
+    }
+    EXPECT_EQ(voxels, std::int64_t(hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z)) << "group " << g;
+  }
+}
+
+TEST(BrickPartitionFromCoarseGrid, RejectsAGridOfOtherDims) {
+  const Volume v = blob_volume({20, 20, 20}, 1, 2);
+  CoarseCostGrid grid = coarse_cost_grid(v);
+  grid.volume_dims.x = 40;
+  EXPECT_THROW(BrickPartition::build(grid, v.spacing, zero_below(0.5), 4), std::invalid_argument);
+  EXPECT_THROW(BrickPartition::build(coarse_cost_grid(v), v.spacing, zero_below(0.5), 4, 3), std::invalid_argument);
 }
 
 }  // namespace

@@ -242,14 +242,17 @@ Volume read_volume_file(const VolumeFileInfo& info, std::optional<glm::dvec2> ra
   return volume;
 }
 
-Volume load_volume_file(const VolumeSource& source, glm::dvec3 scene_spacing, bool spacing_from_scene) {
+VolumeFileInfo volume_file_info(const VolumeSource& source) {
   VolumeFileRequest request{source.variable, source.time_step, std::nullopt, std::nullopt};
   if (source.dims.x > 0) request.dims = source.dims, request.type = source.type;
   VolumeFileInfo info = read_volume_file_info(source.file, request);
   if (source.range && info.type != VoxelType::float32)
     throw InputError(info.file.string() + ": volume.range: only float32 data takes a range, this file holds " +
                      to_string(info.stored_type));
-  Volume volume = read_volume_file(info, source.range);
+  return info;
+}
+
+void apply_scene_spacing(Volume& volume, const VolumeFileInfo& info, glm::dvec3 scene_spacing, bool spacing_from_scene) {
   if (!info.has_spacing) {
     volume.spacing = scene_spacing;
   } else if (spacing_from_scene && scene_spacing != info.spacing) {
@@ -257,6 +260,12 @@ Volume load_volume_file(const VolumeSource& source, glm::dvec3 scene_spacing, bo
     volume.warnings.push_back(info.file.string() + ": the scene's spacing " + spacing_text(scene_spacing) +
                               " overrides the file's " + spacing_text(info.spacing));
   }
+}
+
+Volume load_volume_file(const VolumeSource& source, glm::dvec3 scene_spacing, bool spacing_from_scene) {
+  VolumeFileInfo info = volume_file_info(source);
+  Volume volume = read_volume_file(info, source.range);
+  apply_scene_spacing(volume, info, scene_spacing, spacing_from_scene);
   return volume;
 }
 

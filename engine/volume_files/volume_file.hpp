@@ -104,4 +104,10 @@ Volume read_volume_file(const VolumeFileInfo& info, std::optional<glm::dvec2> ra
 // Volume::warnings when they differ). scene_spacing is used where the file gives none.
 Volume load_volume_file(const VolumeSource& source, glm::dvec3 scene_spacing, bool spacing_from_scene);
 
+// The header of a scene's file volume (what load_volume_file reads first), with the scene's
+// requests checked against it.
+VolumeFileInfo volume_file_info(const VolumeSource& source);
+// The scene's spacing over the header's, as load_volume_file applies it.
+void apply_scene_spacing(Volume& volume, const VolumeFileInfo& info, glm::dvec3 scene_spacing, bool spacing_from_scene);
+
 }  // namespace strata

@@ -17,26 +17,6 @@ namespace {
 
 ByteOrder native_order() { return std::endian::native == std::endian::big ? ByteOrder::big : ByteOrder::little; }
 
-void to_native_order(std::vector<std::byte>& data, std::size_t size, ByteOrder order) {
-  if (size == 1 || order == native_order()) return;
-  for (std::size_t i = 0; i + size <= data.size(); i += size) std::reverse(data.begin() + i, data.begin() + i + size);
-}
-
-// Reverses the voxel order along each flipped axis, in place (elements of `size` bytes).
-void flip_axes(std::vector<std::byte>& data, glm::ivec3 dims, glm::bvec3 flipped, std::size_t size) {
-  std::size_t nx = std::size_t(dims.x), ny = std::size_t(dims.y), nz = std::size_t(dims.z);
-  auto swap_voxels = [&](std::size_t a, std::size_t b) {
-    std::swap_ranges(data.begin() + a * size, data.begin() + (a + 1) * size, data.begin() + b * size);
-  };
-  for (std::size_t z = 0; z < nz; ++z)
-    for (std::size_t y = 0; y < ny; ++y)
-      for (std::size_t x = 0; x < nx; ++x) {
-        std::size_t fx = flipped.x ? nx - 1 - x : x, fy = flipped.y ? ny - 1 - y : y, fz = flipped.z ? nz - 1 - z : z;
-        std::size_t from = x + nx * (y + ny * z), to = fx + nx * (fy + ny * fz);
-        if (from < to) swap_voxels(from, to);
-      }
-}
-
 std::string voxel_position(std::size_t index, glm::ivec3 dims) {
   std::size_t nx = std::size_t(dims.x), ny = std::size_t(dims.y);
   return std::string("(") + std::to_string(index % nx) + ", " + std::to_string(index / nx % ny) + ", " +
@@ -89,11 +69,7 @@ FloatScan scan_floats(const VolumeFileInfo& info, const std::vector<std::byte>& 
 }
 
 glm::dvec2 float_range(const VolumeFileInfo& info, const FloatScan& scan, const std::optional<glm::dvec2>& range) {
-  if (range) return *range;
-  if (info.value_range) return *info.value_range;
-  // A scene-described raw file keeps its documented meaning: values are used as they are.
-  if (info.format == FileFormat::raw || scan.lo > scan.hi) return {0.0, 1.0};
-  return scan.hi > scan.lo ? glm::dvec2(scan.lo, scan.hi) : glm::dvec2(scan.lo, scan.lo + 1.0);
+  return float_value_range(info, scan.lo, scan.hi, range);
 }
 
 // float32 data is rewritten in place: a volume may be most of the memory there is.
@@ -131,6 +107,33 @@ void decode_floats(Volume& volume, const VolumeFileInfo& info, std::vector<std::
 }
 
 }  // namespace
+
+void to_native_order(std::vector<std::byte>& data, std::size_t size, ByteOrder order) {
+  if (size == 1 || order == native_order()) return;
+  for (std::size_t i = 0; i + size <= data.size(); i += size) std::reverse(data.begin() + i, data.begin() + i + size);
+}
+
+void flip_axes(std::vector<std::byte>& data, glm::ivec3 dims, glm::bvec3 flipped, std::size_t size) {
+  std::size_t nx = std::size_t(dims.x), ny = std::size_t(dims.y), nz = std::size_t(dims.z);
+  auto swap_voxels = [&](std::size_t a, std::size_t b) {
+    std::swap_ranges(data.begin() + a * size, data.begin() + (a + 1) * size, data.begin() + b * size);
+  };
+  for (std::size_t z = 0; z < nz; ++z)
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x) {
+        std::size_t fx = flipped.x ? nx - 1 - x : x, fy = flipped.y ? ny - 1 - y : y, fz = flipped.z ? nz - 1 - z : z;
+        std::size_t from = x + nx * (y + ny * z), to = fx + nx * (fy + ny * fz);
+        if (from < to) swap_voxels(from, to);
+      }
+}
+
+glm::dvec2 float_value_range(const VolumeFileInfo& info, double lo, double hi, const std::optional<glm::dvec2>& range) {
+  if (range) return *range;
+  if (info.value_range) return *info.value_range;
+  // A scene-described raw file keeps its documented meaning: values are used as they are.
+  if (info.format == FileFormat::raw || lo > hi) return {0.0, 1.0};
+  return hi > lo ? glm::dvec2(lo, hi) : glm::dvec2(lo, lo + 1.0);
+}
 
 Volume decode_voxels(const VolumeFileInfo& info, std::vector<std::byte> bytes, std::optional<glm::dvec2> range) {
   const std::size_t size = stored_size(info.stored_type);

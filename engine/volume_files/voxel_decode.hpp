@@ -19,4 +19,12 @@ namespace strata {
 // info.file for a NaN or Inf voxel that is not the fill value, or a float64 beyond float32's range.
 Volume decode_voxels(const VolumeFileInfo& info, std::vector<std::byte> bytes, std::optional<glm::dvec2> range);
 
+// The steps of decode_voxels that a reader of part of a file (region_reader.hpp) repeats on its box.
+void to_native_order(std::vector<std::byte>& data, std::size_t size, ByteOrder order);
+// Reverses the order of elements of `size` bytes along each flipped axis of a dims box, in place.
+void flip_axes(std::vector<std::byte>& data, glm::ivec3 dims, glm::bvec3 flipped, std::size_t size);
+// The values of float data that map to [0, 1], by the rule above, given the data's own [lo, hi] over
+// non-fill voxels (lo > hi when every voxel is fill).
+glm::dvec2 float_value_range(const VolumeFileInfo& info, double lo, double hi, const std::optional<glm::dvec2>& range);
+
 }  // namespace strata

@@ -64,13 +64,19 @@ std::vector<std::byte> read_growing(Source&& read, std::uint64_t bytes) {
   return data;
 }
 
-std::vector<std::byte> read_raw_bytes(const VolumeFileInfo& info, std::uint64_t bytes) {
+std::ifstream open_checked_raw(const VolumeFileInfo& info, std::uint64_t bytes) {
   const std::string name = data_file_phrase(info);
   std::ifstream in = open_regular(info.data.file, name);
   std::error_code error;
   std::uint64_t size = std::filesystem::file_size(info.data.file, error);
   if (error) throw InputError(name + ": cannot read volume file: " + error.message());
   check_raw_size(info, size, bytes);
+  return in;
+}
+
+std::vector<std::byte> read_raw_bytes(const VolumeFileInfo& info, std::uint64_t bytes) {
+  const std::string name = data_file_phrase(info);
+  std::ifstream in = open_checked_raw(info, bytes);
   in.seekg(std::streamoff(info.data.file_offset()));
   std::vector<std::byte> data = read_growing(
       [&](std::byte* out, std::size_t n) {
@@ -196,6 +202,8 @@ std::vector<std::byte> read_step_bytes(const VolumeFileInfo& info) {
   }
   throw std::logic_error("read_step_bytes: NetCDF data is read by the NetCDF reader");
 }
+
+std::ifstream open_raw_data(const VolumeFileInfo& info) { return open_checked_raw(info, info.step_bytes()); }
 
 std::string dims_text(glm::ivec3 d) {
   return std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);

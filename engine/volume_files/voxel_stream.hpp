@@ -53,6 +53,10 @@ class InflateReader {
 // InputError naming info.file.
 std::vector<std::byte> read_step_bytes(const VolumeFileInfo& info);
 
+// For raw encoding: info's data file, open, after the same size check as read_step_bytes (so a reader
+// of part of the file rejects what a whole read would).
+std::ifstream open_raw_data(const VolumeFileInfo& info);
+
 // "dims 2x3x4 of uint16", as messages write a volume's shape.
 std::string shape_text(glm::ivec3 dims, StoredType type);
 std::string dims_text(glm::ivec3 dims);

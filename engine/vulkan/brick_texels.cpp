@@ -65,7 +65,7 @@ void write_resident_texels(const Volume& volume, const BrickRegion& region, Volu
   std::byte* dst = out.data();
   for (int z = region.resident_lo.z + z_lo; z < region.resident_lo.z + z_hi; ++z)
     for (int y = region.resident_lo.y; y < region.resident_hi.y; ++y, dst += row) {
-      std::size_t index = (std::size_t(z) * volume.dims.y + y) * volume.dims.x + region.resident_lo.x;
+      std::size_t index = volume.index(std::size_t(region.resident_lo.x), std::size_t(y), std::size_t(z));
       write_row(volume.data.data() + index * voxel, std::size_t(size.x), volume.type, storage, dst);
     }
 }

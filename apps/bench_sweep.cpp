@@ -1,0 +1,141 @@
+// strata bench sweep: the driver. Registers the subcommand, runs the reference and the settings of
+// each scene, and writes the outputs (bench_sweep_outputs.cpp, bench_sweep_plot.cpp).
+#include "bench_sweep.hpp"
+
+#include <algorithm>
+#include <iostream>
+
+#include "commands.hpp"
+#include "render_report.hpp"
+#include "vulkan/ray_caster.hpp"
+
+namespace strata::app::sweep {
+namespace {
+
+// Every combination of the axes' values, the last axis fastest.
+std::vector<std::vector<double>> combinations(const std::vector<SweepAxis>& axes) {
+  std::vector<std::vector<double>> all{{}};
+  for (const SweepAxis& axis : axes) {
+    std::vector<std::vector<double>> next;
+    for (const std::vector<double>& prefix : all)
+      for (double value : axis.values) {
+        next.push_back(prefix);
+        next.back().push_back(value);
+      }
+    all = std::move(next);
+  }
+  return all;
+}
+
+// One untimed frame first: the first dispatch of a pipeline pays for lazy set-up on some drivers.
+Measurement measure(RayCaster& caster, const SweepScene& s, const Volume& volume, const CameraRays& rays,
+                    const std::vector<SweepAxis>& axes, const std::vector<double>& values, int frames,
+                    const Image& reference) {
+  RenderSettings settings = s.scene.render;
+  for (std::size_t a = 0; a < axes.size(); ++a) axes[a].apply(settings, volume, values[a]);
+  Image image = caster.render(rays, s.scene.width, s.scene.height, settings);
+  std::vector<double> ms;
+  FrameTimings timings;
+  for (int i = 0; i < frames; ++i) {
+    image = caster.render(rays, s.scene.width, s.scene.height, settings, &timings);
+    ms.push_back(timings.render_ms);
+  }
+  Measurement m{values, settings.step, settings.ert_transmittance};
+  m.frame_ms = median(ms);
+  m.frame_ms_min = *std::min_element(ms.begin(), ms.end());
+  m.frame_ms_max = *std::max_element(ms.begin(), ms.end());
+  m.samples = timings.samples;
+  m.linear = linear_error(image, reference);
+  m.srgb8 = srgb8_error(image, reference, settings.background);
+  return m;
+}
+
+SceneResult sweep_scene(vk::Device& device, const SweepScene& s, const SweepOptions& options, int frames) {
+  Volume volume = make_volume(s.scene);
+  SceneResult result{s.name, s.file.string(), s.scene.width, s.scene.height,
+                     std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z})};
+  if (!options.quiet) std::cerr << "bench sweep: " << s.name << ", " << s.scene.width << "x" << s.scene.height << "\n";
+  Image reference = cached_reference(s, volume, options.out, result);
+  if (!options.quiet)
+    std::cerr << "  reference: step " << result.reference_step << ", "
+              << (result.reference_ms > 0 ? std::to_string(int(result.reference_ms)) + " ms" : "from the cache") << "\n";
+  std::vector<SweepAxis> axes = sweep_axes(options);
+  std::vector<std::vector<double>> settings = combinations(axes);
+  RayCaster caster(device, volume, s.scene.transfer_function);  // compiles the pipeline, outside the timings
+  CameraRays rays = camera_rays(s.scene.camera, s.scene.width, s.scene.height);
+  Progress progress("  settings", int(settings.size()), options.quiet);
+  for (std::size_t i = 0; i < settings.size(); ++i) {
+    result.measurements.push_back(measure(caster, s, volume, rays, axes, settings[i], frames, reference));
+    const Measurement& m = result.measurements.back();
+    progress.update(int(i + 1), std::to_string(int(m.frame_ms)) + " ms, rmse " + std::to_string(m.linear.rmse));
+  }
+  return result;
+}
+
+int run_sweep(SweepOptions options) {
+  int frames = options.frames;
+  SweepResults results{"", options.quick, frames};
+  for (const SweepAxis& axis : sweep_axes(options)) results.axes.push_back(axis.name);
+  std::vector<SweepScene> scenes = resolve_scenes(options, results.skipped);
+  for (const auto& [name, why] : results.skipped) std::cerr << "bench sweep: skipping " << name << ": " << why << "\n";
+  std::filesystem::create_directories(options.out);
+  vk::Instance instance;
+  vk::Device device(instance, 0);
+  results.device = device.name();
+  for (const SweepScene& s : scenes) results.scenes.push_back(sweep_scene(device, s, options, frames));
+  write_results_csv(results, options.out / "results.csv");
+  write_results_json(results, options.out / "results.json");
+  write_plot_svg(results, options.out / "time_vs_error.svg");
+  write_summary(results, options.out / "summary.md");
+  if (!options.quiet)
+    std::cout << "wrote results.csv, results.json, time_vs_error.svg and summary.md in " << options.out.string() << "\n";
+  return validation_exit_code(instance);
+}
+
+}  // namespace
+
+std::vector<SweepAxis> sweep_axes(const SweepOptions& options) {
+  std::vector<double> steps = options.steps;
+  if (steps.empty()) steps = {0.25, 0.5, 1, 2, 4};
+  if (options.steps.empty() && options.quick) steps.pop_back();
+  std::vector<double> ert = options.ert.empty() ? std::vector<double>{0.0, 1e-3, 1e-2} : options.ert;
+  return {
+      {"step_voxels", steps,
+       [](RenderSettings& s, const Volume& v, double x) {
+         s.step = x * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
+       }},
+      {"ert_transmittance", ert, [](RenderSettings& s, const Volume&, double x) { s.ert_transmittance = x; }},
+  };
+}
+
+}  // namespace strata::app::sweep
+
+namespace strata::app {
+
+// Registered by add_bench_command (bench_command.cpp) as `bench sweep`.
+Command add_bench_sweep(CLI::App& bench) {
+  auto options = std::make_shared<sweep::SweepOptions>();
+  CLI::App* sub = bench.add_subcommand(
+      "sweep", "Frame time against error for step size and early termination on the standard scenes");
+  sub->add_option("--scenes", options->scenes,
+                  "Scene files or standard names (ml256, sparse, tf-bands, ct-head), comma-separated; "
+                  "default: all standard scenes")
+      ->delimiter(',');
+  sub->add_option("--out", options->out, "Folder for results.csv, results.json, time_vs_error.svg, summary.md");
+  sub->add_flag("--quick", options->quick,
+                "128-pixel images, steps of 1/4 to 2 voxels (instead of the scenes' sizes, 1/4 to 4)");
+  sub->add_option("--frames", options->frames, "Timed frames per setting (the median is reported)")
+      ->check(CLI::Range(1, 1000));
+  sub->add_option("--size", options->size, "Image width in pixels (height keeps the aspect)")
+      ->check(CLI::Range(1, 16384));
+  sub->add_option("--steps", options->steps, "Steps in voxels, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--ert", options->ert, "Early-termination transmittances, comma-separated (0: off)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 0.999999));
+  sub->add_flag("--quiet", options->quiet, "No progress, only notes about skipped scenes and errors");
+  return {sub, [options] { return sweep::run_sweep(*options); }};
+}
+
+}  // namespace strata::app

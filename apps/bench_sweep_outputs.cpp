@@ -1,0 +1,112 @@
+// strata bench sweep: results.csv, results.json and summary.md.
+#include <algorithm>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "bench_sweep.hpp"
+
+namespace strata::app::sweep {
+namespace {
+
+std::ofstream open_output(const std::filesystem::path& path) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path.string() + ": cannot write");
+  out.precision(6);
+  return out;
+}
+
+nlohmann::json error_json(const ErrorStats& e) {
+  return {{"rmse", e.rmse}, {"max_abs", e.max_abs}, {"psnr_db", e.psnr_db}};
+}
+
+nlohmann::json measurement_json(const SweepResults& results, const Measurement& m) {
+  nlohmann::json j = {{"step", m.step}, {"ert_transmittance", m.ert}, {"frame_ms", m.frame_ms},
+                      {"frame_ms_min", m.frame_ms_min}, {"frame_ms_max", m.frame_ms_max}, {"samples", m.samples},
+                      {"linear", error_json(m.linear)}, {"srgb8", error_json(m.srgb8)}};
+  for (std::size_t a = 0; a < results.axes.size(); ++a) j["axes"][results.axes[a]] = m.axis_values[a];
+  return j;
+}
+
+// The fastest measurement with linear RMSE at most `limit`, or null.
+const Measurement* fastest_within(const SceneResult& scene, double limit) {
+  const Measurement* best = nullptr;
+  for (const Measurement& m : scene.measurements)
+    if (m.linear.rmse <= limit && (best == nullptr || m.frame_ms < best->frame_ms)) best = &m;
+  return best;
+}
+
+std::string setting_text(const SceneResult& scene, const Measurement& m) {
+  std::ostringstream text;
+  text.precision(4);
+  text << "step " << m.step / scene.voxel << " voxel (" << m.step << "), ERT " << m.ert << ": " << m.frame_ms
+       << " ms, RMSE " << m.linear.rmse << ", max abs " << m.linear.max_abs << ", sRGB8 PSNR " << m.srgb8.psnr_db
+       << " dB";
+  return text.str();
+}
+
+}  // namespace
+
+std::vector<std::size_t> pareto_front(const std::vector<Measurement>& measurements) {
+  std::vector<std::size_t> order(measurements.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const Measurement &x = measurements[a], &y = measurements[b];
+    return x.frame_ms != y.frame_ms ? x.frame_ms < y.frame_ms : x.linear.rmse < y.linear.rmse;
+  });
+  std::vector<std::size_t> front;
+  for (std::size_t i : order)
+    if (front.empty() || measurements[i].linear.rmse < measurements[front.back()].linear.rmse) front.push_back(i);
+  return front;
+}
+
+void write_results_csv(const SweepResults& results, const std::filesystem::path& path) {
+  std::ofstream out = open_output(path);
+  out << "scene,width,height";
+  for (const std::string& axis : results.axes) out << "," << axis;
+  out << ",step_world,frame_ms,frame_ms_min,frame_ms_max,samples,rmse,max_abs,psnr_db,"
+         "rmse_srgb8,max_abs_srgb8,psnr_srgb8_db\n";
+  for (const SceneResult& s : results.scenes)
+    for (const Measurement& m : s.measurements) {
+      out << s.name << "," << s.width << "," << s.height;
+      for (double v : m.axis_values) out << "," << v;
+      out << "," << m.step << "," << m.frame_ms << "," << m.frame_ms_min << "," << m.frame_ms_max
+          << "," << m.samples << "," << m.linear.rmse << "," << m.linear.max_abs << "," << m.linear.psnr_db << ","
+          << m.srgb8.rmse << "," << m.srgb8.max_abs << "," << m.srgb8.psnr_db << "\n";
+    }
+}
+
+void write_results_json(const SweepResults& results, const std::filesystem::path& path) {
+  nlohmann::json j = {{"device", results.device}, {"quick", results.quick}, {"frames", results.frames},
+                      {"axes", results.axes}, {"scenes", nlohmann::json::array()}, {"skipped", nlohmann::json::array()}};
+  for (const SceneResult& s : results.scenes) {
+    nlohmann::json scene = {{"name", s.name}, {"file", s.file}, {"width", s.width}, {"height", s.height},
+                            {"voxel", s.voxel}, {"reference_step", s.reference_step},
+                            {"reference_ms", s.reference_ms}, {"pareto_front", pareto_front(s.measurements)}};
+    for (const Measurement& m : s.measurements) scene["results"].push_back(measurement_json(results, m));
+    j["scenes"].push_back(scene);
+  }
+  for (const auto& [name, why] : results.skipped) j["skipped"].push_back({{"scene", name}, {"reason", why}});
+  open_output(path) << j.dump(2) << "\n";
+}
+
+void write_summary(const SweepResults& results, const std::filesystem::path& path) {
+  std::ofstream out = open_output(path);
+  out << "# strata bench sweep" << (results.quick ? " --quick" : "") << "\n\n"
+      << "Device: " << results.device << "; frame time: median of " << results.frames
+      << " frames; error: linear premultiplied RGBA against the converged CPU reference.\n\n";
+  for (const SceneResult& s : results.scenes) {
+    out << "## " << s.name << " (" << s.width << "x" << s.height << ")\n\n";
+    for (double limit : {1e-3, 1e-2}) {
+      const Measurement* best = fastest_within(s, limit);
+      out << "- fastest at RMSE <= " << limit << ": " << (best ? setting_text(s, *best) : "none of the settings")
+          << "\n";
+    }
+    out << "\n";
+  }
+  for (const auto& [name, why] : results.skipped) out << "Skipped " << name << ": " << why << "\n";
+}
+
+}  // namespace strata::app::sweep

@@ -1,0 +1,85 @@
+// strata bench sweep: which scenes run, at what size, and their converged references (cached).
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "bench_sweep.hpp"
+#include "image_files.hpp"
+#include "reference_renderer.hpp"
+
+namespace strata::app::sweep {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The standard set (docs/accuracy.md): ml256 is the peers' benchmark (../shared/scenes), sparse a
+// small sphere in empty space, tf-bands narrow transfer-function peaks, ct-head a real CT scan.
+const std::vector<std::string> kStandardScenes = {"ml256", "sparse", "tf-bands", "ct-head"};
+
+fs::path scene_path(const std::string& name_or_file) {
+  if (fs::exists(name_or_file)) return name_or_file;
+  fs::path standard = fs::path(STRATA_SCENES_DIR) / (name_or_file + ".json");
+  if (fs::exists(standard)) return standard;
+  throw InputError("--scenes: " + name_or_file + ": no such file, nor a standard scene (ml256, sparse, tf-bands, ct-head)");
+}
+
+// --size, or 128 with --quick: the width; the height keeps the scene's aspect.
+void resize(Scene& scene, const SweepOptions& options) {
+  int width = options.size > 0 ? options.size : (options.quick ? 128 : 0);
+  if (width == 0) return;
+  scene.height = std::max(1, int(std::lround(double(width) * scene.height / scene.width)));
+  scene.width = width;
+}
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Same scene file and image size: same reference. Changing the reference renderer itself means
+// deleting out/cache (docs/accuracy.md).
+fs::path cache_path(const SweepScene& s, const fs::path& out) {
+  std::string key = file_text(s.file) + "|" + std::to_string(s.scene.width) + "x" + std::to_string(s.scene.height);
+  std::ostringstream name;
+  name << s.name << "-" << s.scene.width << "x" << s.scene.height << "-" << std::hex << std::setw(16)
+       << std::setfill('0') << std::hash<std::string>{}(key) << ".exr";
+  return out / "cache" / name.str();
+}
+
+}  // namespace
+
+std::vector<SweepScene> resolve_scenes(const SweepOptions& options,
+                                       std::vector<std::pair<std::string, std::string>>& skipped) {
+  std::vector<SweepScene> scenes;
+  for (const std::string& entry : options.scenes.empty() ? kStandardScenes : options.scenes) {
+    fs::path file = scene_path(entry);
+    SweepScene s{file.stem().string(), file, load_scene_file(file)};
+    if (!s.scene.volume.file.empty() && !fs::exists(s.scene.volume.file)) {
+      skipped.push_back({s.name, s.scene.volume.file.string() + " is missing (scripts/fetch-data fetches it)"});
+      continue;
+    }
+    resize(s.scene, options);
+    scenes.push_back(std::move(s));
+  }
+  return scenes;
+}
+
+Image cached_reference(const SweepScene& s, const Volume& volume, const fs::path& out, SceneResult& result) {
+  RenderSettings settings = converged_settings(volume, s.scene.render);
+  result.reference_step = settings.step;
+  fs::path cached = cache_path(s, out);
+  if (fs::exists(cached)) return read_exr(cached).image;
+  auto start = std::chrono::steady_clock::now();
+  CameraRays rays = camera_rays(s.scene.camera, s.scene.width, s.scene.height);
+  Image reference = render_reference(volume, s.scene.transfer_function, rays, s.scene.width, s.scene.height, settings);
+  result.reference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  fs::create_directories(cached.parent_path());
+  write_exr(reference, cached, {{"strata_reference_step", std::to_string(settings.step)}, {"strata_scene", s.file.string()}});
+  return reference;
+}
+
+}  // namespace strata::app::sweep
