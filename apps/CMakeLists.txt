@@ -6,6 +6,7 @@ add_executable(strata
   cluster_render.cpp
   cluster_volume.cpp
   eye_views.cpp
+  frame_plan.cpp
   view_outputs.cpp
   composite_command.cpp
   compare_command.cpp

@@ -1,8 +1,10 @@
-// strata info: the Vulkan devices this machine offers and their queue families.
+// strata info: the Vulkan devices this machine offers, their queue families, and the queues Strata
+// renders and uploads on.
 #include <iostream>
 
 #include "commands.hpp"
 #include "vulkan/instance.hpp"
+#include "vulkan/queue_selection.hpp"
 
 namespace strata::app {
 
@@ -22,6 +24,10 @@ Command add_info_command(CLI::App& app) {
               for (std::size_t f = 0; f < d.queue_families.size(); ++f)
                 std::cout << "  queue family " << f << ": " << d.queue_families[f].queueCount << " x "
                           << vk::queue_flags_to_string(d.queue_families[f].queueFlags) << "\n";
+              vk::QueueChoice q = vk::choose_queues(d.queue_families);
+              std::cout << "  renders on family " << q.compute_family << " queue 0; uploads on "
+                        << vk::to_string(q.kind) << " (family " << q.transfer_family << ", queue "
+                        << q.transfer_index << ")\n";
             }
             return validation_exit_code(instance);
           }};

@@ -6,11 +6,13 @@
 #include "cluster_render.hpp"
 #include "commands.hpp"
 #include "error_estimate.hpp"
+#include "frame_plan.hpp"
 #include "reference_renderer.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
 #include "sort_last_render.hpp"
 #include "view_outputs.hpp"
+#include "volume_sequence.hpp"
 
 namespace strata::app {
 namespace {
@@ -20,7 +22,10 @@ struct RenderOptions {
   std::vector<std::string> outputs;
   std::optional<int> width, height;
   std::optional<double> step, ert_transmittance;
-  int frames = 1;
+  std::string frames = "1";  // a count, or "all" time steps
+  std::string residency = "auto";
+  std::string partition = "bricks";
+  std::optional<int> device_memory_mb;
   std::string stats;
   bool reference = false;
   bool error_estimate = false;
@@ -57,9 +62,10 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 }
 
 // The ground truth of each eye (one for mono).
-RenderedViews render_on_reference(const Scene& scene, const Volume& volume, RenderReport& report,
-                                  const RenderOptions& options) {
-  RenderSettings settings = converged_settings(volume, scene.render);
+// Each frame's time step on the reference, in order.
+RenderedViews render_on_reference(const Scene& scene, const VolumeSequence& sequence, const FramePlan& plan,
+                                  const FrameSink& sink, RenderReport& report, const RenderOptions& options) {
+  RenderSettings settings = converged_settings(sequence.description(), scene.render);
   report.renderer = "reference";
   report.device = "CPU, double precision";
   report.step = settings.step;
@@ -72,17 +78,21 @@ RenderedViews render_on_reference(const Scene& scene, const Volume& volume, Rend
   }
   RenderedViews views;
   views.eyes.resize(eyes.size());
-  Progress progress("reference frame", options.frames, options.quiet);
-  for (int i = 0; i < options.frames; ++i) {
+  const int frames = int(plan.steps.size());
+  Progress progress("reference frame", frames, options.quiet);
+  for (int i = 0; i < frames; ++i) {
     FrameRecord record;
+    record.step = plan.steps[std::size_t(i)];
+    std::shared_ptr<const Volume> volume = sequence.load(record.step);
     for (std::size_t e = 0; e < eyes.size(); ++e) {
       ReferenceStats stats;
-      views.eyes[e] = render_reference(volume, scene.transfer_function, eyes[e], scene.width, scene.height, settings,
-                                       &stats);
+      views.eyes[e] = render_reference(*volume, scene.transfer_function, eyes[e], scene.width, scene.height,
+                                       settings, &stats);
       record.render_ms += stats.render_ms;
       record.samples += stats.samples;
     }
     report.frames.push_back(record);
+    sink(i, record.step, views);
     progress.update(i + 1, std::to_string(int(record.render_ms)) + " ms");
   }
   return views;
@@ -94,7 +104,11 @@ ClusterRenderRequest cluster_request(const RenderOptions& options) {
   if (!options.sort_last.partials_dir.empty()) throw InputError("--partials: not supported with --mpi");
   if (options.reference) throw InputError("--reference: not supported with --mpi");
   if (options.error_estimate) throw InputError("--error-estimate: not supported with --mpi");
-  return {options.outputs, options.stats, options.frames, options.quiet, options.sort_last.devices,
+  int frames = options.frames == "all" ? 1 : plan_frames(options.frames, 1, {}).steps.size();
+  if (options.frames == "all" || options.residency != "auto" || options.partition != "bricks" ||
+      options.device_memory_mb)
+    throw InputError("--frames all, --residency, --partition and --device-memory: not supported with --mpi yet");
+  return {options.outputs, options.stats, frames, options.quiet, options.sort_last.devices,
           options.sort_last.bricks_per_device, options.composite, options.radix_k,
           [&options] { return prepared_scene(options); }};
 }
@@ -114,40 +128,72 @@ void report_error_bounds(const Scene& scene, const Volume& volume, const vk::Ins
   report.step_error = estimate_render_step_error(*instance, scene, volume, rays, views.eyes.front());
 }
 
+SortLastOptions sort_last_options(const RenderOptions& options, const FramePlan& plan) {
+  SortLastOptions sort_last = options.sort_last;
+  sort_last.frame_steps = plan.steps;
+  sort_last.quiet = options.quiet;
+  sort_last.composite = options.blend == "gpu" ? CompositePath::gpu : CompositePath::cpu;
+  try {
+    sort_last.residency = parse_residency(options.residency);
+    sort_last.partition = parse_partition(options.partition);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("--residency/--partition: ") + e.what());
+  }
+  if (options.device_memory_mb) sort_last.device_memory = std::uint64_t(*options.device_memory_mb) << 20;
+  if (sort_last.partition == Partition::time && sort_last.bricks_per_device != 1)
+    throw InputError("--partition time: each device renders whole time steps; --bricks-per-device must be 1");
+  return sort_last;
+}
+
 int run_render(const RenderOptions& options) {
   if (options.mpi) return run_cluster_render(cluster_request(options));
   Scene scene = prepared_scene(options);
   check_output_paths(options.outputs, scene.stereo.mode);
   auto start = std::chrono::steady_clock::now();
-  Volume volume = make_volume(scene);
+  VolumeSequence sequence(scene);
+  FramePlan plan = plan_frames(options.frames, sequence.steps(), options.outputs);
+  if (sequence.steps() > 1 && plan.steps.size() > 1 && !options.sort_last.partials_dir.empty())
+    throw InputError("--partials: needs a single time step (set volume.time_step in the scene)");
+  const Volume& volume = sequence.description();
   if (!options.quiet)
-    for (const std::string& warning : volume.warnings) std::cerr << "strata: warning: " << warning << "\n";
+    for (const std::string& warning : sequence.warnings()) std::cerr << "strata: warning: " << warning << "\n";
   if (!options.quiet)
     std::cerr << "strata: volume " << volume.dims.x << "x" << volume.dims.y << "x" << volume.dims.z << " "
-              << to_string(volume.type) << " ready in " << int(ms_since(start)) << " ms\n";
+              << to_string(volume.type)
+              << (sequence.steps() > 1 ? ", " + std::to_string(sequence.steps()) + " time steps," : "")
+              << " ready in " << int(ms_since(start)) << " ms\n";
   RenderReport report;
   report.width = scene.width;
   report.height = scene.height;
 
+  // Frames that show their own time step are written as they are done, each under its step number.
+  std::vector<std::string> written;
+  FrameSink sink = [&](int, int step, const RenderedViews& frame_views) {
+    if (!plan.per_frame_outputs) return;
+    for (const std::string& out : write_views(frame_views, scene.stereo.mode, scene.render.background,
+                                              frame_outputs(options.outputs, sequence.step_number(step))))
+      written.push_back(out);
+  };
   std::optional<vk::Instance> instance;
   RenderedViews views;
   if (options.reference) {
-    views = render_on_reference(scene, volume, report, options);
+    views = render_on_reference(scene, sequence, plan, sink, report, options);
   } else {
     instance.emplace();
-    SortLastOptions sort_last = options.sort_last;
-    sort_last.frames = options.frames;
-    sort_last.quiet = options.quiet;
-    sort_last.composite = options.blend == "gpu" ? CompositePath::gpu : CompositePath::cpu;
-    views = render_sort_last(scene, volume, *instance, sort_last, report);
+    views = render_sort_last(scene, sequence, *instance, sort_last_options(options, plan), sink, report);
   }
-  report_error_bounds(scene, volume, instance ? &*instance : nullptr, views, options, report);
-  std::vector<std::string> written = write_views(views, scene.stereo.mode, scene.render.background, options.outputs);
+  report_error_bounds(scene, *sequence.load(plan.steps.back()), instance ? &*instance : nullptr, views, options,
+                      report);
+  if (!plan.per_frame_outputs)
+    written = write_views(views, scene.stereo.mode, scene.render.background, options.outputs);
   if (!options.stats.empty()) write_stats_json(report, options.stats);
   if (!options.quiet) {
     std::cout << summary_line(report) << "\n";
     if (report.startup_ms > 0) std::cout << "start-up (upload, pipeline): " << int(report.startup_ms) << " ms\n";
-    for (const std::string& out : written) std::cout << "wrote " << out << "\n";
+    if (written.size() > 4)
+      std::cout << "wrote " << written.size() << " files, " << written.front() << " .. " << written.back() << "\n";
+    else
+      for (const std::string& out : written) std::cout << "wrote " << out << "\n";
   }
   return instance ? validation_exit_code(*instance) : 0;
 }
@@ -167,7 +213,22 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--ert-transmittance", options->ert_transmittance,
                   "Stop a ray once its transmittance is below this (0: never)")
       ->check(CLI::Range(0.0, 0.999999));
-  sub->add_option("--frames", options->frames, "Render this many frames (for timing)")->check(CLI::Range(1, 100000));
+  sub->add_option("--frames", options->frames,
+                  "Frames to render: a count (frame i shows time step i mod T; of a static volume, repeats for "
+                  "timing) or 'all' (every time step once; --out then needs a pattern such as frames/%04d.exr)");
+  sub->add_option("--residency", options->residency,
+                  "Where a time-varying volume's steps live: auto (cache if they fit), cache (all resident), "
+                  "stream (upload, then render), async (upload the next steps while one renders)")
+      ->check(CLI::IsMember({"auto", "cache", "stream", "async"}));
+  sub->add_option("--prefetch", options->sort_last.prefetch, "async: time steps uploaded ahead of the one rendering")
+      ->check(CLI::Range(1, 64));
+  sub->add_option("--partition", options->partition,
+                  "How devices share the work: bricks (each step split across devices) or time (each device "
+                  "renders a contiguous range of time steps)")
+      ->check(CLI::IsMember({"bricks", "time"}));
+  sub->add_option("--device-memory", options->device_memory_mb,
+                  "Budget for volume data per device, MiB (default: the device's memory)")
+      ->check(CLI::Range(1, 16 << 20));
   sub->add_option("--stats", options->stats, "Write timings and sample counts as JSON");
   sub->add_option("--devices", options->sort_last.devices,
                   "Logical devices (one per GPU, round-robin; several on one GPU if needed)")

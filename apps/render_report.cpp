@@ -66,6 +66,18 @@ void write_stats_json(const RenderReport& report, const std::filesystem::path& p
       {"samples_per_second", frame_ms > 0.0 ? double(samples) / (frame_ms * 1e-3) : 0.0},
   };
   stats["ert_error_bound"] = report.ert_error_bound;
+  if (!report.residency.empty()) {
+    stats["time_steps"] = report.time_steps;
+    stats["residency"] = report.residency;
+    stats["slots_per_brick"] = report.slots_per_brick;
+    stats["partition"] = report.partition;
+    stats["transfer_queues"] = report.transfer_queues;
+    stats["upload_wait_ms"] = median(field(report, &FrameRecord::upload_wait_ms));
+    stats["uploaded_bytes_per_frame"] = median(field(report, &FrameRecord::uploaded_bytes));
+    std::vector<int> steps;
+    for (const FrameRecord& f : report.frames) steps.push_back(f.step);
+    stats["frame_steps"] = steps;
+  }
   if (report.step_error) {
     const StepErrorRecord& e = *report.step_error;
     const Rect& tile = e.estimate.tile;

@@ -19,6 +19,9 @@ struct FrameRecord {
   double readback_ms = 0.0;   // of which host copies out of mapped memory (summed over bricks)
   double composite_ms = 0.0;
   uint64_t samples = 0;
+  double upload_wait_ms = 0.0;  // the render waited for its step's uploads (time-varying volumes)
+  double uploaded_bytes = 0.0;  // texels uploaded since the previous frame
+  int step = 0;                 // the time step shown
   double frame_ms() const { return render_ms + composite_ms; }
 };
 
@@ -54,6 +57,12 @@ struct RenderReport {
   double volume_bytes = 0.0, volume_voxels = 0.0;  // under MPI: one whole time step, for comparison
   double ert_error_bound = 0.0;    // per channel, from early termination (render_error.hpp)
   std::optional<StepErrorRecord> step_error;
+  // Time-varying volumes (docs/time-varying.md).
+  int time_steps = 1;
+  std::string residency;  // cache, stream or async (empty for the reference)
+  int slots_per_brick = 1;
+  std::string partition;  // bricks or time
+  std::vector<std::string> transfer_queues;  // per device: which queue uploads
 };
 
 double median(std::vector<double> values);

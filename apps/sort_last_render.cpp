@@ -42,12 +42,10 @@ void write_partials(const MultiDeviceRenderer& renderer, const std::vector<Parti
 
 }  // namespace
 
-RenderedViews render_sort_last(const Scene& scene, const Volume& volume, const vk::Instance& instance,
-                               const SortLastOptions& options, RenderReport& report) {
-  auto start = std::chrono::steady_clock::now();
-  MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
-  MultiDeviceRenderer renderer(instance, volume, scene.transfer_function, devices);
-  report.startup_ms = ms_since(start);
+namespace {
+
+void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, const SortLastOptions& options,
+                       RenderReport& report) {
   report.renderer = "gpu";
   report.device = renderer.device_name();
   report.devices = options.devices;
@@ -55,6 +53,29 @@ RenderedViews render_sort_last(const Scene& scene, const Volume& volume, const v
   report.bricks = int(renderer.partition().bricks().size());
   for (const Brick& brick : renderer.partition().bricks()) report.empty_bricks += brick.empty;
   report.uploads = renderer.uploads();
+  report.time_steps = renderer.steps();
+  report.residency = to_string(renderer.residency().mode);
+  report.slots_per_brick = renderer.residency().slots;
+  report.partition = to_string(renderer.partition_mode());
+  report.transfer_queues = renderer.transfer_queue_descriptions();
+  if (!options.quiet)
+    for (const std::string& note : renderer.notes()) std::cerr << "strata: " << note << "\n";
+}
+
+}  // namespace
+
+RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,
+                               const SortLastOptions& options, const FrameSink& sink, RenderReport& report) {
+  auto start = std::chrono::steady_clock::now();
+  MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
+  devices.residency = options.residency;
+  devices.prefetch = options.prefetch;
+  devices.partition = options.partition;
+  devices.device_memory = options.device_memory;
+  MultiDeviceRenderer renderer(instance, sequence, scene.transfer_function, devices);
+  report.startup_ms = ms_since(start);
+  describe_renderer(renderer, scene, options, report);
+  const Volume& volume = sequence.description();
 
   std::vector<EyeView> views = eye_views(scene);
   std::vector<CameraRays> rays;
@@ -68,9 +89,10 @@ RenderedViews render_sort_last(const Scene& scene, const Volume& volume, const v
   if (options.composite == CompositePath::gpu) gpu_compositor.emplace(renderer.final_image_device());
   RenderedViews images;
   images.eyes.resize(views.size());
-  Progress progress("frame", options.frames, options.quiet);
-  for (int i = 0; i < options.frames; ++i) {
-    MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
+  const int frames = int(options.frame_steps.size());
+  Progress progress(frames > 1 && sequence.steps() > 1 ? "time step" : "frame", frames, options.quiet);
+  int completed = 0;
+  auto on_frame = [&](std::size_t index, MultiDeviceFrame&& frame) {
     auto composite_start = std::chrono::steady_clock::now();
     for (std::size_t eye = 0; eye < views.size(); ++eye) {
       const std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
@@ -81,20 +103,23 @@ RenderedViews render_sort_last(const Scene& scene, const Volume& volume, const v
       else
         composite_front_to_back(ordered, images.eyes[eye], scene.width, scene.height);
     }
-    report.frames.push_back({frame.render_ms, frame.readback_ms, ms_since(composite_start), frame.samples});
+    report.frames.push_back({frame.render_ms, frame.readback_ms, ms_since(composite_start), frame.samples,
+                             frame.upload_wait_ms, double(frame.uploaded_bytes), frame.step});
     for (const std::string& event : frame.events) {
       report.events.push_back(event);
       if (!options.quiet) std::cerr << "strata: " << event << "\n";
     }
-    if (i + 1 == options.frames && !options.partials_dir.empty())
+    if (index + 1 == std::size_t(frames) && !options.partials_dir.empty())
       for (std::size_t eye = 0; eye < views.size(); ++eye) {
         Scene eye_scene = scene;
         eye_scene.camera = views[eye].camera;
         write_partials(renderer, eye == 0 ? frame.partials : frame.second_eye_partials, eye_scene, volume,
                        options.partials_dir, views[eye].suffix);
       }
-    progress.update(i + 1, std::to_string(int(report.frames.back().frame_ms())) + " ms");
-  }
+    if (sink) sink(int(index), frame.step, images);
+    progress.update(++completed, std::to_string(int(report.frames.back().frame_ms())) + " ms");
+  };
+  renderer.render_steps(options.frame_steps, rays, scene.width, scene.height, scene.render, on_frame);
   report.dispatches = renderer.dispatches() - dispatches_before;
   report.uploads = renderer.uploads();  // bricks moved to surviving devices upload again
   report.devices_lost = renderer.devices_lost();

@@ -1,13 +1,18 @@
 #pragma once
 // The GPU path of `strata render`: bricks on one or more logical devices, composited in visibility
 // order, optionally writing each partial image for `strata composite`.
+#include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "image.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
+#include "residency.hpp"
 #include "volume.hpp"
+#include "volume_sequence.hpp"
 #include "vulkan/instance.hpp"
 
 namespace strata::app {
@@ -17,7 +22,11 @@ enum class CompositePath { cpu, gpu };
 struct SortLastOptions {
   int devices = 1;
   int bricks_per_device = 1;
-  int frames = 1;
+  std::vector<int> frame_steps{0};  // the time step of each frame (frame_plan.hpp)
+  Residency residency = Residency::automatic;
+  int prefetch = 2;
+  Partition partition = Partition::bricks;
+  std::optional<std::uint64_t> device_memory;  // bytes per device
   CompositePath composite = CompositePath::cpu;
   std::string partials_dir;  // empty: no partial files
   bool quiet = false;
@@ -28,7 +37,12 @@ struct RenderedViews {
   std::vector<Image> eyes;
 };
 
-RenderedViews render_sort_last(const Scene& scene, const Volume& volume, const vk::Instance& instance,
-                               const SortLastOptions& options, RenderReport& report);
+// Called with each frame's views as it is done (with --partition time, frames of different devices
+// interleave), from one thread at a time.
+using FrameSink = std::function<void(int frame, int step, const RenderedViews& views)>;
+
+// Renders options.frame_steps of `sequence`; returns the last frame's views.
+RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,
+                               const SortLastOptions& options, const FrameSink& sink, RenderReport& report);
 
 }  // namespace strata::app

@@ -34,6 +34,7 @@ struct MultiDeviceRenderer::Worker {
   std::map<int, std::vector<Resident>> resident;
   std::jthread uploader;  // async: uploads the next steps while this one renders
   std::exception_ptr upload_failure;
+  uint64_t uploaded_reported = 0;  // bytes of the caster's uploads already counted in a frame
   ~Worker() {
     if (uploader.joinable()) uploader.join();  // before the caster it uploads through goes
   }
@@ -108,7 +109,8 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
     auto worker = std::make_unique<Worker>();
     worker->index = i;
     worker->device = std::make_unique<vk::Device>(instance, std::size_t(i));  // round-robin over GPUs
-    worker->caster = std::make_unique<RayCaster>(*worker->device, transfer_function);
+    worker->caster = std::make_unique<RayCaster>(*worker->device, transfer_function, RayCastProgram::emission_absorption,
+                                                 VolumeStorage::filter_exact, options.staging_slot_bytes);
     if (fault_ && fault_->device == i) worker->fault = fault_->kind;
     // --partition time: contiguous ranges of steps, as even as the division allows.
     const int steps = sequence_.steps();
@@ -197,13 +199,22 @@ int MultiDeviceRenderer::slot_of(const Worker& worker, int step) const {
   return ((step - worker.first_step) % plan_.slots + plan_.slots) % plan_.slots;
 }
 
-// The steps the worker renders after `step`, as far ahead as the ring reaches; playback loops.
+// The steps the worker renders after `step`, as far ahead as the ring reaches; playback loops. It
+// stops before a step whose slot is taken, by `step` itself (the render about to read it) or by an
+// earlier step of the list: when the step count is not a multiple of the ring, the steps either side
+// of the wrap share a slot, and the later one is uploaded when its turn comes.
 std::vector<int> MultiDeviceRenderer::steps_after(const Worker& worker, int step) const {
   std::vector<int> next;
   const int count = worker.last_step - worker.first_step;
   if (step < worker.first_step || step >= worker.last_step) return next;
-  for (int i = 1; i <= std::min(prefetch_, count - 1); ++i)
-    next.push_back(worker.first_step + (step - worker.first_step + i) % count);
+  std::vector<bool> taken(std::size_t(plan_.slots), false);
+  taken[std::size_t(slot_of(worker, step))] = true;
+  for (int i = 1; i <= std::min(prefetch_, count - 1); ++i) {
+    int s = worker.first_step + (step - worker.first_step + i) % count;
+    if (taken[std::size_t(slot_of(worker, s))]) break;
+    taken[std::size_t(slot_of(worker, s))] = true;
+    next.push_back(s);
+  }
   return next;
 }
 
@@ -256,12 +267,6 @@ std::vector<std::string> MultiDeviceRenderer::transfer_queue_descriptions() cons
   return lines;
 }
 
-uint64_t MultiDeviceRenderer::uploaded_bytes() const {
-  uint64_t bytes = 0;
-  for (const auto& w : workers_)
-    if (w->caster) bytes += w->caster->upload_stats().bytes;
-  return bytes;
-}
 
 int MultiDeviceRenderer::devices_alive() const {
   int alive = 0;
@@ -331,20 +336,23 @@ MultiDeviceFrame MultiDeviceRenderer::render_step(int step, std::span<const Came
 std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_steps(std::span<const int> steps,
                                                                 std::span<const CameraRays> eyes, int width,
                                                                 int height, const RenderSettings& settings) {
+  std::vector<MultiDeviceFrame> frames(steps.size());
+  render_steps(steps, eyes, width, height, settings,
+               [&](std::size_t index, MultiDeviceFrame&& frame) { frames[index] = std::move(frame); });
+  return frames;
+}
+
+void MultiDeviceRenderer::render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width,
+                                       int height, const RenderSettings& settings, const FrameCallback& on_frame) {
   for (int step : steps)
     if (step < 0 || step >= sequence_.steps())
       throw std::out_of_range("MultiDeviceRenderer: step " + std::to_string(step) + " of " +
                               std::to_string(sequence_.steps()));
-  std::vector<MultiDeviceFrame> frames;
   if (partition_mode_ == Partition::time) {
-    frames = render_time_ranges(steps, eyes, width, height, settings);
-  } else {
-    for (int step : steps) frames.push_back(render_bricks(step, eyes, width, height, settings));
+    render_time_ranges(steps, eyes, width, height, settings, on_frame);
+    return;
   }
-  uint64_t uploaded = uploaded_bytes();
-  frames.front().uploaded_bytes = uploaded - uploaded_reported_;
-  uploaded_reported_ = uploaded;
-  return frames;
+  for (std::size_t i = 0; i < steps.size(); ++i) on_frame(i, render_bricks(steps[i], eyes, width, height, settings));
 }
 
 namespace {
@@ -406,8 +414,10 @@ void MultiDeviceRenderer::render_on(Worker& worker, int step, std::span<const Ca
     frame.readback_ms += timings.readback_ms;
     frame.samples += timings.samples;
   }
+  uint64_t uploaded = worker.caster->upload_stats().bytes;
   std::lock_guard lock(mutex);
   frame.upload_wait_ms = std::max(frame.upload_wait_ms, upload_wait_ms);
+  frame.uploaded_bytes += uploaded - std::exchange(worker.uploaded_reported, uploaded);
 }
 
 MultiDeviceFrame MultiDeviceRenderer::render_bricks(int step, std::span<const CameraRays> eyes, int width, int height,
@@ -466,10 +476,9 @@ MultiDeviceRenderer::Worker& MultiDeviceRenderer::owner_of(int step) {
 
 // --partition time: each device renders its own steps of the list, one after another, while the
 // others render theirs. A device that fails leaves its steps to a survivor.
-std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_time_ranges(std::span<const int> steps,
-                                                                      std::span<const CameraRays> eyes, int width,
-                                                                      int height, const RenderSettings& settings) {
-  std::vector<MultiDeviceFrame> frames(steps.size());
+void MultiDeviceRenderer::render_time_ranges(std::span<const int> steps, std::span<const CameraRays> eyes, int width,
+                                             int height, const RenderSettings& settings,
+                                             const FrameCallback& on_frame) {
   std::vector<bool> done(steps.size(), false);
   std::mutex mutex;
   std::exception_ptr unexpected;
@@ -484,8 +493,7 @@ std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_time_ranges(std::span<
         try {
           if (worker->bricks.empty()) assign(0, *worker);
           for (std::size_t i : indices) {
-            MultiDeviceFrame& frame = frames[i];
-            frame = MultiDeviceFrame{};
+            MultiDeviceFrame frame;
             frame.step = steps[i];
             frame.device = worker->index;
             frame.partials.resize(1);
@@ -497,6 +505,8 @@ std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_time_ranges(std::span<
             frame.partials[0].brick = 0;
             if (eyes.size() > 1) frame.second_eye_partials[0].brick = 0;
             std::lock_guard lock(mutex);
+            if (!events.empty()) frame.events = std::exchange(events, {});
+            on_frame(i, std::move(frame));
             done[i] = true;
           }
         } catch (const vk::VulkanError& e) {
@@ -528,8 +538,6 @@ std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_time_ranges(std::span<
     if (again && devices_alive() == 0) throw std::runtime_error("every device failed; the last: " + events.back());
   }
   ++frames_rendered_;
-  frames.front().events = std::move(events);
-  return frames;
 }
 
 }  // namespace strata

@@ -13,6 +13,7 @@
 // in async mode an uploader thread per device fills the next steps on the transfer queue while the
 // current one renders.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -58,6 +59,7 @@ struct MultiDeviceOptions {
   int prefetch = 2;  // async: steps uploaded ahead of the one rendering
   Partition partition = Partition::bricks;
   std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
+  std::uint64_t staging_slot_bytes = 4u << 20;  // each slot of a device's staging ring (transfer_queue.hpp)
 };
 
 // The bricks a rank renders under `options`: [first, last).
@@ -98,7 +100,13 @@ class MultiDeviceRenderer {
   MultiDeviceFrame render_step(int step, std::span<const CameraRays> eyes, int width, int height,
                                const RenderSettings& settings);
   // Several steps: with --partition bricks one after another on every device; with --partition time
-  // each by the device that owns it, the devices in parallel. Frames in the order of `steps`.
+  // each by the device that owns it, the devices in parallel. Each frame goes to on_frame with its
+  // index in `steps` as soon as it is done, from one thread at a time (with --partition time, frames
+  // of different devices arrive interleaved).
+  using FrameCallback = std::function<void(std::size_t index, MultiDeviceFrame&& frame)>;
+  void render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width, int height,
+                    const RenderSettings& settings, const FrameCallback& on_frame);
+  // The same, frames returned in the order of `steps`.
   std::vector<MultiDeviceFrame> render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width,
                                              int height, const RenderSettings& settings);
   int steps() const { return sequence_.steps(); }
@@ -137,9 +145,8 @@ class MultiDeviceRenderer {
                  const RenderSettings& settings, MultiDeviceFrame& frame, std::mutex& mutex);
   MultiDeviceFrame render_bricks(int step, std::span<const CameraRays> eyes, int width, int height,
                                  const RenderSettings& settings);
-  std::vector<MultiDeviceFrame> render_time_ranges(std::span<const int> steps, std::span<const CameraRays> eyes,
-                                                   int width, int height, const RenderSettings& settings);
-  uint64_t uploaded_bytes() const;
+  void render_time_ranges(std::span<const int> steps, std::span<const CameraRays> eyes, int width, int height,
+                          const RenderSettings& settings, const FrameCallback& on_frame);
   Worker& owner_of(int step);
 
   std::unique_ptr<VolumeSequence> owned_sequence_;  // a static volume wrapped as one step
@@ -155,7 +162,6 @@ class MultiDeviceRenderer {
   int prefetch_ = 0;
   std::vector<std::string> notes_;
   int frames_rendered_ = 0;
-  uint64_t uploaded_reported_ = 0;
 };
 
 }  // namespace strata

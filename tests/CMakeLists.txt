@@ -30,6 +30,8 @@ add_executable(strata_vulkan_tests
   test_stereo.cpp
   test_gpu_compositor.cpp
   test_hard_cases.cpp
+  test_time_varying.cpp
+  test_queue_selection.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120

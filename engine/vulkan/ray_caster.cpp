@@ -42,8 +42,8 @@ struct RayCaster::ResidentBrick {
 };
 
 RayCaster::RayCaster(vk::Device& device, const TransferFunction& transfer_function, RayCastProgram program,
-                     VolumeStorage storage)
-    : device_(device), storage_(storage), transfer_(device) {
+                     VolumeStorage storage, VkDeviceSize staging_slot_bytes)
+    : device_(device), storage_(storage), transfer_(device, staging_slot_bytes) {
   std::vector<glm::vec4> table = transfer_function.table(kTransferTableSize);
   transfer_image_ = vk::Image(device, {VK_IMAGE_TYPE_1D, VK_FORMAT_R32G32B32A32_SFLOAT,
                                        {uint32_t(kTransferTableSize), 1, 1},

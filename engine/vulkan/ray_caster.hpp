@@ -43,9 +43,12 @@ struct FrameTimings {
 
 class RayCaster {
  public:
+  // `staging_slot_bytes`: the size of each slot of the transfer queue's staging ring (a test makes it
+  // small, so that one brick is many slabs).
   RayCaster(vk::Device& device, const TransferFunction& transfer_function,
             RayCastProgram program = RayCastProgram::emission_absorption,
-            VolumeStorage storage = VolumeStorage::filter_exact);
+            VolumeStorage storage = VolumeStorage::filter_exact,
+            VkDeviceSize staging_slot_bytes = vk::TransferQueue::default_slot_bytes);
   // The whole volume as brick 0: the single-device renderer.
   RayCaster(vk::Device& device, const Volume& volume, const TransferFunction& transfer_function,
             RayCastProgram program = RayCastProgram::emission_absorption,

@@ -41,6 +41,16 @@ constexpr VkImageLayout kReadLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
 TransferQueue::TransferQueue(Device& device, VkDeviceSize slot_bytes, int slots)
     : device_(device), slot_bytes_(slot_bytes), slots_(std::size_t(std::max(slots, 1))) {}
 
+TransferQueue::~TransferQueue() {
+  for (const Slot& slot : slots_) {
+    try {
+      device_.wait(slot.done);
+    } catch (...) {
+      // A lost device finishes nothing: the device's own teardown waits for what it can.
+    }
+  }
+}
+
 TransferQueue::Slot& TransferQueue::next_slot(VkDeviceSize bytes) {
   Slot& slot = slots_[next_];
   next_ = (next_ + 1) % slots_.size();
@@ -75,8 +85,10 @@ SyncPoint TransferQueue::upload(const Image& image, std::size_t slice_bytes, con
     VkCommandBuffer cb = slot.commands.get();
     slot.commands.begin();
     if (z == 0) {
-      // Whatever the image held is discarded; the renders still reading it are waited for below.
-      barrier(cb, image.get(), VK_IMAGE_LAYOUT_UNDEFINED, kCopyLayout, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+      // Whatever the image held is discarded; the renders still reading it are waited for below, and
+      // an earlier upload into it on this queue is ordered by the copy stage in the source scope.
+      barrier(cb, image.get(), VK_IMAGE_LAYOUT_UNDEFINED, kCopyLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
+              VK_ACCESS_2_TRANSFER_WRITE_BIT,
               VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_QUEUE_FAMILY_IGNORED,
               VK_QUEUE_FAMILY_IGNORED);
     } else {

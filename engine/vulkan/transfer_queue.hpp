@@ -37,6 +37,10 @@ class TransferQueue {
   static constexpr int default_slots = 3;
 
   explicit TransferQueue(Device& device, VkDeviceSize slot_bytes = default_slot_bytes, int slots = default_slots);
+  // Waits for the copies still reading its staging memory and command buffers.
+  ~TransferQueue();
+  TransferQueue(const TransferQueue&) = delete;
+  TransferQueue& operator=(const TransferQueue&) = delete;
 
   // Overwrites the whole of `image` (created with TRANSFER_DST usage), slice_bytes per z-slice, once
   // every point of `after` is reached. Returns the point after which the image is in
