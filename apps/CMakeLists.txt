@@ -4,6 +4,8 @@ add_executable(strata
   render_report.cpp
   sort_last_render.cpp
   cluster_render.cpp
+  cluster_exchange.cpp
+  cluster_time_render.cpp
   cluster_volume.cpp
   eye_views.cpp
   frame_plan.cpp
@@ -16,6 +18,7 @@ add_executable(strata
   viewer/view_command.cpp
   bench_composite_ranks.cpp
   bench_sweep.cpp
+  bench_residency.cpp
   bench_sweep_scenes.cpp
   bench_sweep_metrics.cpp
   bench_sweep_outputs.cpp

@@ -73,6 +73,8 @@ Command add_bench_composite(CLI::App& bench);
 Command add_bench_composite_ranks(CLI::App& bench);
 // `bench sweep`, in bench_sweep.cpp.
 Command add_bench_sweep(CLI::App& bench);
+// `bench residency`, in bench_residency.cpp.
+Command add_bench_residency(CLI::App& bench);
 
 Command add_bench_command(CLI::App& app) {
   auto options = std::make_shared<BenchOptions>();
@@ -87,8 +89,10 @@ Command add_bench_command(CLI::App& app) {
   Command composite = add_bench_composite(*sub);
   Command ranks = add_bench_composite_ranks(*sub);
   Command sweep = add_bench_sweep(*sub);
-  return {sub, [options, composite, ranks, sweep] {
+  Command residency = add_bench_residency(*sub);
+  return {sub, [options, composite, ranks, sweep, residency] {
             if (ranks.subcommand->parsed()) return ranks.run();
+            if (residency.subcommand->parsed()) return residency.run();
             if (sweep.subcommand->parsed()) return sweep.run();
             return composite.subcommand->parsed() ? composite.run() : run_sampling_bench(*options);
           }};

@@ -5,10 +5,13 @@
 #include <iostream>
 #include <optional>
 
+#include "cluster_exchange.hpp"
+#include "cluster_time_render.hpp"
 #include "cluster_volume.hpp"
 #include "commands.hpp"
 #include "counting_communicator.hpp"
 #include "eye_views.hpp"
+#include "frame_plan.hpp"
 #include "mpi_communicator.hpp"
 #include "multi_device_renderer.hpp"
 #include "render_report.hpp"
@@ -16,6 +19,7 @@
 #include "strategy_selector.hpp"
 #include "view_outputs.hpp"
 #include "visibility_order.hpp"
+#include "volume_sequence.hpp"
 #include "vulkan/instance.hpp"
 
 namespace strata::app {
@@ -23,53 +27,6 @@ namespace {
 
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-// The same on every rank: computed from the partition and the camera, never from pixels, so every
-// rank agrees on who takes part without a message. Per eye: a split plane between the eyes orders
-// the bricks differently for each.
-CompositeOrder composite_order(const MultiDeviceRenderer& renderer, const MultiDeviceOptions& options,
-                               const Volume& volume, const Scene& scene, const EyeView& view) {
-  const BrickPartition& partition = renderer.partition();
-  CompositeOrder order;
-  order.front_to_back_bricks = visibility_order(partition, volume, view.camera);
-  const int per_rank = rank_bricks(options, 0).second;
-  for (const Brick& brick : partition.bricks()) {
-    order.brick_rank.push_back(brick.id / per_rank);
-    auto [lo, hi] = partition.world_bounds(brick.id, volume);
-    order.brick_active.push_back(!brick.empty &&
-                                 !screen_footprint(view.rays, scene.width, scene.height, lo, hi).empty());
-  }
-  return order;
-}
-
-std::vector<PartialImage> own_partials(std::vector<PartialImage>& partials, const MultiDeviceOptions& options) {
-  auto [first, last] = rank_bricks(options, options.rank);
-  std::vector<PartialImage> local;
-  for (int id = first; id < last; ++id) local.push_back(std::move(partials[std::size_t(id)]));
-  return local;
-}
-
-// Every rank's medians to rank 0, as doubles; rank 0 returns all of them.
-std::vector<RankRecord> gather_rank_records(Communicator& communicator, const RankRecord& mine) {
-  constexpr std::size_t fields = 5;
-  if (communicator.rank() != 0) {
-    const double values[fields] = {mine.render_ms, mine.composite_ms, mine.bytes_sent, mine.bytes_read,
-                                   mine.voxels_held};
-    std::vector<std::byte> message(sizeof(values));
-    std::memcpy(message.data(), values, sizeof(values));
-    communicator.send(0, std::move(message));
-    return {};
-  }
-  std::vector<RankRecord> records{mine};
-  for (int r = 1; r < communicator.size(); ++r) {
-    std::vector<std::byte> message = communicator.receive(r);
-    double values[fields];
-    if (message.size() != sizeof(values)) throw std::runtime_error("rank records: a malformed message");
-    std::memcpy(values, message.data(), sizeof(values));
-    records.push_back({r, values[0], values[1], values[2], values[3], values[4]});
-  }
-  return records;
 }
 
 struct RankFrames {
@@ -110,6 +67,8 @@ int render_on_rank(const ClusterRenderRequest& request, MpiCommunicator& mpi) {
   }
   Scene scene = request.prepare_scene();
   check_output_paths(request.outputs, scene.stereo.mode);
+  if (count_time_steps(scene) > 1) return render_time_varying_on_rank(request, scene, mpi);
+  const int frames = int(plan_frames(request.frames, 1, request.outputs).steps.size());
   const bool talk = !request.quiet && mpi.rank() == 0;
   MultiDeviceOptions options{request.devices, request.bricks_per_device, fault_from_environment(), mpi.rank(),
                              mpi.size()};
@@ -140,7 +99,7 @@ int render_on_rank(const ClusterRenderRequest& request, MpiCommunicator& mpi) {
   RankFrames mine;
   RenderedViews images;
   images.eyes.resize(views.size());
-  for (int i = 0; i < request.frames; ++i) {
+  for (int i = 0; i < frames; ++i) {
     MultiDeviceFrame frame = renderer->render(rays, scene.width, scene.height, scene.render);
     mpi.barrier();  // waiting for the slowest rank's render is not compositing time
     counted.reset();

@@ -4,10 +4,13 @@
 // (compositor/strategies/) over MPI, each stereo eye in its own visibility order; rank 0 writes the
 // views and the stats. A raw volume file is read by offset, each rank its own box (cluster_volume.hpp,
 // docs/cluster.md).
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "residency.hpp"
 #include "scene.hpp"
 
 namespace strata::app {
@@ -15,12 +18,16 @@ namespace strata::app {
 struct ClusterRenderRequest {
   std::vector<std::string> outputs;
   std::string stats;
-  int frames = 1;
+  std::string frames = "1";  // a count or "all" (frame_plan.hpp)
   bool quiet = false;
   int devices = 1;  // per rank
   int bricks_per_device = 1;
   std::string composite = "auto";  // direct, binary-swap, radix-k, auto
   int radix_k = 4;
+  Residency residency = Residency::automatic;  // time-varying volumes (docs/time-varying.md)
+  int prefetch = 2;
+  Partition partition = Partition::bricks;
+  std::optional<std::uint64_t> device_memory;
   std::function<Scene()> prepare_scene;  // may throw InputError: called after MPI is up, on every rank
 };
 

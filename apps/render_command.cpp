@@ -98,36 +98,6 @@ RenderedViews render_on_reference(const Scene& scene, const VolumeSequence& sequ
   return views;
 }
 
-// The --mpi path: what the cluster renderer needs of the options (the scene prepared per rank).
-ClusterRenderRequest cluster_request(const RenderOptions& options) {
-  if (options.blend != "cpu") throw InputError("--blend gpu: not supported with --mpi (ranks blend on the CPU)");
-  if (!options.sort_last.partials_dir.empty()) throw InputError("--partials: not supported with --mpi");
-  if (options.reference) throw InputError("--reference: not supported with --mpi");
-  if (options.error_estimate) throw InputError("--error-estimate: not supported with --mpi");
-  int frames = options.frames == "all" ? 1 : plan_frames(options.frames, 1, {}).steps.size();
-  if (options.frames == "all" || options.residency != "auto" || options.partition != "bricks" ||
-      options.device_memory_mb)
-    throw InputError("--frames all, --residency, --partition and --device-memory: not supported with --mpi yet");
-  return {options.outputs, options.stats, frames, options.quiet, options.sort_last.devices,
-          options.sort_last.bricks_per_device, options.composite, options.radix_k,
-          [&options] { return prepared_scene(options); }};
-}
-
-// The early-termination bound of the settings that ran, and with --error-estimate the step error of
-// the first eye (for stereo: the left, whose rays camera_rays or stereo_pair made).
-void report_error_bounds(const Scene& scene, const Volume& volume, const vk::Instance* instance,
-                         const RenderedViews& views, const RenderOptions& options, RenderReport& report) {
-  double ert = options.reference ? converged_settings(volume, scene.render).ert_transmittance
-                                 : scene.render.ert_transmittance;
-  report.ert_error_bound = ert_error_bound(scene.transfer_function, ert, report.bricks);
-  if (!options.error_estimate) return;
-  if (instance == nullptr) throw InputError("--error-estimate: not supported with --reference (it is converged)");
-  CameraRays rays = scene.stereo.mode == StereoMode::mono
-                        ? camera_rays(scene.camera, scene.width, scene.height)
-                        : stereo_pair(scene.camera, scene.width, scene.height, scene.stereo).left;
-  report.step_error = estimate_render_step_error(*instance, scene, volume, rays, views.eyes.front());
-}
-
 SortLastOptions sort_last_options(const RenderOptions& options, const FramePlan& plan) {
   SortLastOptions sort_last = options.sort_last;
   sort_last.frame_steps = plan.steps;
@@ -143,6 +113,38 @@ SortLastOptions sort_last_options(const RenderOptions& options, const FramePlan&
   if (sort_last.partition == Partition::time && sort_last.bricks_per_device != 1)
     throw InputError("--partition time: each device renders whole time steps; --bricks-per-device must be 1");
   return sort_last;
+}
+
+// The --mpi path: what the cluster renderer needs of the options (the scene prepared per rank).
+ClusterRenderRequest cluster_request(const RenderOptions& options) {
+  if (options.blend != "cpu") throw InputError("--blend gpu: not supported with --mpi (ranks blend on the CPU)");
+  if (!options.sort_last.partials_dir.empty()) throw InputError("--partials: not supported with --mpi");
+  if (options.reference) throw InputError("--reference: not supported with --mpi");
+  if (options.error_estimate) throw InputError("--error-estimate: not supported with --mpi");
+  SortLastOptions sort_last = sort_last_options(options, FramePlan{});
+  ClusterRenderRequest request{options.outputs, options.stats, options.frames, options.quiet, options.sort_last.devices,
+                               options.sort_last.bricks_per_device, options.composite, options.radix_k};
+  request.residency = sort_last.residency;
+  request.prefetch = sort_last.prefetch;
+  request.partition = sort_last.partition;
+  request.device_memory = sort_last.device_memory;
+  request.prepare_scene = [&options] { return prepared_scene(options); };
+  return request;
+}
+
+// The early-termination bound of the settings that ran, and with --error-estimate the step error of
+// the first eye (for stereo: the left, whose rays camera_rays or stereo_pair made).
+void report_error_bounds(const Scene& scene, const Volume& volume, const vk::Instance* instance,
+                         const RenderedViews& views, const RenderOptions& options, RenderReport& report) {
+  double ert = options.reference ? converged_settings(volume, scene.render).ert_transmittance
+                                 : scene.render.ert_transmittance;
+  report.ert_error_bound = ert_error_bound(scene.transfer_function, ert, report.bricks);
+  if (!options.error_estimate) return;
+  if (instance == nullptr) throw InputError("--error-estimate: not supported with --reference (it is converged)");
+  CameraRays rays = scene.stereo.mode == StereoMode::mono
+                        ? camera_rays(scene.camera, scene.width, scene.height)
+                        : stereo_pair(scene.camera, scene.width, scene.height, scene.stereo).left;
+  report.step_error = estimate_render_step_error(*instance, scene, volume, rays, views.eyes.front());
 }
 
 int run_render(const RenderOptions& options) {

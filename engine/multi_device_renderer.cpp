@@ -103,8 +103,6 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
   if (options.rank < 0 || options.rank >= options.ranks)
     throw std::invalid_argument("MultiDeviceRenderer: rank " + std::to_string(options.rank) + " of " +
                                 std::to_string(options.ranks));
-  if (options.partition == Partition::time && options.ranks > 1)
-    throw InputError("--partition time: not supported with --mpi yet");
   for (int i = 0; i < options.devices; ++i) {
     auto worker = std::make_unique<Worker>();
     worker->index = i;
@@ -112,15 +110,17 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
     worker->caster = std::make_unique<RayCaster>(*worker->device, transfer_function, RayCastProgram::emission_absorption,
                                                  VolumeStorage::filter_exact, options.staging_slot_bytes);
     if (fault_ && fault_->device == i) worker->fault = fault_->kind;
-    // --partition time: contiguous ranges of steps, as even as the division allows.
+    // --partition time: contiguous ranges of steps, as even as the division allows: the rank's range
+    // of all steps, then the device's of the rank's.
     const int steps = sequence_.steps();
+    const int rank_lo = steps * options.rank / options.ranks, rank_hi = steps * (options.rank + 1) / options.ranks;
     bool by_time = options.partition == Partition::time;
-    worker->first_step = by_time ? steps * i / options.devices : 0;
-    worker->last_step = by_time ? steps * (i + 1) / options.devices : steps;
+    worker->first_step = by_time ? rank_lo + (rank_hi - rank_lo) * i / options.devices : 0;
+    worker->last_step = by_time ? rank_lo + (rank_hi - rank_lo) * (i + 1) / options.devices : steps;
     step_ranges_.push_back(worker->first_step);
     workers_.push_back(std::move(worker));
   }
-  step_ranges_.push_back(sequence_.steps());
+  step_ranges_.push_back(workers_.back()->last_step);
   plan_slots(options);
   if (options.partition == Partition::time) {
     for (auto& worker : workers_)

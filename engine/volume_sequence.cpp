@@ -50,6 +50,14 @@ std::filesystem::path step_file(const VolumeSource& source, int step) {
 
 namespace {
 
+std::pair<int, int> scene_steps(const Scene& scene);
+
+}  // namespace
+
+int count_time_steps(const Scene& scene) { return scene_steps(scene).first; }
+
+namespace {
+
 // How many steps a scene's volume has, and the scene step number of the first.
 std::pair<int, int> scene_steps(const Scene& scene) {
   const VolumeSource& source = scene.volume;

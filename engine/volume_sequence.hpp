@@ -21,6 +21,9 @@ namespace strata {
 // pattern with no conversion, two, or any other.
 std::string format_step_pattern(const std::string& pattern, int number);
 
+// The time steps VolumeSequence(scene) would have, from headers and file names only (no voxels read).
+int count_time_steps(const Scene& scene);
+
 class VolumeSequence {
  public:
   // The scene's volume: every step it has, or only volume.time_step when the scene names one.

@@ -69,6 +69,10 @@ add_dependencies(strata_accuracy_command_tests strata)
 gtest_discover_tests(strata_accuracy_command_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 60)
 
+# Time-varying volumes end to end: patterns of files, the blobs generator, residency modes, bad input.
+add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
+
 # The cluster renderer under mpirun on this machine: every rank count and strategy against one device.
 add_test(NAME mpi_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(mpi_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 900)

@@ -15,7 +15,7 @@ expect_command_error() {  # NAME CODE PATTERN COMMAND...: exit CODE and a one-li
   local name="$1" code="$2" pattern="$3"; shift 3
   "$@" >"$work/out" 2>"$work/err"
   local got=$?
-  if [ "$got" -ne "$code" ] || ! grep -qE "$pattern" "$work/err" || [ "$(grep -c . "$work/err")" -ne 1 ]; then
+  if [ "$got" -ne "$code" ] || ! grep -qE -e "$pattern" "$work/err" || [ "$(grep -c . "$work/err")" -ne 1 ]; then
     failures=$((failures + 1)); echo "FAIL: $name (exit $got, wanted $code; stderr:)"; cat "$work/err"
   else passes=$((passes + 1)); fi
 }

@@ -164,6 +164,35 @@ code=$?
 check "ABadVoxelInAnotherRanksSlab: exit 2" test "$code" -eq 2
 check "ABadVoxelInAnotherRanksSlab: names the voxel" grep -q 'nan.raw: voxel (0, 3, 18) is NaN' "$work/err"
 
+# Time-varying volumes: --partition time gives each rank a range of steps, gathered on rank 0;
+# --partition bricks composites every step across ranks. Both equal one process's frames.
+echo '{"volume": {"generator": "blobs", "dims": [32, 28, 24], "time_steps": 5},
+  "transfer_function": {"points": [[0.0, 0, 0, 0, 0], [0.2, 0.2, 0.4, 1.0, 0.0], [1.0, 1.0, 0.9, 0.6, 0.3]]},
+  "camera": {"eye": [60, -45, 40], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y_deg": 35},
+  "image": {"width": 32, "height": 24}, "render": {"step": 0.5, "ert_transmittance": 0}}' >"$work/blobs.json"
+check "time-varying, one process" "$strata" render --scene "$work/blobs.json" --frames all --quiet --out "$work/tv1/%d.exr"
+check "time-varying stereo, one process" "$strata" render --scene "$work/blobs.json" --frames all --quiet \
+  --stereo side-by-side --out "$work/tvs1/%d.exr"
+timevarying() {  # timevarying NAME RANKS ARGS...: every frame equals one process's
+  local name="$1" r="$2"; shift 2
+  check "$name: $r ranks" "${mpi[@]}" -np "$r" "$strata" render --mpi --scene "$work/blobs.json" --frames all --quiet \
+    --out "$work/$name$r/%d.exr" --stats "$work/$name$r.json" "$@"
+  local reference="$work/tv1"
+  [[ "$*" == *stereo* ]] && reference="$work/tvs1"
+  for t in 0 2 4; do
+    check "$name: $r ranks, step $t equals one process" "$strata" compare "$reference/$t.exr" "$work/$name$r/$t.exr" \
+      --tolerance 1e-5
+  done
+}
+timevarying TimePartition 2 --partition time
+timevarying TimePartition 3 --partition time --residency async --prefetch 1
+timevarying TimePartitionTwoDevicesPerRank 2 --partition time --devices 2
+timevarying BrickPartition 2 --composite binary-swap
+timevarying StereoTimePartition 2 --partition time --stereo side-by-side
+check "time partition stats say how frames travel" grep -q '"composite_strategy": "gather on rank 0"' \
+  "$work/TimePartition2.json"
+check "time partition stats name the partition" grep -q '"partition": "time"' "$work/TimePartition2.json"
+
 # Bad input under MPI: one line from rank 0, exit 2.
 "${mpi[@]}" -np 2 "$strata" render --mpi --quiet --composite binary-swap --radix-k 1 >"$work/out" 2>"$work/err"
 check "a bad --radix-k is refused" grep -q 'radix-k' "$work/err"

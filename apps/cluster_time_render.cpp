@@ -1,0 +1,183 @@
+#include "cluster_time_render.hpp"
+
+#include <chrono>
+#include <iostream>
+
+#include "cluster_exchange.hpp"
+#include "commands.hpp"
+#include "composite.hpp"
+#include "counting_communicator.hpp"
+#include "frame_plan.hpp"
+#include "strategy_selector.hpp"
+#include "view_outputs.hpp"
+#include "volume_sequence.hpp"
+#include "vulkan/instance.hpp"
+
+namespace strata::app {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+struct TimeRun {
+  const ClusterRenderRequest& request;
+  const Scene& scene;
+  MpiCommunicator& mpi;
+  const VolumeSequence& sequence;
+  const FramePlan& plan;
+  MultiDeviceOptions options;
+  std::vector<EyeView> views;
+  std::vector<CameraRays> rays;
+  RenderReport report;
+  std::vector<double> render_ms, composite_ms, bytes;
+  RenderedViews last;  // without frame patterns, rank 0 writes the last frame only
+  std::size_t written = 0;
+
+  void write(const FrameImages& frame) {
+    RenderedViews v{frame.eyes};
+    if (plan.per_frame_outputs)
+      written += write_views(v, scene.stereo.mode, scene.render.background,
+                             frame_outputs(request.outputs, sequence.step_number(frame.step)))
+                     .size();
+    if (frame.frame + 1 == int(plan.steps.size()) || !plan.per_frame_outputs) last = std::move(v);
+  }
+};
+
+// --partition bricks: each step composited across ranks like a static volume.
+void play_bricks(TimeRun& run, MultiDeviceRenderer& renderer, StrategySelector& selector) {
+  std::vector<CompositeOrder> orders;
+  for (const EyeView& view : run.views)
+    orders.push_back(composite_order(renderer, run.options, run.sequence.description(), run.scene, view));
+  CountingCommunicator counted(run.mpi);
+  for (std::size_t i = 0; i < run.plan.steps.size(); ++i) {
+    MultiDeviceFrame frame = renderer.render_step(run.plan.steps[i], run.rays, run.scene.width, run.scene.height,
+                                                  run.scene.render);
+    run.mpi.barrier();  // waiting for the slowest rank's render is not compositing time
+    counted.reset();
+    auto start = std::chrono::steady_clock::now();
+    FrameImages images{int(i), frame.step, {}};
+    for (std::size_t eye = 0; eye < run.views.size(); ++eye) {
+      std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
+      images.eyes.push_back(selector.composite(counted, own_partials(partials, run.options), orders[eye],
+                                               run.scene.width, run.scene.height));
+    }
+    run.composite_ms.push_back(ms_since(start));
+    run.render_ms.push_back(frame.render_ms);
+    run.bytes.push_back(double(counted.bytes_sent()));
+    run.report.frames.push_back({frame.render_ms, frame.readback_ms, run.composite_ms.back(), frame.samples,
+                                 frame.upload_wait_ms, double(frame.uploaded_bytes), frame.step});
+    if (run.mpi.rank() == 0) run.write(images);
+  }
+}
+
+// --partition time: round j renders the j-th own frame of every device of every rank; each rank sends
+// its frames of the round to rank 0 in one message. The frame lists follow from the plan and the step
+// ranges alone, so every rank knows how many rounds there are.
+void play_time(TimeRun& run, MultiDeviceRenderer& renderer) {
+  const int steps = run.sequence.steps(), ranks = run.mpi.size(), devices = run.options.devices;
+  auto owner = [&](int step) {  // (rank, device) of a step, by the renderer's division
+    for (int r = 0; r < ranks; ++r) {
+      int lo = steps * r / ranks, hi = steps * (r + 1) / ranks;
+      for (int d = 0; d < devices; ++d)
+        if (step >= lo + (hi - lo) * d / devices && step < lo + (hi - lo) * (d + 1) / devices) return r * devices + d;
+    }
+    return 0;
+  };
+  std::vector<std::vector<int>> frames_of(std::size_t(ranks * devices));
+  for (std::size_t i = 0; i < run.plan.steps.size(); ++i) frames_of[std::size_t(owner(run.plan.steps[i]))].push_back(int(i));
+  std::size_t rounds = 0;
+  for (const auto& list : frames_of) rounds = std::max(rounds, list.size());
+  for (std::size_t j = 0; j < rounds; ++j) {
+    std::vector<int> batch, steps_of_batch;
+    for (int d = 0; d < devices; ++d) {
+      const auto& list = frames_of[std::size_t(run.mpi.rank() * devices + d)];
+      if (j < list.size()) batch.push_back(list[j]), steps_of_batch.push_back(run.plan.steps[std::size_t(list[j])]);
+    }
+    std::vector<FrameImages> mine;
+    renderer.render_steps(steps_of_batch, run.rays, run.scene.width, run.scene.height, run.scene.render,
+                          [&](std::size_t k, MultiDeviceFrame&& frame) {
+                            FrameImages images{batch[k], frame.step, {}};
+                            for (auto* partials : {&frame.partials, &frame.second_eye_partials}) {
+                              if (partials->empty()) continue;
+                              std::vector<const PartialImage*> one{&partials->front()};
+                              images.eyes.push_back(composite_front_to_back(one, run.scene.width, run.scene.height));
+                            }
+                            run.render_ms.push_back(frame.render_ms);
+                            run.report.frames.push_back({frame.render_ms, frame.readback_ms, 0.0, frame.samples,
+                                                         frame.upload_wait_ms, double(frame.uploaded_bytes),
+                                                         frame.step});
+                            mine.push_back(std::move(images));
+                          });
+    if (run.mpi.rank() != 0) {
+      std::vector<std::byte> message = encode_frames(mine);
+      run.bytes.push_back(double(message.size()));
+      run.mpi.send(0, std::move(message));
+      continue;
+    }
+    for (const FrameImages& f : mine) run.write(f);
+    for (int r = 1; r < ranks; ++r)
+      for (const FrameImages& f : decode_frames(run.mpi.receive(r))) run.write(f);
+  }
+}
+
+}  // namespace
+
+int render_time_varying_on_rank(const ClusterRenderRequest& request, const Scene& scene, MpiCommunicator& mpi) {
+  auto start = std::chrono::steady_clock::now();
+  VolumeSequence sequence(scene);
+  FramePlan plan = plan_frames(request.frames, sequence.steps(), request.outputs);
+  MultiDeviceOptions options{request.devices, request.bricks_per_device, fault_from_environment(), mpi.rank(),
+                             mpi.size()};
+  options.residency = request.residency;
+  options.prefetch = request.prefetch;
+  options.partition = request.partition;
+  options.device_memory = request.device_memory;
+  vk::Instance instance;
+  MultiDeviceRenderer renderer(instance, sequence, scene.transfer_function, options);
+  TimeRun run{request, scene, mpi, sequence, plan, options, eye_views(scene), {}, {}, {}, {}, {}, {}, 0};
+  for (const EyeView& view : run.views) run.rays.push_back(view.rays);
+  RenderReport& report = run.report;
+  report.renderer = "gpu";
+  report.device = renderer.device_name();
+  report.devices = request.devices * mpi.size();
+  report.width = scene.width;
+  report.height = scene.height;
+  report.step = scene.render.step;
+  report.bricks = int(renderer.partition().bricks().size());
+  report.time_steps = sequence.steps();
+  report.residency = to_string(renderer.residency().mode);
+  report.slots_per_brick = renderer.residency().slots;
+  report.partition = to_string(options.partition);
+  report.transfer_queues = renderer.transfer_queue_descriptions();
+  report.startup_ms = ms_since(start);
+  Progress progress("time step", int(plan.steps.size()), request.quiet || mpi.rank() != 0);
+
+  if (options.partition == Partition::time) {
+    play_time(run, renderer);
+    report.composite_strategy = "gather on rank 0";
+  } else {
+    StrategyChoice choice = parse_strategy_choice(request.composite, request.radix_k);
+    StrategySelector selector(choice);
+    play_bricks(run, renderer, selector);
+    report.composite_strategy = to_string(*selector.kind());
+  }
+  RankRecord mine{mpi.rank(), median(run.render_ms), median(run.composite_ms), median(run.bytes), 0.0,
+                  double(sequence.description().voxel_count())};
+  report.ranks = gather_rank_records(mpi, mine);
+  report.uploads = renderer.uploads();
+  report.devices_lost = renderer.devices_lost();
+  report.volume_voxels = double(sequence.description().voxel_count());
+  if (mpi.rank() == 0) {
+    if (!plan.per_frame_outputs)
+      run.written = write_views(run.last, scene.stereo.mode, scene.render.background, request.outputs).size();
+    if (!request.stats.empty()) write_stats_json(report, request.stats);
+    if (!request.quiet)
+      std::cout << summary_line(report) << " on " << mpi.size() << " ranks, " << report.composite_strategy << ", "
+                << plan.steps.size() << " frames of " << sequence.steps() << " time steps, " << run.written
+                << " files written\n";
+  }
+  return validation_exit_code(instance);
+}
+
+}  // namespace strata::app

@@ -1,0 +1,15 @@
+#pragma once
+// Time-varying volumes under `strata render --mpi`. With --partition bricks every step is split over
+// all ranks' devices and composited across ranks as a static volume is (cluster_render.cpp); with
+// --partition time each rank owns a contiguous range of the steps (its devices split it further),
+// renders those frames whole and sends them to rank 0, which writes every frame. Ranks read whole
+// steps here, not only their bricks (reading by offset is for single-step volumes, cluster_volume.hpp).
+#include "cluster_render.hpp"
+#include "mpi_communicator.hpp"
+#include "scene.hpp"
+
+namespace strata::app {
+
+int render_time_varying_on_rank(const ClusterRenderRequest& request, const Scene& scene, MpiCommunicator& mpi);
+
+}  // namespace strata::app
