@@ -53,6 +53,16 @@ check "view orbiting" bash -c "xvfb-run -a '$strata' view --frames 4 --orbit --w
   --screenshot '$work/orbit.png' | grep -qE 'fps'"
 check "the orbit moved the camera" "$png_diff" "$work/orbit.png" "$work/render.png" --min-diff 20
 
+# Playing a time-varying scene: frame i shows step i, so the fourth frame is step 3 of the render.
+echo '{"volume": {"generator": "blobs", "dims": [32, 28, 24], "time_steps": 6},
+  "transfer_function": {"points": [[0.0, 0, 0, 0, 0], [0.2, 0.2, 0.4, 1.0, 0.0], [1.0, 1.0, 0.9, 0.6, 0.3]]},
+  "camera": {"eye": [60, -45, 40], "target": [0, 0, 0], "up": [0, 0, 1], "fov_y_deg": 35},
+  "image": {"width": 64, "height": 48}}' >"$work/blobs.json"
+check "render the steps" "$strata" render --scene "$work/blobs.json" --frames all --quiet --out "$work/steps/%d.png"
+check "view plays" view --scene "$work/blobs.json" --play --frames 4 --screenshot "$work/played.png"
+check "the fourth frame shows step 3" "$png_diff" "$work/played.png" "$work/steps/3.png" --max-diff 2
+check "which is not step 0" "$png_diff" "$work/played.png" "$work/steps/0.png" --min-diff 20
+
 # Keys and mouse, read off the window title (xdotool drives the window).
 if command -v xdotool >/dev/null; then
   check "keys: S, [, ], T, drag, Esc" xvfb-run -a "$(dirname "$0")/viewer_keys.sh" "$strata"

@@ -27,7 +27,8 @@ FrameLoop::FrameLoop(Window& window, Presenter& presenter, ViewRenderer& rendere
       options_(options),
       controller_(scene.camera),
       mode_(mode),
-      settings_(scene.render) {}
+      settings_(scene.render),
+      playing_(options.play && renderer.steps() > 1) {}
 
 const FrameTimer& FrameLoop::run() {
   bool last_was_half = false;
@@ -38,6 +39,10 @@ const FrameTimer& FrameLoop::run() {
     if (options_.orbit) {
       controller_.orbit(kOrbitPerFrame);
       moved = true;
+    }
+    if (playing_ && timer_.frames() > 0) {
+      step_ = (step_ + 1) % renderer_.steps();
+      redraw_ = true;
     }
     if (!moved && !redraw_ && !last_was_half && options_.frames == 0) continue;
     const bool last = options_.frames > 0 && timer_.frames() + 1 == options_.frames;
@@ -66,9 +71,11 @@ void FrameLoop::on_typed(unsigned codepoint) {
     case '[': settings_.step *= 0.5; break;
     case ']': settings_.step *= 2.0; break;
     case 't': case 'T': renderer_.next_transfer_function(); break;
-    // Space (play/pause) and '.' (one step) are for time-varying scenes; a scene has one time step
-    // today, so they change nothing. They are kept here so that the keys are taken when it has more.
-    case ' ': case '.': break;
+    case ' ': playing_ = !playing_ && renderer_.steps() > 1; break;
+    case '.':
+      playing_ = false;
+      step_ = (step_ + 1) % renderer_.steps();
+      break;
     default: redraw_ = false;
   }
 }
@@ -77,7 +84,7 @@ bool FrameLoop::draw(bool half_resolution, bool read_back) {
   timer_.start_frame();
   const VkExtent2D extent = presenter_.extent();
   const ViewRequest request{controller_.camera(), mode_, int(extent.width), int(extent.height),
-                            half_resolution ? 2 : 1, settings_};
+                            half_resolution ? 2 : 1, settings_, step_};
   const Image& image = renderer_.render(request);
   const vk::PixelOrder order = presenter_.format().order;
   auto fill = [&](std::byte* pixels) {
@@ -86,7 +93,7 @@ bool FrameLoop::draw(bool half_resolution, bool read_back) {
   if (!presenter_.present(fill, read_back, window_.framebuffer_size())) return false;
   timer_.end_frame();
   window_.set_title(window_title({timer_.recent_ms(), to_string(mode_), renderer_.transfer_function_name(),
-                                  settings_.step, half_resolution}));
+                                  settings_.step, half_resolution, step_, renderer_.steps()}));
   return true;
 }
 

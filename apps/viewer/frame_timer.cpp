@@ -1,6 +1,7 @@
 #include "viewer/frame_timer.hpp"
 
 #include <cstdio>
+#include <string>
 #include <numeric>
 
 namespace strata::viewer {
@@ -26,7 +27,10 @@ std::string window_title(const TitleInfo& info) {
   std::snprintf(text, sizeof text, "strata view: %.1f ms (%.1f fps), %s, step %.4g, tf %s%s", info.frame_ms,
                 info.frame_ms > 0.0 ? 1000.0 / info.frame_ms : 0.0, info.stereo.c_str(), info.step,
                 info.transfer_function.c_str(), info.half_resolution ? " [moving: half resolution]" : "");
-  return text;
+  std::string title = text;
+  if (info.time_steps > 1)
+    title += ", t " + std::to_string(info.time_step) + "/" + std::to_string(info.time_steps);
+  return title;
 }
 
 }  // namespace strata::viewer

@@ -29,6 +29,7 @@ struct TitleInfo {
   std::string stereo, transfer_function;
   double step = 0.0;
   bool half_resolution = false;
+  int time_step = 0, time_steps = 1;  // shown as "t 3/16" when there are several
 };
 
 // "strata view: 140.2 ms (7.1 fps), mono, step 0.0078, tf scene [moving: half resolution]"

@@ -9,6 +9,7 @@
 #include "scene.hpp"
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_loop.hpp"
+#include "volume_sequence.hpp"
 #include "vulkan/device.hpp"
 
 namespace strata::app {
@@ -25,6 +26,7 @@ struct ViewOptions {
   std::string stereo = "mono";
   std::optional<double> eye_separation, convergence;
   bool orbit = false;
+  bool play = false;
   bool quiet = false;
 };
 
@@ -55,13 +57,13 @@ void report(const viewer::FrameTimer& timer, const viewer::Presenter& presenter,
 // Everything that lives between the instance and the window: the surface, the presenting device,
 // the renderer and the loop. Returns once the loop is done; the screenshot is written before.
 void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& scene, const ViewOptions& options) {
-  Volume volume = make_volume(scene);
+  VolumeSequence sequence(scene);
   vk::Surface surface = window.create_surface(instance);
   vk::Device device(instance, 0, {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
   viewer::Presenter presenter(device, surface.get(), window.framebuffer_size());
   MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
-  viewer::ViewRenderer renderer(instance, scene, volume, devices);
-  viewer::LoopOptions loop{options.frames, options.orbit, !options.screenshot.empty()};
+  viewer::ViewRenderer renderer(instance, scene, sequence, devices);
+  viewer::LoopOptions loop{options.frames, options.orbit, !options.screenshot.empty(), options.play};
   viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop);
   const viewer::FrameTimer& timer = frames.run();
   report(timer, presenter, options);
@@ -106,6 +108,7 @@ Command add_view_command(CLI::App& app) {
   sub->add_option("--convergence", options->convergence, "Distance to the zero-parallax plane")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--orbit", options->orbit, "With --frames: turn the camera 2 degrees a frame (the benchmark)");
+  sub->add_flag("--play", options->play, "Start playing a time-varying scene (one time step a frame; space pauses)");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
   return {sub, [options] { return run_view(*options); }};
 }

@@ -25,20 +25,21 @@ std::vector<Eye> eyes_for(const ViewRequest& request, const StereoSettings& ster
 
 }  // namespace
 
-ViewRenderer::ViewRenderer(const vk::Instance& instance, const Scene& scene, const Volume& volume,
+ViewRenderer::ViewRenderer(const vk::Instance& instance, const Scene& scene, const VolumeSequence& sequence,
                            MultiDeviceOptions options)
     : instance_(instance),
       scene_(scene),
-      volume_(volume),
+      sequence_(sequence),
+      volume_(sequence.description()),
       options_(options),
-      presets_(transfer_presets(scene.transfer_function, volume)) {
-  renderer_ = std::make_unique<MultiDeviceRenderer>(instance_, volume_, presets_[preset_].function, options_);
+      presets_(transfer_presets(scene.transfer_function, *sequence.load(0))) {
+  renderer_ = std::make_unique<MultiDeviceRenderer>(instance_, sequence_, presets_[preset_].function, options_);
 }
 
 void ViewRenderer::next_transfer_function() {
   preset_ = (preset_ + 1) % presets_.size();
   renderer_.reset();  // its devices go before the new ones are made: half the memory at the peak
-  renderer_ = std::make_unique<MultiDeviceRenderer>(instance_, volume_, presets_[preset_].function, options_);
+  renderer_ = std::make_unique<MultiDeviceRenderer>(instance_, sequence_, presets_[preset_].function, options_);
 }
 
 const Image& ViewRenderer::render(const ViewRequest& request) {
@@ -48,7 +49,8 @@ const Image& ViewRenderer::render(const ViewRequest& request) {
   std::vector<Eye> eyes = eyes_for(request, scene_.stereo, renderer_->partition(), volume_, width, height);
   std::vector<CameraRays> rays;
   for (const Eye& eye : eyes) rays.push_back(eye.rays);
-  MultiDeviceFrame frame = renderer_->render(rays, width, height, request.settings);
+  MultiDeviceFrame frame = renderer_->render_step(request.step % sequence_.steps(), rays, width, height,
+                                                  request.settings);
   eyes_.resize(eyes.size());
   for (std::size_t e = 0; e < eyes.size(); ++e) {
     const std::vector<PartialImage>& partials = e == 0 ? frame.partials : frame.second_eye_partials;

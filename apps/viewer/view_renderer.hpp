@@ -10,6 +10,7 @@
 #include "multi_device_renderer.hpp"
 #include "scene.hpp"
 #include "stereo.hpp"
+#include "volume_sequence.hpp"
 #include "viewer/transfer_presets.hpp"
 
 namespace strata::viewer {
@@ -20,11 +21,15 @@ struct ViewRequest {
   int width = 0, height = 0;           // of the window
   int divisor = 1;                     // 2 renders every eye at half resolution (while moving)
   RenderSettings settings;
+  int step = 0;                        // the time step shown
 };
 
 class ViewRenderer {
  public:
-  ViewRenderer(const vk::Instance& instance, const Scene& scene, const Volume& volume, MultiDeviceOptions options);
+  // The sequence must outlive the renderer; a static volume is a sequence of one step.
+  ViewRenderer(const vk::Instance& instance, const Scene& scene, const VolumeSequence& sequence,
+               MultiDeviceOptions options);
+  int steps() const { return sequence_.steps(); }
 
   // The image to present: width/divisor x height/divisor (rounded down, at least 1).
   const Image& render(const ViewRequest& request);
@@ -36,7 +41,8 @@ class ViewRenderer {
  private:
   const vk::Instance& instance_;
   const Scene& scene_;
-  const Volume& volume_;
+  const VolumeSequence& sequence_;
+  const Volume& volume_;  // the steps' description
   MultiDeviceOptions options_;
   std::vector<TransferPreset> presets_;  // never resized: the renderer holds a reference into it
   std::size_t preset_ = 0;
