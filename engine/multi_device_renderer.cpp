@@ -218,8 +218,7 @@ std::vector<int> MultiDeviceRenderer::steps_after(const Worker& worker, int step
   return next;
 }
 
-bool MultiDeviceRenderer::brick_empty_at(int brick_id, int step, const Volume& volume) const {
-  (void)step;
+bool MultiDeviceRenderer::brick_empty_at(int brick_id, const Volume& volume) const {
   const Brick& brick = partition_.bricks()[std::size_t(brick_id)];
   // A static volume's partition judged every brick exactly; empty ones were never assigned.
   if (sequence_.steps() == 1) return brick.empty;
@@ -236,7 +235,7 @@ void MultiDeviceRenderer::upload_step(Worker& worker, int step) {
       if (worker.resident[id][std::size_t(slot)].step == step) continue;
     }
     if (!volume) volume = sequence_.load(step);
-    bool empty = brick_empty_at(id, step, *volume);
+    bool empty = brick_empty_at(id, *volume);
     if (!empty) worker.caster->upload(handle, slot, *volume);
     std::lock_guard lock(worker.resident_mutex);
     worker.resident[id][std::size_t(slot)] = {step, empty};
@@ -391,8 +390,7 @@ void MultiDeviceRenderer::render_on(Worker& worker, int step, std::span<const Ca
   for (const auto& [brick_id, handle] : worker.bricks) {
     {
       std::lock_guard lock(mutex);
-      if (!frame.partials[std::size_t(brick_id)].rect.empty() || frame.partials[std::size_t(brick_id)].brick == -2)
-        continue;
+      if (frame.partials[std::size_t(brick_id)].brick == brick_id) continue;  // rendered before a device failed
     }
     Worker::Resident resident;
     {
@@ -409,7 +407,7 @@ void MultiDeviceRenderer::render_on(Worker& worker, int step, std::span<const Ca
     upload_wait_ms += timings.upload_wait_ms;
     std::lock_guard lock(mutex);
     frame.partials[std::size_t(brick_id)] = std::move(partials[0]);
-    frame.partials[std::size_t(brick_id)].brick = -2;  // done this frame (renumbered at the end)
+    frame.partials[std::size_t(brick_id)].brick = brick_id;  // the caster numbers by its handles
     if (partials.size() > 1) frame.second_eye_partials[std::size_t(brick_id)] = std::move(partials[1]);
     frame.readback_ms += timings.readback_ms;
     frame.samples += timings.samples;

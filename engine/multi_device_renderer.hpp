@@ -138,7 +138,7 @@ class MultiDeviceRenderer {
   void fill_initial_slots();
   int slot_of(const Worker& worker, int step) const;
   std::vector<int> steps_after(const Worker& worker, int step) const;
-  bool brick_empty_at(int brick_id, int step, const Volume& volume) const;
+  bool brick_empty_at(int brick_id, const Volume& volume) const;
   void upload_step(Worker& worker, int step);
   void start_prefetch(Worker& worker, int step);
   void render_on(Worker& worker, int step, std::span<const CameraRays> eyes, int width, int height,

@@ -57,9 +57,11 @@ class Image {
 void upload_image(Device& device, const Image& image, std::span<const std::byte> texels);
 
 // A barrier on a whole colour image, for the call sites that record one (synchronization2).
+// With queue families: one half of a queue-family ownership transfer (IGNORED: none).
 void image_barrier(VkCommandBuffer commands, VkImage image, VkImageLayout from, VkImageLayout to,
                    VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
-                   VkAccessFlags2 dst_access);
+                   VkAccessFlags2 dst_access, uint32_t src_family = VK_QUEUE_FAMILY_IGNORED,
+                   uint32_t dst_family = VK_QUEUE_FAMILY_IGNORED);
 void memory_barrier(VkCommandBuffer commands, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
                     VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
 

@@ -12,27 +12,6 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-// One barrier on a whole image, with queue family indices for an ownership transfer (or IGNORED).
-void barrier(VkCommandBuffer commands, VkImage image, VkImageLayout from, VkImageLayout to,
-             VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, VkPipelineStageFlags2 dst_stage,
-             VkAccessFlags2 dst_access, uint32_t src_family, uint32_t dst_family) {
-  VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-  b.srcStageMask = src_stage;
-  b.srcAccessMask = src_access;
-  b.dstStageMask = dst_stage;
-  b.dstAccessMask = dst_access;
-  b.oldLayout = from;
-  b.newLayout = to;
-  b.srcQueueFamilyIndex = src_family;
-  b.dstQueueFamilyIndex = dst_family;
-  b.image = image;
-  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  VkDependencyInfo dependency{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-  dependency.imageMemoryBarrierCount = 1;
-  dependency.pImageMemoryBarriers = &b;
-  vkCmdPipelineBarrier2(commands, &dependency);
-}
-
 constexpr VkImageLayout kCopyLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
 constexpr VkImageLayout kReadLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
 
@@ -87,13 +66,13 @@ SyncPoint TransferQueue::upload(const Image& image, std::size_t slice_bytes, con
     if (z == 0) {
       // Whatever the image held is discarded; the renders still reading it are waited for below, and
       // an earlier upload into it on this queue is ordered by the copy stage in the source scope.
-      barrier(cb, image.get(), VK_IMAGE_LAYOUT_UNDEFINED, kCopyLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
+      image_barrier(cb, image.get(), VK_IMAGE_LAYOUT_UNDEFINED, kCopyLayout, VK_PIPELINE_STAGE_2_COPY_BIT,
               VK_ACCESS_2_TRANSFER_WRITE_BIT,
               VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_QUEUE_FAMILY_IGNORED,
               VK_QUEUE_FAMILY_IGNORED);
     } else {
       // Slabs are disjoint, but they are separate submissions: order the writes for the validator.
-      barrier(cb, image.get(), kCopyLayout, kCopyLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+      image_barrier(cb, image.get(), kCopyLayout, kCopyLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
               VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_QUEUE_FAMILY_IGNORED,
               VK_QUEUE_FAMILY_IGNORED);
     }
@@ -106,7 +85,7 @@ SyncPoint TransferQueue::upload(const Image& image, std::size_t slice_bytes, con
       // The compute queue waits for this submission's timeline point, which orders everything here
       // before its reads: the barrier's destination scope can stay empty (a transfer-only family
       // could not name the compute stage anyway).
-      barrier(cb, image.get(), kCopyLayout, kReadLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+      image_barrier(cb, image.get(), kCopyLayout, kReadLayout, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
               VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, release ? queues.transfer_family : VK_QUEUE_FAMILY_IGNORED,
               release ? queues.compute_family : VK_QUEUE_FAMILY_IGNORED);
     }
@@ -122,7 +101,7 @@ SyncPoint TransferQueue::upload(const Image& image, std::size_t slice_bytes, con
 void acquire_uploaded_image(VkCommandBuffer compute_commands, const Device& device, VkImage image) {
   const QueueChoice& queues = device.queues();
   if (!queues.separate_family()) return;
-  barrier(compute_commands, image, kCopyLayout, kReadLayout, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+  image_barrier(compute_commands, image, kCopyLayout, kReadLayout, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, queues.transfer_family,
           queues.compute_family);
 }
