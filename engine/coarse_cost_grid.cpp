@@ -204,6 +204,7 @@ std::vector<std::byte> encode_coarse_rows(const CoarseRows& rows) {
   put_int(out, std::int64_t(rows.lo.size()));
   const std::size_t n = rows.lo.size(), at = out.size();
   out.resize(at + n * (2 * sizeof(double) + 1));
+  if (n == 0) return out;  // a rank with no rows: memcpy from an empty vector's null data is undefined
   std::memcpy(out.data() + at, rows.lo.data(), n * sizeof(double));
   std::memcpy(out.data() + at + n * sizeof(double), rows.hi.data(), n * sizeof(double));
   std::memcpy(out.data() + at + 2 * n * sizeof(double), rows.fill.data(), n);
@@ -218,6 +219,7 @@ CoarseRows decode_coarse_rows(std::span<const std::byte> message) {
   if (head[2] < 0 || message.size() != sizeof head + n * (2 * sizeof(double) + 1))
     throw std::runtime_error("coarse rows: a malformed message");
   CoarseRows rows{int(head[0]), int(head[1]), std::vector<double>(n), std::vector<double>(n), std::vector<std::uint8_t>(n)};
+  if (n == 0) return rows;
   const std::byte* at = message.data() + sizeof head;
   std::memcpy(rows.lo.data(), at, n * sizeof(double));
   std::memcpy(rows.hi.data(), at + n * sizeof(double), n * sizeof(double));
