@@ -38,10 +38,14 @@ const Measurement* fastest_within(const SceneResult& scene, double limit) {
   return best;
 }
 
-std::string setting_text(const SceneResult& scene, const Measurement& m) {
+// The axes after step and ERT (the accelerations) are named with their values.
+std::string setting_text(const SweepResults& results, const SceneResult& scene, const Measurement& m) {
   std::ostringstream text;
   text.precision(4);
-  text << "step " << m.step / scene.voxel << " voxel (" << m.step << "), ERT " << m.ert << ": " << m.frame_ms
+  text << "step " << m.step / scene.voxel << " voxel (" << m.step << "), ERT " << m.ert;
+  for (std::size_t a = 2; a < results.axes.size() && a < m.axis_values.size(); ++a)
+    text << ", " << results.axes[a] << " " << m.axis_values[a];
+  text << ": " << m.frame_ms
        << " ms, RMSE " << m.linear.rmse << ", max abs " << m.linear.max_abs << ", sRGB8 PSNR " << m.srgb8.psnr_db
        << " dB";
   return text.str();
@@ -101,7 +105,7 @@ void write_summary(const SweepResults& results, const std::filesystem::path& pat
     out << "## " << s.name << " (" << s.width << "x" << s.height << ")\n\n";
     for (double limit : {1e-3, 1e-2}) {
       const Measurement* best = fastest_within(s, limit);
-      out << "- fastest at RMSE <= " << limit << ": " << (best ? setting_text(s, *best) : "none of the settings")
+      out << "- fastest at RMSE <= " << limit << ": " << (best ? setting_text(results, s, *best) : "none of the settings")
           << "\n";
     }
     out << "\n";

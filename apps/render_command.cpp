@@ -32,6 +32,7 @@ struct RenderOptions {
   int radix_k = 4;
   std::string stereo;
   std::optional<double> eye_separation, convergence;
+  std::string skipping;  // on|off: overrides render.skipping
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -40,6 +41,7 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.height) scene.height = *options.height;
   if (options.step) scene.render.step = *options.step;
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
+  if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
   try {
     if (!options.stereo.empty()) scene.stereo.mode = parse_stereo_mode(options.stereo);
   } catch (const std::invalid_argument& e) {
@@ -167,6 +169,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--ert-transmittance", options->ert_transmittance,
                   "Stop a ray once its transmittance is below this (0: never)")
       ->check(CLI::Range(0.0, 0.999999));
+  sub->add_option("--skipping", options->skipping, "Empty-space skipping, lossless (default: the scene's, on)")
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--frames", options->frames, "Render this many frames (for timing)")->check(CLI::Range(1, 100000));
   sub->add_option("--stats", options->stats, "Write timings and sample counts as JSON");
   sub->add_option("--devices", options->sort_last.devices,

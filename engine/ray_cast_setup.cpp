@@ -92,6 +92,10 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
                                    value_map.y));
   p.transfer = glm::vec4(float(kTransferTableSize - 1), 0.0f, 0.0f, 0.0f);
   p.image = glm::ivec4(width, height, int(eyes.size()), footprints[0].height);
+  glm::ivec3 resident = region.resident_hi - region.resident_lo;
+  glm::ivec3 cells = (resident + STRATA_MACRO_CELL_SIZE - 1) / STRATA_MACRO_CELL_SIZE;
+  p.cells = glm::vec4(glm::max(cells, glm::ivec3(1)), 0.0f);
+  p.cell_from_world = v4(glm::dvec3(resident) / (double(STRATA_MACRO_CELL_SIZE) * (resident_hi - resident_lo)));
   return p;
 }
 

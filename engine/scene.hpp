@@ -50,6 +50,7 @@ struct RenderSettings {
   double step = 0.5;                 // world units between lattice samples
   double ert_transmittance = 1e-3;   // stop a ray once its transmittance falls below this; 0 disables
   glm::dvec4 background{0.0};        // straight (not premultiplied) RGBA, used when writing PNG
+  bool skipping = true;              // empty-space skipping: lossless (bit-identical images), so on by default
 };
 
 struct Scene {

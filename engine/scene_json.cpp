@@ -333,8 +333,15 @@ void parse_image(const Reader& r, const json& j, Scene& scene) {
   if (j.contains("height")) scene.height = r.integer(j["height"], "image.height", 1, 16384);
 }
 
+// An on/off key: true or false.
+bool parse_switch(const Reader& r, const json& j, const char* key, const std::string& path, bool fallback) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_boolean()) r.fail(path, "must be true or false");
+  return j[key].get<bool>();
+}
+
 RenderSettings parse_render(const Reader& r, const json& j) {
-  r.allow_keys(j, "render", {"step", "ert_transmittance", "background"});
+  r.allow_keys(j, "render", {"step", "ert_transmittance", "background", "skipping"});
   RenderSettings render;
   if (j.contains("step")) render.step = r.positive(j["step"], "render.step");
   if (j.contains("ert_transmittance"))
@@ -344,6 +351,7 @@ RenderSettings parse_render(const Reader& r, const json& j) {
     for (std::size_t i = 0; i < 4; ++i)
       render.background[int(i)] = r.in_range(b[i], index("render.background", i), 0.0, 1.0);
   }
+  render.skipping = parse_switch(r, j, "skipping", "render.skipping", render.skipping);
   return render;
 }
 

@@ -11,12 +11,15 @@ layout(local_size_x = 16, local_size_y = 16) in;
 // A specialization constant, not a uniform: the single-device pipeline carries no ownership test at
 // all (it cost about 10% of the sample rate on lavapipe as a uniform branch).
 layout(constant_id = 0) const bool kBricked = true;
+// Empty-space skipping (render.skipping): off, the pipeline has no occupancy lookups at all.
+layout(constant_id = 1) const bool kSkipping = false;
 
 layout(binding = 0) uniform sampler3D volume;
 layout(binding = 1) uniform sampler1D transfer_function;
 layout(binding = 2, std140) uniform ParamsBlock { RayCastParams params; };
 layout(binding = 3, rgba32f) uniform writeonly image2D radiance_image;
 layout(binding = 4, std430) writeonly buffer SampleCounts { uint samples_per_workgroup[]; };
+layout(binding = 5) uniform sampler3D occupancy;  // per macro cell: 0 where every sample has sigma 0
 
 shared uint workgroup_samples;
 
@@ -65,6 +68,40 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
   return !ray_terminated(m.depth, params.lattice.y);
 }
 
+// How many samples from m.k on can be skipped: those before the ray leaves the macro cell of sample
+// m.k's point when that cell is empty (engine/macro_cells.hpp), else 0. The count is exact up to the
+// float rounding of the cell's exit, which the cells' half-voxel margin absorbs.
+float empty_run(March m, vec3 o, vec3 d, float t_enter, float t_exit, float k_last) {
+  float step = params.lattice.x;
+  vec3 scale = params.cell_from_world.xyz;
+  vec3 p = o + lattice_sample_t(m.k, step, t_enter, t_exit) * d;
+  vec3 cell = clamp(floor((p - params.texture_lo.xyz) * scale), vec3(0.0), params.cells.xyz - 1.0);
+  if (texelFetch(occupancy, ivec3(cell), 0).r != 0.0) return 0.0;
+  vec3 c0 = (o - params.texture_lo.xyz) * scale;
+  vec3 dc = d * scale;
+  vec3 far_plane = cell + vec3(greaterThan(dc, vec3(0.0)));
+  vec3 t_planes = mix((far_plane - c0) / dc, vec3(3.0e38), equal(dc, vec3(0.0)));
+  float t_cell_exit = min(t_planes.x, min(t_planes.y, t_planes.z));
+  return max(min(floor(t_cell_exit / step), k_last) - m.k + 1.0, 0.0);
+}
+
+// Passes n >= 4 samples of sigma 0 without taking them, leaving the march exactly as taking them
+// would: the segment start is the same clamp chain (lattice_segment_end is monotonic in k, so the
+// chain collapses to one clamp), and the depth gets the zero-depth updates the samples would make.
+// Those are not no-ops while the compensated sum carries an error term, but they reach a fixed point
+// within two updates (the first leaves the exact rounding error of the sum, which the second cannot
+// change by more than one tie), so four updates are as good as n; test_optics.cpp checks this.
+// Returns false once the ray is done.
+bool skip_samples(inout March m, float n, float t_exit, float k_last) {
+  m.segment_start = clamp(lattice_segment_end(m.k + n - 1.0, params.lattice.x), m.segment_start, t_exit);
+  m.k += n;
+  float termination = params.lattice.y;
+  for (int i = 0; i < 4; ++i)
+    if (!ray_terminated(m.depth, termination))
+      accumulate_segment(m.radiance, m.depth, m.depth_error, m.transmittance, vec3(0.0), 0.0, 0.0);
+  return m.k <= k_last && !ray_terminated(m.depth, termination);
+}
+
 // Returns (premultiplied radiance, alpha) of the samples this dispatch owns, and counts them.
 vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
   vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
@@ -86,6 +123,14 @@ vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
   // against runaway shaders), so one sample an iteration would cut rays of more than 65535 samples
   // short; ray_cast_setup.cpp refuses steps that need more than this loop allows.
   for (int i = 0; i < STRATA_MAX_MARCH_ITERATIONS; ++i) {
+    // A skip passes at least four samples, so each iteration still advances four or more.
+    if (kSkipping) {
+      float n = empty_run(m, o, d, t_enter, t_exit, k_last);
+      if (n >= 4.0) {
+        if (!skip_samples(m, n, t_exit, k_last)) break;
+        continue;
+      }
+    }
     if (!march_sample(m, o, d, t_enter, t_exit, k_last) || !march_sample(m, o, d, t_enter, t_exit, k_last) ||
         !march_sample(m, o, d, t_enter, t_exit, k_last) || !march_sample(m, o, d, t_enter, t_exit, k_last))
       break;

@@ -15,6 +15,9 @@ using ivec4 = glm::ivec4;
 // limit on a shader's loop iterations is 65535): 262,136 samples per ray.
 #define STRATA_MAX_MARCH_ITERATIONS 65534
 #define STRATA_MAX_SAMPLES_PER_RAY (4 * STRATA_MAX_MARCH_ITERATIONS)
+// Voxels per axis of a macro cell of the empty-space-skipping grid (engine/macro_cells.hpp): big
+// enough that a skip passes many samples, small enough to fit around the sparse scene's sphere.
+#define STRATA_MACRO_CELL_SIZE 8
 
 struct EyeRays {
   vec4 origin;
@@ -39,6 +42,8 @@ struct RayCastParams {
   vec4 texel_from_world;  // xyz: 1 / that box's extent: texture coordinate = (p - texture_lo) * this
   vec4 lattice;       // x: step, y: termination depth -ln(T_ert), z: value scale, w: value offset
   vec4 transfer;      // x: n - 1 for an n-texel transfer-function table
+  vec4 cells;         // xyz: macro cells per axis of the resident box (empty-space skipping)
+  vec4 cell_from_world;  // xyz: macro-cell coordinate = (p - texture_lo) * this
 };
 
 #ifdef __cplusplus

@@ -15,6 +15,7 @@ add_executable(strata_unit_tests
   test_direct_send.cpp
   test_strategies.cpp
   test_region_reader.cpp
+  test_macro_cells.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 gtest_discover_tests(strata_unit_tests DISCOVERY_TIMEOUT 60)
@@ -30,8 +31,10 @@ add_executable(strata_vulkan_tests
   test_stereo.cpp
   test_gpu_compositor.cpp
   test_hard_cases.cpp
+  test_skipping.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
+target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120
   PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
 

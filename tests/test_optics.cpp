@@ -1,6 +1,7 @@
 // The optical model's formulas (shaders/optics.h), in the float instantiation the shader runs and
 // the double one the reference runs.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -78,6 +79,39 @@ TEST(AccumulateSegment, ThinFogOverAHundredThousandStepsMatchesTheClosedForm) {
   for (int i = 0; i < 100000; ++i) naive_depth += 1e-2f * 1e-5f, product *= 1.0f - 1e-2f * 1e-5f;
   EXPECT_GT(std::abs(shared::step_alpha(naive_depth) / exact - 1.0), 1e-4);
   EXPECT_GT(std::abs((1.0f - product) / exact - 1.0), 1e-2);
+}
+
+// Empty-space skipping (ray_cast.comp, skip_samples) replaces n >= 4 samples of sigma 0 by four: the
+// zero-depth updates are not no-ops while the compensated sum carries an error term, but they must
+// reach a fixed point within four. Checked in float, as the shader runs it, from many ray states.
+TEST(AccumulateSegment, ZeroDepthUpdatesReachAFixedPointWithinFour) {
+  uint32_t seed = 12345u;
+  auto uniform = [&seed] { seed = seed * 1664525u + 1013904223u; return float(seed >> 8) / float(1 << 24); };
+  int changed_by_first = 0;
+  for (int ray = 0; ray < 20000; ++ray) {
+    float depth = 0.0f, error = 0.0f, transmittance = 1.0f;
+    glm::vec3 radiance(0.0f);
+    int samples = 1 + int(uniform() * 60.0f);
+    for (int i = 0; i < samples; ++i) {
+      float sigma = uniform() < 0.3f ? 0.0f : std::pow(10.0f, -6.0f + 8.0f * uniform());
+      shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(uniform()), sigma,
+                                 0.001f + 0.01f * uniform());
+    }
+    float before = depth;
+    for (int i = 0; i < 4; ++i)
+      shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(0.0f), 0.0f, 0.0f);
+    changed_by_first += depth != before;
+    float d4 = depth, e4 = error, t4 = transmittance;
+    glm::vec3 r4 = radiance;
+    for (int i = 0; i < 8; ++i) {
+      shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(0.0f), 0.0f, 0.0f);
+      ASSERT_EQ(depth, d4);
+      ASSERT_EQ(error, e4);
+      ASSERT_EQ(transmittance, t4);
+      ASSERT_EQ(radiance, r4);
+    }
+  }
+  std::printf("zero-depth updates changed the depth of %d of 20000 rays\n", changed_by_first);
 }
 
 TEST(Lattice, IndexOwnsTheSegmentAroundIt) {

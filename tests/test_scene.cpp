@@ -387,6 +387,12 @@ TEST(SceneErrors, Render) {
   EXPECT_INPUT_ERROR(with(R"("render": {"background": [0, 0, 0, 2]})"), "render.background[3]: must be in [0, 1], got 2");
   EXPECT_INPUT_ERROR(with(R"("render": {"background": [0, -1, 0, 1]})"), "render.background[1]: must be in [0, 1]");
   EXPECT_INPUT_ERROR(with(R"("render": {"samples": 4})"), "render.samples: unknown key");
+  EXPECT_INPUT_ERROR(with(R"("render": {"skipping": 1})"), "render.skipping: must be true or false");
+}
+
+TEST(Scene, SkippingIsOnUnlessTheSceneTurnsItOff) {
+  EXPECT_TRUE(parse(with(R"("render": {"step": 0.5})")).render.skipping);
+  EXPECT_FALSE(parse(with(R"("render": {"skipping": false})")).render.skipping);
 }
 
 void expect_same_scene(const Scene& a, const Scene& b) {

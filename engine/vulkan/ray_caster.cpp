@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "embedded_shaders.hpp"
+#include "macro_cells.hpp"
 #include "vulkan/brick_texels.hpp"
 #include "vulkan/compute_pipeline.hpp"
 #include "vulkan/vk_check.hpp"
@@ -27,6 +28,7 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
 
 struct RayCaster::BrickSlot {
   vk::Image image;
+  vk::Image occupancy;  // R8 per macro cell of the step uploaded (macro_cells.hpp)
   vk::Owned<VkDescriptorPool> pool;
   VkDescriptorSet set = VK_NULL_HANDLE;
   vk::SyncPoint uploaded;   // transfer timeline: the texels are in place
@@ -43,8 +45,9 @@ struct RayCaster::ResidentBrick {
 
 RayCaster::RayCaster(vk::Device& device, const TransferFunction& transfer_function, RayCastProgram program,
                      VolumeStorage storage)
-    : device_(device), storage_(storage), transfer_(device) {
-  std::vector<glm::vec4> table = transfer_function.table(kTransferTableSize);
+    : device_(device), storage_(storage), program_(program), transfer_(device) {
+  table_ = transfer_function.table(kTransferTableSize);
+  const std::vector<glm::vec4>& table = table_;
   transfer_image_ = vk::Image(device, {VK_IMAGE_TYPE_1D, VK_FORMAT_R32G32B32A32_SFLOAT,
                                        {uint32_t(kTransferTableSize), 1, 1},
                                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
@@ -72,24 +75,29 @@ RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFun
 
 RayCaster::~RayCaster() = default;
 
-// Bindings: volume, transfer function, parameters, output image, per-workgroup sample counts.
+// Bindings: volume, transfer function, parameters, output image, per-workgroup sample counts, occupancy.
 constexpr VkDescriptorType kBindings[] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                                           VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-                                          VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+                                          VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                          VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
 
-void RayCaster::create_pipelines(RayCastProgram program) {
+void RayCaster::create_pipelines(RayCastProgram) {
   VkDevice device = device_.get();
   set_layout_ = vk::make_descriptor_set_layout(device, kBindings);
   pipeline_layout_ = vk::make_pipeline_layout(device, set_layout_.get());
-  std::span<const uint32_t> code =
-      program == RayCastProgram::emission_absorption ? shaders::ray_cast() : shaders::sampling_loop();
-  for (VkBool32 bricked : {VK_FALSE, VK_TRUE}) {
-    VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
-    VkSpecializationInfo specialization{1, &entry, sizeof(VkBool32), &bricked};
-    pipelines_[bricked] = vk::make_compute_pipeline(
-        device, pipeline_layout_.get(), code,
-        program == RayCastProgram::emission_absorption ? &specialization : nullptr);
-  }
+}
+
+VkPipeline RayCaster::pipeline(unsigned variant) {
+  vk::Owned<VkPipeline>& pipeline = pipelines_[variant];
+  if (pipeline.get() != VK_NULL_HANDLE) return pipeline.get();
+  bool renderer = program_ == RayCastProgram::emission_absorption;
+  std::span<const uint32_t> code = renderer ? shaders::ray_cast() : shaders::sampling_loop();
+  VkBool32 constants[] = {variant & 1u, (variant >> 1) & 1u};
+  VkSpecializationMapEntry entries[] = {{0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}};
+  VkSpecializationInfo specialization{2, entries, sizeof(constants), constants};
+  pipeline = vk::make_compute_pipeline(device_.get(), pipeline_layout_.get(), code,
+                                       renderer ? &specialization : nullptr);
+  return pipeline.get();
 }
 
 namespace {
@@ -127,19 +135,26 @@ int RayCaster::add_brick(const Volume& volume, const BrickRegion& region, int sl
     slot.image = vk::Image(device_, {VK_IMAGE_TYPE_3D, texture_format(volume.type, storage_),
                                      {uint32_t(size.x), uint32_t(size.y), uint32_t(size.z)},
                                      VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+    glm::ivec3 cells = macro_cells(size);
+    slot.occupancy = vk::Image(device_, {VK_IMAGE_TYPE_3D, VK_FORMAT_R8_UNORM,
+                                         {uint32_t(cells.x), uint32_t(cells.y), uint32_t(cells.z)},
+                                         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
     vk::DescriptorSet descriptors = vk::allocate_descriptor_set(device_.get(), set_layout_.get(), kBindings);
     slot.pool = std::move(descriptors.pool);
     slot.set = descriptors.set;
     VkDescriptorImageInfo volume_info{sampler_.get(), slot.image.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo transfer{sampler_.get(), transfer_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo params{params_.get(), 0, VK_WHOLE_SIZE};
+    VkDescriptorImageInfo occupancy{sampler_.get(), slot.occupancy.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkWriteDescriptorSet writes[] = {descriptor_write(slot.set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
                                      descriptor_write(slot.set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
-                                     descriptor_write(slot.set, 2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)};
+                                     descriptor_write(slot.set, 2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER),
+                                     descriptor_write(slot.set, 5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER)};
     writes[0].pImageInfo = &volume_info;
     writes[1].pImageInfo = &transfer;
     writes[2].pBufferInfo = &params;
-    vkUpdateDescriptorSets(device_.get(), 3, writes, 0, nullptr);
+    writes[3].pImageInfo = &occupancy;
+    vkUpdateDescriptorSets(device_.get(), 4, writes, 0, nullptr);
     // A brick added after the first frame (moved from a failed device) needs the current output too.
     if (output_image_.get() != VK_NULL_HANDLE) write_output_descriptors(slot);
   }
@@ -174,6 +189,7 @@ vk::SyncPoint RayCaster::upload(int brick_handle, int slot_index, const Volume& 
         write_resident_texels(volume, region, storage_, z_lo, z_hi, out);
       },
       std::span(&last_read, 1));
+  done = upload_occupancy(*brick, brick->slots[std::size_t(slot_index)], volume, last_read);
   {
     std::lock_guard lock(slots_mutex_);
     BrickSlot& slot = brick->slots[std::size_t(slot_index)];
@@ -185,6 +201,22 @@ vk::SyncPoint RayCaster::upload(int brick_handle, int slot_index, const Volume& 
   return done;
 }
 
+// Classified on the uploading thread, after the texels' copies are submitted so the copy engine works
+// meanwhile. Uploaded on the same transfer queue as the texels: its point comes after theirs on the
+// queue's timeline, so one wait covers both. Its cost is a pass over the resident voxels.
+vk::SyncPoint RayCaster::upload_occupancy(const ResidentBrick& brick, BrickSlot& slot, const Volume& volume,
+                                          const vk::SyncPoint& last_read) {
+  std::vector<std::uint8_t> occupancy = classify_macro_cells(macro_cell_ranges(volume, brick.region), table_);
+  glm::ivec3 cells = macro_cells(brick.region.resident_hi - brick.region.resident_lo);
+  std::size_t slice = std::size_t(cells.x) * std::size_t(cells.y);
+  return transfer_.upload(
+      slot.occupancy, slice,
+      [&](int z_lo, int z_hi, std::span<std::byte> out) {
+        std::memcpy(out.data(), occupancy.data() + std::size_t(z_lo) * slice, std::size_t(z_hi - z_lo) * slice);
+      },
+      std::span(&last_read, 1));
+}
+
 vk::UploadStats RayCaster::upload_stats() const {
   std::lock_guard lock(transfer_mutex_);
   return transfer_.stats();
@@ -192,20 +224,22 @@ vk::UploadStats RayCaster::upload_stats() const {
 
 // Lavapipe compiles a pipeline's shader at its first dispatch: pay that here, in start-up, so frame
 // timings measure rendering alone.
-VkPipeline RayCaster::pipeline_for(const ResidentBrick& brick) const {
+unsigned RayCaster::pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const {
   bool whole = brick.region.voxels_lo == glm::ivec3(0) && brick.region.voxels_hi == brick.info.dims;
-  return pipelines_[whole ? 0 : 1].get();
+  return (whole ? 0u : 1u) | (settings.skipping ? 2u : 0u);
 }
 
-void RayCaster::warm_up(int brick, int slot) {
+void RayCaster::warm_up(int brick, int slot) { warm_up(brick, slot, RenderSettings{}); }
+
+void RayCaster::warm_up(int brick, int slot, const RenderSettings& variant_settings) {
   const ResidentBrick& resident = *bricks_.at(std::size_t(brick));
-  bool bricked = pipeline_for(resident) == pipelines_[1].get();
-  if (warmed_up_[bricked]) return;
-  warmed_up_[bricked] = true;
+  unsigned variant = pipeline_variant(resident, variant_settings);
+  if (warmed_up_[variant]) return;
+  warmed_up_[variant] = true;
   const Volume& volume = resident.info;
   Camera camera;
   camera.eye = glm::dvec3(0.0, -2.0 * glm::length(volume.extent()), 0.0);
-  RenderSettings settings;
+  RenderSettings settings = variant_settings;
   settings.step = glm::length(volume.extent()) / 4.0;
   int dispatches = dispatches_;
   CameraRays rays = camera_rays(camera, 1, 1);
@@ -242,16 +276,16 @@ void RayCaster::write_output_descriptors(const BrickSlot& brick) {
   vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);
 }
 
-void RayCaster::record(const ResidentBrick& brick, const BrickSlot& slot, std::span<const Rect> footprints,
-                       bool acquire) {
+void RayCaster::record(VkPipeline pipeline, const BrickSlot& slot, std::span<const Rect> footprints, bool acquire) {
   VkCommandBuffer cb = commands_.get();
   commands_.begin();
   if (acquire) vk::acquire_uploaded_image(cb, device_, slot.image.get());
+  if (acquire) vk::acquire_uploaded_image(cb, device_, slot.occupancy.get());
   // The previous frame's contents are discarded: UNDEFINED -> GENERAL, after the last copy read it.
   vk::image_barrier(cb, output_image_.get(), VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
-  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_for(brick));
+  vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
   vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &slot.set, 0, nullptr);
   int most_width = 0, most_height = 0;
   for (const Rect& f : footprints) most_width = std::max(most_width, f.width), most_height = std::max(most_height, f.height);
@@ -295,7 +329,7 @@ std::vector<PartialImage> RayCaster::render_partials(int brick_handle, int slot_
                                                      std::span<const CameraRays> eyes, int width, int height,
                                                      std::span<const Rect> footprints,
                                                      const RenderSettings& settings, FrameTimings* timings) {
-  warm_up(brick_handle, slot_index);
+  warm_up(brick_handle, slot_index, settings);
   ResidentBrick* resident;
   {
     std::lock_guard lock(slots_mutex_);
@@ -332,7 +366,7 @@ std::vector<PartialImage> RayCaster::render_partials(int brick_handle, int slot_
   shared::RayCastParams params = make_ray_cast_params(info, brick.region, eyes, width, height, footprints, settings);
   ensure_output(most_width, rows);
   std::memcpy(params_.mapped(), &params, sizeof(params));
-  record(brick, slot, footprints, acquire);
+  record(pipeline(pipeline_variant(brick, settings)), slot, footprints, acquire);
 
   auto start = std::chrono::steady_clock::now();
   vk::SyncPoint rendered = device_.submit(commands_, std::span(&uploaded, 1));

@@ -68,6 +68,8 @@ class RayCaster {
   // Compiles the brick's pipeline with a one-pixel render from `slot` (lavapipe compiles at the first
   // dispatch): start-up pays for it, not the first frame. Done by render_partials when not done before.
   void warm_up(int brick, int slot = 0);
+  // The same for the pipeline variant that `settings` select (skipping, ...).
+  void warm_up(int brick, int slot, const RenderSettings& settings);
 
   PartialImage render_partial(int brick, const CameraRays& rays, int width, int height, Rect footprint,
                               const RenderSettings& settings, FrameTimings* timings = nullptr);
@@ -86,10 +88,14 @@ class RayCaster {
   struct BrickSlot;
   struct ResidentBrick;
   void create_pipelines(RayCastProgram program);
-  VkPipeline pipeline_for(const ResidentBrick& brick) const;
+  // Bits of the specialization constants a render needs: bit 0 bricked, bit 1 skipping.
+  unsigned pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const;
+  VkPipeline pipeline(unsigned variant);
   void ensure_output(int width, int height);
   void write_output_descriptors(const BrickSlot& slot);
-  void record(const ResidentBrick& brick, const BrickSlot& slot, std::span<const Rect> footprints, bool acquire);
+  void record(VkPipeline pipeline, const BrickSlot& slot, std::span<const Rect> footprints, bool acquire);
+  vk::SyncPoint upload_occupancy(const ResidentBrick& brick, BrickSlot& slot, const Volume& volume,
+                                 const vk::SyncPoint& last_read);
 
   vk::Device& device_;
   VolumeStorage storage_;
@@ -97,9 +103,14 @@ class RayCaster {
   vk::Owned<VkSampler> sampler_;
   vk::Owned<VkDescriptorSetLayout> set_layout_;
   vk::Owned<VkPipelineLayout> pipeline_layout_;
-  // [0]: the whole volume, no ownership test; [1]: one brick of several (shaders/ray_cast.comp).
-  vk::Owned<VkPipeline> pipelines_[2];
-  bool warmed_up_[2] = {false, false};
+  // By pipeline_variant(), created at first use: a scene pays only for the variants it renders with.
+  static constexpr unsigned kVariants = 4;
+  RayCastProgram program_;
+  vk::Owned<VkPipeline> pipelines_[kVariants];
+  bool warmed_up_[kVariants] = {};
+  // The GPU transfer-function table, kept for classifying macro cells at upload (read-only after
+  // construction, so uploader threads may read it).
+  std::vector<glm::vec4> table_;
   vk::Buffer params_;
   std::vector<std::unique_ptr<ResidentBrick>> bricks_;
   // Sized for the largest image rendered so far; a footprint uses its top-left corner.

@@ -1,0 +1,52 @@
+#pragma once
+// Empty-space skipping's host side: a min/max grid of macro cells over one brick slot's resident
+// voxels, and its classification against the GPU transfer-function table into an occupancy grid the
+// ray caster's shader reads (shaders/ray_cast.comp, empty_run).
+//
+// Macro cell c (per axis) covers texel coordinates [c M, (c + 1) M) of the resident box (M =
+// STRATA_MACRO_CELL_SIZE; texel coordinate = voxel index + 1/2). A trilinear sample there reads voxels
+// c M - 1 .. (c + 1) M, and those are the voxels the cell's range covers (clamped to the box, as
+// clamp-to-edge does). The nearest voxel boundary a sample's neighbourhood changes at is half a voxel
+// from the cell's faces, so the shader's and the sampler's float rounding of positions never reads a
+// voxel outside the range.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "ray_cast_params.h"
+#include "ray_cast_setup.hpp"
+#include "volume.hpp"
+
+namespace strata {
+
+inline constexpr int kMacroCellSize = STRATA_MACRO_CELL_SIZE;
+
+struct MacroCellGrid {
+  glm::ivec3 cells{0};
+  // Per cell, x fastest: the normalized values (as the shader maps texels) spanned by its voxels;
+  // -inf / +inf where a voxel is not finite.
+  std::vector<double> lo, hi;
+  // Per cell: every voxel's texel is exactly 0. Filtering zeros gives exactly 0 in any float
+  // arithmetic, so such a cell's samples all take the one value zero_value, exactly as the shader
+  // computes it: no widening is needed (a transfer function rising from 0 leaves zero-valued
+  // space empty, as in scenes/sparse.json).
+  std::vector<std::uint8_t> zero;
+  float zero_value = 0.0f;
+};
+
+// Macro cells along an axis of n resident voxels.
+int macro_cells(int voxels);
+glm::ivec3 macro_cells(glm::ivec3 resident_size);
+
+// The grid of `region`'s resident box of `volume` (which holds the whole volume). Thread-safe.
+MacroCellGrid macro_cell_ranges(const Volume& volume, const BrickRegion& region);
+
+// 255 where a sample in the cell can have sigma > 0 in `table` (the GPU's kTransferTableSize texels),
+// 0 where every such sample has sigma exactly 0. A cell's value range is widened by one table texel
+// on each side, so values rounded in float by the shader's mapping still land on checked texels; a
+// cell of zero texels is checked at the exact table position of zero_value instead.
+std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, std::span<const glm::vec4> table);
+
+}  // namespace strata

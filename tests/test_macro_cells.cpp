@@ -1,0 +1,77 @@
+// The macro-cell grid of empty-space skipping: ranges against a brute force over each cell's voxels,
+// and the classification's promises (zero cells exact, other ranges widened by a table texel).
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "macro_cells.hpp"
+#include "ray_cast_setup.hpp"
+#include "transfer_function.hpp"
+
+namespace strata {
+namespace {
+
+Volume random_volume(glm::ivec3 dims, uint32_t seed) {
+  Volume v;
+  v.dims = dims;
+  v.type = VoxelType::uint16;
+  v.data.resize(std::size_t(dims.x) * dims.y * dims.z * 2);
+  for (std::size_t i = 0; i < v.data.size() / 2; ++i) {
+    seed = seed * 1664525u + 1013904223u;
+    uint16_t x = uint16_t(seed >> 16);
+    std::memcpy(v.data.data() + 2 * i, &x, 2);
+  }
+  return v;
+}
+
+TEST(MacroCells, RangesCoverEveryVoxelASampleInTheCellReads) {
+  Volume volume = random_volume({21, 13, 18}, 7u);
+  BrickRegion region = brick_region(volume, {3, 0, 5}, {17, 13, 18}, 2);
+  MacroCellGrid grid = macro_cell_ranges(volume, region);
+  glm::ivec3 size = region.resident_hi - region.resident_lo;
+  ASSERT_EQ(grid.cells, glm::ivec3(3, 2, 2));  // 18 x 13 x 15 resident voxels
+  for (int cz = 0; cz < grid.cells.z; ++cz)
+    for (int cy = 0; cy < grid.cells.y; ++cy)
+      for (int cx = 0; cx < grid.cells.x; ++cx) {
+        glm::ivec3 c(cx, cy, cz);
+        double lo = 2.0, hi = -1.0;
+        glm::ivec3 first = glm::max(c * kMacroCellSize - 1, glm::ivec3(0));
+        glm::ivec3 last = glm::min((c + 1) * kMacroCellSize, size - 1);
+        for (int z = first.z; z <= last.z; ++z)
+          for (int y = first.y; y <= last.y; ++y)
+            for (int x = first.x; x <= last.x; ++x) {
+              glm::ivec3 g = region.resident_lo + glm::ivec3(x, y, z);
+              uint16_t raw;
+              std::memcpy(&raw, volume.data.data() + 2 * volume.index(g.x, g.y, g.z), 2);
+              lo = std::min(lo, raw / 65535.0);
+              hi = std::max(hi, raw / 65535.0);
+            }
+        std::size_t i = (std::size_t(cz) * grid.cells.y + cy) * grid.cells.x + cx;
+        EXPECT_EQ(grid.lo[i], lo);
+        EXPECT_EQ(grid.hi[i], hi);
+      }
+}
+
+TEST(MacroCells, ZeroCellsAreExactOtherRangesWidenedByATexel) {
+  TransferFunction rising({{0.0, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0), 5.0}});  // sigma > 0 above 0
+  TransferFunction gap({{0.0, glm::dvec3(1.0), 0.0}, {0.5, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0), 5.0}});
+  std::vector<glm::vec4> rising_table = rising.table(kTransferTableSize), gap_table = gap.table(kTransferTableSize);
+  MacroCellGrid grid{{4, 1, 1}, {0.0, 0.0, 0.49, 0.4999}, {0.0, 1e-9, 0.49, 0.4999}, {1, 0, 0, 0}, 0.0f};
+  EXPECT_EQ(classify_macro_cells(grid, rising_table), (std::vector<std::uint8_t>{0, 255, 255, 255}));
+  // 0.4999 lies within a texel of 0.5, where the gap's sigma starts to rise: not empty.
+  EXPECT_EQ(classify_macro_cells(grid, gap_table), (std::vector<std::uint8_t>{0, 0, 0, 255}));
+}
+
+TEST(MacroCells, CostOfA256CubedVolume) {
+  Volume volume = random_volume({256, 256, 256}, 3u);
+  auto start = std::chrono::steady_clock::now();
+  MacroCellGrid grid = macro_cell_ranges(volume, whole_volume_region(volume));
+  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  std::printf("macro cells of 256^3 uint16: %.1f ms\n", ms);
+  EXPECT_EQ(grid.cells, glm::ivec3(32));
+}
+
+}  // namespace
+}  // namespace strata
