@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <map>
 
 #include "commands.hpp"
 #include "render_report.hpp"
@@ -55,16 +56,28 @@ SceneResult sweep_scene(vk::Device& device, const SweepScene& s, const SweepOpti
   SceneResult result{s.name, s.file.string(), s.scene.width, s.scene.height,
                      std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z})};
   if (!options.quiet) std::cerr << "bench sweep: " << s.name << ", " << s.scene.width << "x" << s.scene.height << "\n";
-  Image reference = cached_reference(s, volume, options.out, result);
-  if (!options.quiet)
-    std::cerr << "  reference: step " << result.reference_step << ", "
-              << (result.reference_ms > 0 ? std::to_string(int(result.reference_ms)) + " ms" : "from the cache") << "\n";
   std::vector<SweepAxis> axes = sweep_axes(options);
+  // One reference per combination of the axes that change the model, rendered when first needed.
+  std::map<std::vector<double>, Image> references;
+  auto reference_for = [&](const std::vector<double>& values) -> const Image& {
+    SweepScene model = s;
+    std::vector<double> key;
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      if (axes[a].changes_reference) key.push_back(values[a]), axes[a].apply(model.scene.render, volume, values[a]);
+    auto found = references.find(key);
+    if (found != references.end()) return found->second;
+    Image& reference = references[key] = cached_reference(model, volume, options.out, result);
+    if (!options.quiet)
+      std::cerr << "  reference: step " << result.reference_step << ", "
+                << (result.reference_ms > 0 ? std::to_string(int(result.reference_ms)) + " ms" : "from the cache") << "\n";
+    return reference;
+  };
   std::vector<std::vector<double>> settings = combinations(axes);
   RayCaster caster(device, volume, s.scene.transfer_function);  // compiles the pipeline, outside the timings
   CameraRays rays = camera_rays(s.scene.camera, s.scene.width, s.scene.height);
   Progress progress("  settings", int(settings.size()), options.quiet);
   for (std::size_t i = 0; i < settings.size(); ++i) {
+    const Image& reference = reference_for(settings[i]);
     result.measurements.push_back(measure(caster, s, volume, rays, axes, settings[i], frames, reference));
     const Measurement& m = result.measurements.back();
     progress.update(int(i + 1), std::to_string(int(m.frame_ms)) + " ms, rmse " + std::to_string(m.linear.rmse));
@@ -107,6 +120,9 @@ std::vector<SweepAxis> sweep_axes(const SweepOptions& options) {
       {"ert_transmittance", ert, [](RenderSettings& s, const Volume&, double x) { s.ert_transmittance = x; }},
       // Lossless: the error columns of 0 and 1 agree exactly; the frame times show the speed-up.
       {"skipping", {0, 1}, [](RenderSettings& s, const Volume&, double x) { s.skipping = x != 0.0; }},
+      // Off, and on with the scene's lighting (or the default coefficients): the unlit frame time
+      // beside the lit one, each against its own reference.
+      {"shading", {0, 1}, [](RenderSettings& s, const Volume&, double x) { s.shading = x != 0.0; }, true},
   };
 }
 

@@ -33,6 +33,9 @@ struct SweepAxis {
   std::string name;  // a column of results.csv
   std::vector<double> values;
   std::function<void(RenderSettings&, const Volume&, double)> apply;
+  // The axis changes the model rendered (shading), not only how well it is integrated: each of its
+  // values is compared with a reference rendered with that value.
+  bool changes_reference = false;
 };
 std::vector<SweepAxis> sweep_axes(const SweepOptions& options);
 

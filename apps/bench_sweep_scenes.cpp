@@ -44,6 +44,7 @@ std::string file_text(const fs::path& path) {
 // deleting out/cache (docs/accuracy.md).
 fs::path cache_path(const SweepScene& s, const fs::path& out) {
   std::string key = file_text(s.file) + "|" + std::to_string(s.scene.width) + "x" + std::to_string(s.scene.height);
+  if (s.scene.render.shading) key += "|shading";
   std::ostringstream name;
   name << s.name << "-" << s.scene.width << "x" << s.scene.height << "-" << std::hex << std::setw(16)
        << std::setfill('0') << std::hash<std::string>{}(key) << ".exr";

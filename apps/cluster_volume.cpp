@@ -2,6 +2,7 @@
 
 #include "all_gather.hpp"
 #include "coarse_cost_grid.hpp"
+#include "ray_cast_setup.hpp"
 #include "volume_files/region_reader.hpp"
 #include "volume_files/volume_file.hpp"
 
@@ -36,7 +37,7 @@ std::pair<glm::ivec3, glm::ivec3> rank_box(const BrickPartition& partition, cons
   glm::ivec3 lo(INT32_MAX), hi(INT32_MIN);
   for (int id = first; id < last; ++id) {
     if (partition.bricks()[std::size_t(id)].empty) continue;
-    auto [blo, bhi] = partition.with_ghosts(id, shape);  // the ghost layer brick_region gives a device
+    auto [blo, bhi] = partition.with_ghosts(id, shape, kGhostLayers);  // the ghost layers brick_region gives a device
     lo = glm::min(lo, blo), hi = glm::max(hi, bhi);
   }
   if (lo.x > hi.x) {  // nothing to render: a Volume holds at least one voxel

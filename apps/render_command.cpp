@@ -33,6 +33,7 @@ struct RenderOptions {
   std::string stereo;
   std::optional<double> eye_separation, convergence;
   std::string skipping;  // on|off: overrides render.skipping
+  std::string shading;   // on|off: overrides the scene's lighting (on without it: default coefficients)
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -42,6 +43,7 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.step) scene.render.step = *options.step;
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
   if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
+  if (!options.shading.empty()) scene.render.shading = options.shading == "on";
   try {
     if (!options.stereo.empty()) scene.stereo.mode = parse_stereo_mode(options.stereo);
   } catch (const std::invalid_argument& e) {
@@ -170,6 +172,8 @@ Command add_render_command(CLI::App& app) {
                   "Stop a ray once its transmittance is below this (0: never)")
       ->check(CLI::Range(0.0, 0.999999));
   sub->add_option("--skipping", options->skipping, "Empty-space skipping, lossless (default: the scene's, on)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--shading", options->shading, "Gradient shading (default: on when the scene has \"lighting\")")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--frames", options->frames, "Render this many frames (for timing)")->check(CLI::Range(1, 100000));
   sub->add_option("--stats", options->stats, "Write timings and sample counts as JSON");

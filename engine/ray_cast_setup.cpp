@@ -38,6 +38,11 @@ double termination_depth(double ert_transmittance) {
   return ert_transmittance > 0.0 ? -std::log(ert_transmittance) : kUnbounded;
 }
 
+double shading_epsilon2(const Volume& volume) {
+  double epsilon = 1e-3 / std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z});
+  return epsilon * epsilon;
+}
+
 BrickRegion whole_volume_region(const Volume& volume) {
   return {glm::ivec3(0), volume.dims, glm::ivec3(0), volume.dims};
 }
@@ -95,6 +100,10 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   glm::ivec3 resident = region.resident_hi - region.resident_lo;
   glm::ivec3 cells = (resident + STRATA_MACRO_CELL_SIZE - 1) / STRATA_MACRO_CELL_SIZE;
   p.cells = glm::vec4(glm::max(cells, glm::ivec3(1)), 0.0f);
+  p.lighting = glm::vec4(glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
+                                    settings.lighting.shininess));
+  p.gradient_delta = v4(1.0 / glm::dvec3(resident), shading_epsilon2(volume));
+  p.gradient_scale = v4(value_map.x / (2.0 * volume.spacing));
   p.cell_from_world = v4(glm::dvec3(resident) / (double(STRATA_MACRO_CELL_SIZE) * (resident_hi - resident_lo)));
   return p;
 }

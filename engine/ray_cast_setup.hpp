@@ -22,12 +22,16 @@ struct BrickRegion {
   glm::ivec3 resident_lo{0}, resident_hi{0};  // what the device holds: the brick plus ghost layers
 };
 
+// Ghost layers a brick keeps by default: what the widest filter needs. Trilinear samples need 1;
+// central-difference gradients (shading) read one voxel further, 2.
+inline constexpr int kGhostLayers = 2;
+
 // The whole volume as one brick (no ghosts needed: clamp to edge is the volume's own boundary rule).
 BrickRegion whole_volume_region(const Volume& volume);
 // A brick [lo, hi) with `ghost` layers of neighbouring voxels, clamped to the volume. One layer is
 // what trilinear filtering needs at a face; a filter reaching r voxels beyond the sample's cell
 // (tricubic B-spline: 2; central-difference gradients of trilinear samples: 2) needs r.
-BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int ghost = 1);
+BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int ghost = kGhostLayers);
 // The brick's world box: its voxels' cells.
 std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi);
 
@@ -41,6 +45,9 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region,
                                            std::span<const CameraRays> eyes, int width, int height,
                                            std::span<const Rect> footprints, const RenderSettings& settings);
+// epsilon^2 of shade_blinn_phong (shading.h): a gradient of 1e-3 normalized value per voxel of the
+// finest spacing, far above float noise in flat regions and far below any surface worth shading.
+double shading_epsilon2(const Volume& volume);
 // Early-termination depth -ln(T) for a transmittance threshold; 0 disables termination.
 double termination_depth(double ert_transmittance);
 

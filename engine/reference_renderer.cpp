@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "optics.h"
+#include "shading.h"
 #include "rays.h"
 #include "ray_cast_setup.hpp"
 
@@ -68,6 +69,23 @@ struct RayMarcher {
   glm::dvec3 lo, hi, spacing;
   double step, stop_depth;
   int max_samples;
+  bool shading;
+  glm::dvec4 lighting;
+  double epsilon2;
+
+  // The emission of the sample at voxel coordinate g, shaded as the GPU shades it (shading.h).
+  glm::dvec3 emission(glm::dvec3 color, glm::dvec3 g, glm::dvec3 direction) const {
+    if (!shading) return color;
+    glm::dvec3 forward, backward;
+    for (int a = 0; a < 3; ++a) {
+      glm::dvec3 h(0.0);
+      h[a] = 1.0;
+      forward[a] = grid.trilinear(g + h);
+      backward[a] = grid.trilinear(g - h);
+    }
+    glm::dvec3 gradient = shared::central_difference(forward, backward, 1.0 / (2.0 * spacing));
+    return shared::shade_blinn_phong(color, gradient, direction, lighting, epsilon2);
+  }
 
   glm::dvec4 march(const Ray& ray, uint64_t& samples) const {
     double t_enter, t_exit;
@@ -80,8 +98,10 @@ struct RayMarcher {
     for (double k = k_first; k < k_first + max_samples; k += 1.0) {
       glm::dvec2 segment = shared::lattice_segment(k, k_first, step, t_enter, t_exit);
       glm::dvec3 p = ray.origin + shared::lattice_sample_t(k, step, t_enter, t_exit) * ray.direction;
-      glm::dvec4 optical = tf.evaluate(grid.trilinear((p - lo) / spacing - 0.5));
-      shared::accumulate_segment(radiance, depth, depth_error, transmittance, glm::dvec3(optical), optical.w, segment.y - segment.x);
+      glm::dvec3 g = (p - lo) / spacing - 0.5;
+      glm::dvec4 optical = tf.evaluate(grid.trilinear(g));
+      shared::accumulate_segment(radiance, depth, depth_error, transmittance,
+                                 emission(glm::dvec3(optical), g, ray.direction), optical.w, segment.y - segment.x);
       ++samples;
       if (segment.y >= t_exit || shared::ray_terminated(depth, stop_depth)) break;
     }
@@ -96,7 +116,10 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
   make_ray_cast_params(volume, whole_volume_region(volume), rays, width, height, Rect{0, 0, width, height}, settings);
   int max_samples = int(std::ceil(glm::length(volume.extent()) / settings.step)) + 2;
   RayMarcher<T> marcher{grid_of<T>(volume), tf, volume.box_lo(), volume.box_hi(), volume.spacing, settings.step,
-                        termination_depth(settings.ert_transmittance), max_samples};
+                        termination_depth(settings.ert_transmittance), max_samples, settings.shading,
+                        glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
+                                   settings.lighting.shininess),
+                        shading_epsilon2(volume)};
   Image image(width, height);
   std::atomic<int> next_row{0};
   std::atomic<uint64_t> samples{0};

@@ -46,11 +46,21 @@ struct VolumeSource {
   bool time_step_given = false;             // "time_step" was in the scene: render that step alone
 };
 
+// Blinn-Phong coefficients of gradient shading (shaders/shading.h); the light is a headlight.
+struct Lighting {
+  double ambient = 0.3;
+  double diffuse = 0.7;
+  double specular = 0.3;  // white, added to the shaded emission
+  double shininess = 24.0;
+};
+
 struct RenderSettings {
   double step = 0.5;                 // world units between lattice samples
   double ert_transmittance = 1e-3;   // stop a ray once its transmittance falls below this; 0 disables
   glm::dvec4 background{0.0};        // straight (not premultiplied) RGBA, used when writing PNG
   bool skipping = true;              // empty-space skipping: lossless (bit-identical images), so on by default
+  bool shading = false;              // gradient shading; on when the scene has "lighting"
+  Lighting lighting;
 };
 
 struct Scene {

@@ -355,6 +355,18 @@ RenderSettings parse_render(const Reader& r, const json& j) {
   return render;
 }
 
+// "lighting": the Blinn-Phong coefficients; its presence turns shading on.
+Lighting parse_lighting(const Reader& r, const json& j) {
+  r.expect_object(j, "lighting");
+  r.allow_keys(j, "lighting", {"ambient", "diffuse", "specular", "shininess"});
+  Lighting lighting;
+  if (j.contains("ambient")) lighting.ambient = r.in_range(j["ambient"], "lighting.ambient", 0.0, 1e3);
+  if (j.contains("diffuse")) lighting.diffuse = r.in_range(j["diffuse"], "lighting.diffuse", 0.0, 1e3);
+  if (j.contains("specular")) lighting.specular = r.in_range(j["specular"], "lighting.specular", 0.0, 1e3);
+  if (j.contains("shininess")) lighting.shininess = r.in_range(j["shininess"], "lighting.shininess", 1.0, 1e4);
+  return lighting;
+}
+
 StereoSettings parse_stereo(const Reader& r, const json& j) {
   r.allow_keys(j, "stereo", {"mode", "eye_separation", "convergence"});
   StereoSettings stereo;
@@ -381,7 +393,7 @@ glm::dvec3 parse_spacing(const Reader& r, const json& j) {
 Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin) {
   Reader r(origin.string());
   if (!json.is_object()) r.fail("", std::string("expected a JSON object, got ") + json.type_name());
-  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render", "stereo"});
+  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render", "stereo", "lighting"});
   if (!json.contains("volume")) r.fail("volume", "missing (required)");
   Scene scene;
   scene.volume = parse_volume(r, json["volume"], origin);
@@ -393,6 +405,8 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   if (json.contains("image")) parse_image(r, json["image"], scene);
   if (json.contains("render")) scene.render = parse_render(r, json["render"]);
   if (json.contains("stereo")) scene.stereo = parse_stereo(r, json["stereo"]);
+  if (json.contains("lighting")) scene.render.lighting = parse_lighting(r, json["lighting"]);
+  scene.render.shading = json.contains("lighting");
   if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
     r.fail("stereo.mode", "stereo needs a perspective camera");
   return scene;

@@ -3,6 +3,7 @@
 #extension GL_GOOGLE_include_directive : require
 
 #include "optics.h"
+#include "shading.h"
 #include "rays.h"
 #include "ray_cast_params.h"
 
@@ -13,6 +14,8 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(constant_id = 0) const bool kBricked = true;
 // Empty-space skipping (render.skipping): off, the pipeline has no occupancy lookups at all.
 layout(constant_id = 1) const bool kSkipping = false;
+// Gradient shading (the scene's "lighting"): off, the pipeline has no gradient fetches or lighting.
+layout(constant_id = 2) const bool kShading = false;
 
 layout(binding = 0) uniform sampler3D volume;
 layout(binding = 1) uniform sampler1D transfer_function;
@@ -30,6 +33,16 @@ vec4 transfer_function_at(float value) {
   float x = clamp(value, 0.0, 1.0) * params.transfer.x;
   int i = min(int(x), int(params.transfer.x) - 1);
   return mix(texelFetch(transfer_function, i, 0), texelFetch(transfer_function, i + 1, 0), x - float(i));
+}
+
+// Six more fetches a sample: central differences of the filtered field (shading.h).
+vec3 gradient_at(vec3 u) {
+  vec3 h = params.gradient_delta.xyz;
+  vec3 forward = vec3(textureLod(volume, u + vec3(h.x, 0.0, 0.0), 0.0).r, textureLod(volume, u + vec3(0.0, h.y, 0.0), 0.0).r,
+                      textureLod(volume, u + vec3(0.0, 0.0, h.z), 0.0).r);
+  vec3 backward = vec3(textureLod(volume, u - vec3(h.x, 0.0, 0.0), 0.0).r, textureLod(volume, u - vec3(0.0, h.y, 0.0), 0.0).r,
+                       textureLod(volume, u - vec3(0.0, 0.0, h.z), 0.0).r);
+  return central_difference(forward, backward, params.gradient_scale.xyz);
 }
 
 bool owned(vec3 p) {
@@ -57,9 +70,12 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
   // A sample of another brick weighs nothing. Branch-free: lavapipe runs a divergent branch around a
   // texture fetch slower than the fetch itself.
   bool mine = !kBricked || owned(p);
-  float value = textureLod(volume, (p - params.texture_lo.xyz) * params.texel_from_world.xyz, 0.0).r *
-                    params.lattice.z + params.lattice.w;
+  vec3 u = (p - params.texture_lo.xyz) * params.texel_from_world.xyz;
+  float value = textureLod(volume, u, 0.0).r * params.lattice.z + params.lattice.w;
   vec4 optical = transfer_function_at(value);
+  // A sample of sigma 0 adds nothing, shaded or not: its six gradient fetches are skipped.
+  if (kShading && optical.a > 0.0)
+    optical.rgb = shade_blinn_phong(optical.rgb, gradient_at(u), d, params.lighting, params.gradient_delta.w);
   accumulate_segment(m.radiance, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
                      mine ? segment_end - m.segment_start : 0.0);
   m.samples += mine ? 1u : 0u;

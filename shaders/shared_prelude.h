@@ -3,7 +3,7 @@
 // In GLSL the shared functions work on float. In C++ they are templates over the scalar type, so the
 // double-precision reference and float unit tests run exactly the formulas the shader runs. Only names
 // that mean the same in GLSL and in glm may appear in shared code (vec arithmetic, min, max, clamp, exp,
-// floor, dot, normalize, cross).
+// floor, dot, normalize, cross, abs, sqrt, pow).
 #ifndef STRATA_SHARED_PRELUDE_H
 #define STRATA_SHARED_PRELUDE_H
 
@@ -23,7 +23,7 @@
 #define PRECISE  // C++ compilers do not reassociate floating point unless told to (no -ffast-math here)
 #define STRATA_NAMESPACE_BEGIN namespace strata::shared { \
   using glm::clamp; using glm::cross; using glm::dot; using glm::exp; using glm::floor; \
-  using glm::max; using glm::min; using glm::normalize;
+  using glm::max; using glm::min; using glm::normalize; using glm::abs; using glm::sqrt; using glm::pow;
 #define STRATA_NAMESPACE_END }
 #else
 #define STRATA_FN

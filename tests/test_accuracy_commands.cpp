@@ -39,7 +39,7 @@ TEST(BenchSweep, TinySweepWritesParsableFilesAndErrorFallsWithTheStep) {
   nlohmann::json results = read_json(dir.path() / "results.json");
   ASSERT_EQ(results["scenes"].size(), 1u);
   const nlohmann::json& points = results["scenes"][0]["results"];
-  ASSERT_EQ(points.size(), 4u);  // steps x skipping off, on
+  ASSERT_EQ(points.size(), 8u);  // steps x skipping off, on x shading off, on (the last fastest)
   for (const nlohmann::json& p : points) {
     EXPECT_GT(p["frame_ms"].get<double>(), 0.0);
     EXPECT_GT(p["samples"].get<double>(), 0.0);
@@ -48,15 +48,18 @@ TEST(BenchSweep, TinySweepWritesParsableFilesAndErrorFallsWithTheStep) {
     EXPECT_LT(p["linear"]["max_abs"].get<double>(), 1.0);
   }
   EXPECT_EQ(points[0]["axes"]["step_voxels"], 0.5);
-  EXPECT_EQ(points[1]["axes"]["skipping"], 1.0);
-  EXPECT_LT(points[0]["linear"]["rmse"].get<double>(), 0.5 * points[2]["linear"]["rmse"].get<double>());
-  EXPECT_LT(points[0]["srgb8"]["rmse"].get<double>(), points[2]["srgb8"]["rmse"].get<double>());
-  for (int i : {0, 2}) {  // skipping is lossless: the same error to the last digit
-    EXPECT_EQ(points[i]["linear"]["rmse"], points[i + 1]["linear"]["rmse"]);
-    EXPECT_EQ(points[i]["linear"]["max_abs"], points[i + 1]["linear"]["max_abs"]);
+  EXPECT_EQ(points[2]["axes"]["skipping"], 1.0);
+  EXPECT_EQ(points[1]["axes"]["shading"], 1.0);
+  for (int shaded : {0, 1}) {  // each against its own reference
+    EXPECT_LT(points[shaded]["linear"]["rmse"].get<double>(), 0.5 * points[4 + shaded]["linear"]["rmse"].get<double>());
+    EXPECT_LT(points[shaded]["srgb8"]["rmse"].get<double>(), points[4 + shaded]["srgb8"]["rmse"].get<double>());
+  }
+  for (int i : {0, 1, 4, 5}) {  // skipping is lossless: the same error to the last digit
+    EXPECT_EQ(points[i]["linear"]["rmse"], points[i + 2]["linear"]["rmse"]);
+    EXPECT_EQ(points[i]["linear"]["max_abs"], points[i + 2]["linear"]["max_abs"]);
   }
   std::string csv = read_text(dir.path() / "results.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9) << csv;
   EXPECT_NE(read_text(dir.path() / "time_vs_error.svg").find("<polyline"), std::string::npos);
   EXPECT_NE(read_text(dir.path() / "summary.md").find("fastest at RMSE <= 0.01: step 0.5 voxel"), std::string::npos);
   // A second run reads the cached reference: no reference time.

@@ -390,6 +390,19 @@ TEST(SceneErrors, Render) {
   EXPECT_INPUT_ERROR(with(R"("render": {"skipping": 1})"), "render.skipping: must be true or false");
 }
 
+TEST(Scene, LightingTurnsShadingOn) {
+  EXPECT_FALSE(parse(with(R"("render": {"step": 0.5})")).render.shading);
+  Scene lit = parse(with(R"("lighting": {"ambient": 0.2, "shininess": 40})"));
+  EXPECT_TRUE(lit.render.shading);
+  EXPECT_EQ(lit.render.lighting.ambient, 0.2);
+  EXPECT_EQ(lit.render.lighting.diffuse, Lighting{}.diffuse);
+  EXPECT_EQ(lit.render.lighting.shininess, 40.0);
+  EXPECT_TRUE(parse(with(R"("lighting": {})")).render.shading);
+  EXPECT_INPUT_ERROR(with(R"("lighting": {"shininess": 0.5})"), "lighting.shininess: must be in [1, 10000]");
+  EXPECT_INPUT_ERROR(with(R"("lighting": {"colour": 1})"), "lighting.colour: unknown key");
+  EXPECT_INPUT_ERROR(with(R"("lighting": 1)"), "lighting: expected an object");
+}
+
 TEST(Scene, SkippingIsOnUnlessTheSceneTurnsItOff) {
   EXPECT_TRUE(parse(with(R"("render": {"step": 0.5})")).render.skipping);
   EXPECT_FALSE(parse(with(R"("render": {"skipping": false})")).render.skipping);

@@ -92,9 +92,10 @@ VkPipeline RayCaster::pipeline(unsigned variant) {
   if (pipeline.get() != VK_NULL_HANDLE) return pipeline.get();
   bool renderer = program_ == RayCastProgram::emission_absorption;
   std::span<const uint32_t> code = renderer ? shaders::ray_cast() : shaders::sampling_loop();
-  VkBool32 constants[] = {variant & 1u, (variant >> 1) & 1u};
-  VkSpecializationMapEntry entries[] = {{0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}};
-  VkSpecializationInfo specialization{2, entries, sizeof(constants), constants};
+  VkBool32 constants[] = {variant & 1u, (variant >> 1) & 1u, (variant >> 2) & 1u};
+  VkSpecializationMapEntry entries[3];
+  for (uint32_t i = 0; i < 3; ++i) entries[i] = {i, uint32_t(i * sizeof(VkBool32)), sizeof(VkBool32)};
+  VkSpecializationInfo specialization{3, entries, sizeof(constants), constants};
   pipeline = vk::make_compute_pipeline(device_.get(), pipeline_layout_.get(), code,
                                        renderer ? &specialization : nullptr);
   return pipeline.get();
@@ -226,7 +227,7 @@ vk::UploadStats RayCaster::upload_stats() const {
 // timings measure rendering alone.
 unsigned RayCaster::pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const {
   bool whole = brick.region.voxels_lo == glm::ivec3(0) && brick.region.voxels_hi == brick.info.dims;
-  return (whole ? 0u : 1u) | (settings.skipping ? 2u : 0u);
+  return (whole ? 0u : 1u) | (settings.skipping ? 2u : 0u) | (settings.shading ? 4u : 0u);
 }
 
 void RayCaster::warm_up(int brick, int slot) { warm_up(brick, slot, RenderSettings{}); }

@@ -88,7 +88,7 @@ class RayCaster {
   struct BrickSlot;
   struct ResidentBrick;
   void create_pipelines(RayCastProgram program);
-  // Bits of the specialization constants a render needs: bit 0 bricked, bit 1 skipping.
+  // Bits of the specialization constants a render needs: bit 0 bricked, bit 1 skipping, bit 2 shading.
   unsigned pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const;
   VkPipeline pipeline(unsigned variant);
   void ensure_output(int width, int height);
@@ -104,7 +104,7 @@ class RayCaster {
   vk::Owned<VkDescriptorSetLayout> set_layout_;
   vk::Owned<VkPipelineLayout> pipeline_layout_;
   // By pipeline_variant(), created at first use: a scene pays only for the variants it renders with.
-  static constexpr unsigned kVariants = 4;
+  static constexpr unsigned kVariants = 8;
   RayCastProgram program_;
   vk::Owned<VkPipeline> pipelines_[kVariants];
   bool warmed_up_[kVariants] = {};
