@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <iostream>
 #include <map>
+#include <tuple>
 
 #include "commands.hpp"
 #include "render_report.hpp"
@@ -112,6 +113,9 @@ std::vector<SweepAxis> sweep_axes(const SweepOptions& options) {
   if (steps.empty()) steps = {0.25, 0.5, 1, 2, 4};
   if (options.steps.empty() && options.quick) steps.pop_back();
   std::vector<double> ert = options.ert.empty() ? std::vector<double>{0.0, 1e-3, 1e-2} : options.ert;
+  auto or_default = [](const std::vector<double>& given, std::vector<double> fallback) {
+    return given.empty() ? fallback : given;
+  };
   return {
       {"step_voxels", steps,
        [](RenderSettings& s, const Volume& v, double x) {
@@ -119,10 +123,14 @@ std::vector<SweepAxis> sweep_axes(const SweepOptions& options) {
        }},
       {"ert_transmittance", ert, [](RenderSettings& s, const Volume&, double x) { s.ert_transmittance = x; }},
       // Lossless: the error columns of 0 and 1 agree exactly; the frame times show the speed-up.
-      {"skipping", {0, 1}, [](RenderSettings& s, const Volume&, double x) { s.skipping = x != 0.0; }},
-      // Off, and on with the scene's lighting (or the default coefficients): the unlit frame time
-      // beside the lit one, each against its own reference.
-      {"shading", {0, 1}, [](RenderSettings& s, const Volume&, double x) { s.shading = x != 0.0; }, true},
+      {"skipping", or_default(options.skipping, {0, 1}),
+       [](RenderSettings& s, const Volume&, double x) { s.skipping = x != 0.0; }},
+      // On (--shading 0,1) with the scene's lighting or the default coefficients, each value against
+      // its own reference. Default off: it is a model, not an accuracy setting.
+      {"shading", or_default(options.shading, {0}),
+       [](RenderSettings& s, const Volume&, double x) { s.shading = x != 0.0; }, true},
+      {"preintegration", or_default(options.preintegration, {0, 1}),
+       [](RenderSettings& s, const Volume&, double x) { s.preintegration = x != 0.0; }},
   };
 }
 
@@ -152,6 +160,12 @@ Command add_bench_sweep(CLI::App& bench) {
   sub->add_option("--ert", options->ert, "Early-termination transmittances, comma-separated (0: off)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 0.999999));
+  for (auto [flag, values, what] : {std::tuple{"--skipping", &options->skipping, "Empty-space skipping"},
+                                    std::tuple{"--shading", &options->shading, "Gradient shading"},
+                                    std::tuple{"--preintegration", &options->preintegration, "Pre-integration"}})
+    sub->add_option(flag, *values, std::string(what) + " values, comma-separated 0 and 1 (default: see docs/accuracy.md)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({0.0, 1.0}));
   sub->add_flag("--quiet", options->quiet, "No progress, only notes about skipped scenes and errors");
   return {sub, [options] { return sweep::run_sweep(*options); }};
 }

@@ -24,6 +24,8 @@ struct SweepOptions {
   int size = 0;              // image width (height keeps the scene's aspect); 0: the scene's, or 128 with --quick
   std::vector<double> steps;  // in units of the smallest voxel spacing; empty: the default list
   std::vector<double> ert;    // early-termination transmittances; empty: the default list
+  // Accelerations and models, 0 off and 1 on; empty: the defaults of sweep_axes().
+  std::vector<double> skipping, shading, preintegration;
   bool quiet = false;
 };
 

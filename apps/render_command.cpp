@@ -34,6 +34,7 @@ struct RenderOptions {
   std::optional<double> eye_separation, convergence;
   std::string skipping;  // on|off: overrides render.skipping
   std::string shading;   // on|off: overrides the scene's lighting (on without it: default coefficients)
+  std::string preintegration;  // on|off: overrides render.preintegration
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -44,6 +45,7 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
   if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
   if (!options.shading.empty()) scene.render.shading = options.shading == "on";
+  if (!options.preintegration.empty()) scene.render.preintegration = options.preintegration == "on";
   try {
     if (!options.stereo.empty()) scene.stereo.mode = parse_stereo_mode(options.stereo);
   } catch (const std::invalid_argument& e) {
@@ -172,6 +174,9 @@ Command add_render_command(CLI::App& app) {
                   "Stop a ray once its transmittance is below this (0: never)")
       ->check(CLI::Range(0.0, 0.999999));
   sub->add_option("--skipping", options->skipping, "Empty-space skipping, lossless (default: the scene's, on)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--preintegration", options->preintegration,
+                  "Pre-integrated transfer function (default: the scene's render.preintegration, off)")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--shading", options->shading, "Gradient shading (default: on when the scene has \"lighting\")")
       ->check(CLI::IsMember({"on", "off"}));

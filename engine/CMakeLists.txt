@@ -4,6 +4,7 @@ add_library(strata_engine STATIC
   brick_emptiness.cpp
   brick_partition.cpp
   macro_cells.cpp
+  preintegration.cpp
   camera.cpp
   coarse_cost_grid.cpp
   default_scene.cpp

@@ -1,5 +1,8 @@
 #include "macro_cells.hpp"
 
+#include "brick_partition.hpp"
+#include "preintegration.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -132,29 +135,70 @@ MacroCellGrid macro_cell_ranges(const Volume& volume, const BrickRegion& region)
   return {};
 }
 
-std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, std::span<const glm::vec4> table) {
-  // opaque_before[i]: table texels below i with sigma != 0, so a range of texels is checked in O(1).
-  int n = int(table.size());
-  std::vector<int> opaque_before(table.size() + 1, 0);
-  for (int i = 0; i < n; ++i) opaque_before[std::size_t(i) + 1] = opaque_before[std::size_t(i)] + (table[std::size_t(i)].w != 0.0f);
-  // The shader reads texels floor(x) and floor(x) + 1 at x = clamp(v, 0, 1) * (n - 1).
-  auto texel = [n](double v) { return int(std::floor(std::clamp(v, 0.0, 1.0) * double(n - 1))); };
-  // transfer_function_at in ray_cast.comp, in the same float operations: at a whole texel position
-  // the interpolation weight of the next texel is exactly 0 and its value does not matter.
-  float x = std::clamp(grid.zero_value, 0.0f, 1.0f) * float(n - 1);
-  int i = std::min(int(x), n - 2);
-  bool zero_empty = table[std::size_t(i)].w == 0.0f && (x - float(i) == 0.0f || table[std::size_t(i) + 1].w == 0.0f);
+namespace {
+
+// Point samples: transfer_function_at in ray_cast.comp reads texels floor(x) and floor(x) + 1 at
+// x = clamp(v, 0, 1) * (n - 1).
+class PointSampleTest {
+ public:
+  explicit PointSampleTest(std::span<const glm::vec4> table) : n_(int(table.size())), opaque_before_(table.size() + 1, 0) {
+    for (int i = 0; i < n_; ++i)
+      opaque_before_[std::size_t(i) + 1] = opaque_before_[std::size_t(i)] + (table[std::size_t(i)].w != 0.0f);
+  }
+  bool range_empty(double lo, double hi) const { return texels_empty(texel(lo) - 1, texel(hi) + 2); }
+  // The shader's float operations at v: at a whole texel position the next texel's weight is
+  // exactly 0 and its value does not matter.
+  bool value_empty(float v) const {
+    float x = std::clamp(v, 0.0f, 1.0f) * float(n_ - 1);
+    int i = std::min(int(x), n_ - 2);
+    return texels_empty(i, x - float(i) == 0.0f ? i : i + 1);
+  }
+
+ private:
+  int texel(double v) const { return int(std::floor(std::clamp(v, 0.0, 1.0) * double(n_ - 1))); }
+  bool texels_empty(int first, int last) const {
+    first = std::max(first, 0), last = std::min(last, n_ - 1);
+    return opaque_before_[std::size_t(last) + 1] == opaque_before_[std::size_t(first)];
+  }
+  int n_;
+  std::vector<int> opaque_before_;
+};
+
+// Pre-integrated segments: preintegrated_at in ray_cast.comp reads the 2 x 2 texels around
+// (front, back) * (n - 1); texel (i, j) has sigma 0 exactly when sigma is 0 between i and j.
+class SegmentTest {
+ public:
+  explicit SegmentTest(const TransferFunction& tf) : tf_(tf) {}
+  bool range_empty(double lo, double hi) const { return values_empty(texel(lo) - 1, texel(hi) + 2); }
+  bool value_empty(float v) const {
+    float x = std::clamp(v, 0.0f, 1.0f) * float(n_ - 1);
+    int i = std::min(int(x), n_ - 2);
+    return values_empty(i, x - float(i) == 0.0f ? i : i + 1);
+  }
+
+ private:
+  int texel(double v) const { return int(std::floor(std::clamp(v, 0.0, 1.0) * double(n_ - 1))); }
+  bool values_empty(int first, int last) const {
+    first = std::max(first, 0), last = std::min(last, n_ - 1);
+    return max_sigma_in(tf_, double(first) / double(n_ - 1), double(last) / double(n_ - 1)) == 0.0;
+  }
+  const TransferFunction& tf_;
+  int n_ = kPreintegrationTableSize;
+};
+
+}  // namespace
+
+std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, std::span<const glm::vec4> table,
+                                               const TransferFunction& tf) {
+  PointSampleTest point(table);
+  SegmentTest segment(tf);
+  bool zero_point = point.value_empty(grid.zero_value), zero_segment = segment.value_empty(grid.zero_value);
   std::vector<std::uint8_t> occupancy(grid.lo.size());
   for (std::size_t c = 0; c < occupancy.size(); ++c) {
-    if (grid.zero[c]) {
-      occupancy[c] = zero_empty ? 0 : 255;
-      continue;
-    }
-    int first = std::max(texel(grid.lo[c]) - 1, 0);
-    int last = std::min(texel(grid.hi[c]) + 2, n - 1);
-    bool empty = std::isfinite(grid.lo[c]) && std::isfinite(grid.hi[c]) &&
-                 opaque_before[std::size_t(last) + 1] == opaque_before[std::size_t(first)];
-    occupancy[c] = empty ? 0 : 255;
+    bool finite = std::isfinite(grid.lo[c]) && std::isfinite(grid.hi[c]);
+    bool empty_point = grid.zero[c] ? zero_point : finite && point.range_empty(grid.lo[c], grid.hi[c]);
+    bool empty_segment = grid.zero[c] ? zero_segment : finite && segment.range_empty(grid.lo[c], grid.hi[c]);
+    occupancy[c] = empty_point && empty_segment ? 0 : empty_point ? kEmptyForPointSamples : 255;
   }
   return occupancy;
 }

@@ -17,6 +17,7 @@
 
 #include "ray_cast_params.h"
 #include "ray_cast_setup.hpp"
+#include "transfer_function.hpp"
 #include "volume.hpp"
 
 namespace strata {
@@ -43,10 +44,15 @@ glm::ivec3 macro_cells(glm::ivec3 resident_size);
 // The grid of `region`'s resident box of `volume` (which holds the whole volume). Thread-safe.
 MacroCellGrid macro_cell_ranges(const Volume& volume, const BrickRegion& region);
 
-// 255 where a sample in the cell can have sigma > 0 in `table` (the GPU's kTransferTableSize texels),
-// 0 where every such sample has sigma exactly 0. A cell's value range is widened by one table texel
-// on each side, so values rounded in float by the shader's mapping still land on checked texels; a
-// cell of zero texels is checked at the exact table position of zero_value instead.
-std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, std::span<const glm::vec4> table);
+// Per cell: 0 where every sample in it has sigma exactly 0 both in `table` (the GPU's
+// kTransferTableSize texels) and in the pre-integrated table of `tf` (kPreintegrationTableSize^2,
+// whose texel between values a and b has sigma 0 exactly when sigma is 0 on all of [a, b]);
+// kEmptyForPointSamples where only the first holds; 255 where neither does. A cell's value range is
+// widened by one texel of each table on each side, so values rounded in float by the shader's mapping
+// still land on checked texels; a cell of zero texels is checked at the exact table positions of
+// zero_value instead.
+inline constexpr std::uint8_t kEmptyForPointSamples = 128;
+std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, std::span<const glm::vec4> table,
+                                               const TransferFunction& tf);
 
 }  // namespace strata

@@ -1,5 +1,7 @@
 #include "ray_cast_setup.hpp"
 
+#include "preintegration.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -104,6 +106,7 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
                                     settings.lighting.shininess));
   p.gradient_delta = v4(1.0 / glm::dvec3(resident), shading_epsilon2(volume));
   p.gradient_scale = v4(value_map.x / (2.0 * volume.spacing));
+  p.preintegration = glm::vec4(float(kPreintegrationTableSize - 1), 0.0f, 0.0f, 0.0f);
   p.cell_from_world = v4(glm::dvec3(resident) / (double(STRATA_MACRO_CELL_SIZE) * (resident_hi - resident_lo)));
   return p;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "optics.h"
+#include "preintegration.hpp"
 #include "shading.h"
 #include "rays.h"
 #include "ray_cast_setup.hpp"
@@ -72,6 +73,7 @@ struct RayMarcher {
   bool shading;
   glm::dvec4 lighting;
   double epsilon2;
+  bool preintegration;
 
   // The emission of the sample at voxel coordinate g, shaded as the GPU shades it (shading.h).
   glm::dvec3 emission(glm::dvec3 color, glm::dvec3 g, glm::dvec3 direction) const {
@@ -95,11 +97,16 @@ struct RayMarcher {
     double depth_error = 0.0;
     double transmittance = 1.0;
     double k_first = shared::lattice_index_of(t_enter, step);
+    double front = 0.0;  // pre-integration: the value at the segment's start
     for (double k = k_first; k < k_first + max_samples; k += 1.0) {
       glm::dvec2 segment = shared::lattice_segment(k, k_first, step, t_enter, t_exit);
-      glm::dvec3 p = ray.origin + shared::lattice_sample_t(k, step, t_enter, t_exit) * ray.direction;
-      glm::dvec3 g = (p - lo) / spacing - 0.5;
-      glm::dvec4 optical = tf.evaluate(grid.trilinear(g));
+      // Pre-integration: the segment's optics from the values at its ends, exactly integrated.
+      double at = preintegration ? segment.y : shared::lattice_sample_t(k, step, t_enter, t_exit);
+      glm::dvec3 g = (ray.origin + at * ray.direction - lo) / spacing - 0.5;
+      double value = grid.trilinear(g);
+      if (preintegration && k == k_first) front = grid.trilinear((ray.origin + segment.x * ray.direction - lo) / spacing - 0.5);
+      glm::dvec4 optical = preintegration ? strata::preintegrated(tf, front, value) : tf.evaluate(value);
+      front = value;
       shared::accumulate_segment(radiance, depth, depth_error, transmittance,
                                  emission(glm::dvec3(optical), g, ray.direction), optical.w, segment.y - segment.x);
       ++samples;
@@ -119,7 +126,7 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
                         termination_depth(settings.ert_transmittance), max_samples, settings.shading,
                         glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
                                    settings.lighting.shininess),
-                        shading_epsilon2(volume)};
+                        shading_epsilon2(volume), settings.preintegration};
   Image image(width, height);
   std::atomic<int> next_row{0};
   std::atomic<uint64_t> samples{0};

@@ -60,6 +60,7 @@ struct RenderSettings {
   glm::dvec4 background{0.0};        // straight (not premultiplied) RGBA, used when writing PNG
   bool skipping = true;              // empty-space skipping: lossless (bit-identical images), so on by default
   bool shading = false;              // gradient shading; on when the scene has "lighting"
+  bool preintegration = false;       // pre-integrated transfer function over each segment's value ramp
   Lighting lighting;
 };
 

@@ -341,7 +341,7 @@ bool parse_switch(const Reader& r, const json& j, const char* key, const std::st
 }
 
 RenderSettings parse_render(const Reader& r, const json& j) {
-  r.allow_keys(j, "render", {"step", "ert_transmittance", "background", "skipping"});
+  r.allow_keys(j, "render", {"step", "ert_transmittance", "background", "skipping", "preintegration"});
   RenderSettings render;
   if (j.contains("step")) render.step = r.positive(j["step"], "render.step");
   if (j.contains("ert_transmittance"))
@@ -352,6 +352,7 @@ RenderSettings parse_render(const Reader& r, const json& j) {
       render.background[int(i)] = r.in_range(b[i], index("render.background", i), 0.0, 1.0);
   }
   render.skipping = parse_switch(r, j, "skipping", "render.skipping", render.skipping);
+  render.preintegration = parse_switch(r, j, "preintegration", "render.preintegration", render.preintegration);
   return render;
 }
 

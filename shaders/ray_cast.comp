@@ -16,13 +16,17 @@ layout(constant_id = 0) const bool kBricked = true;
 layout(constant_id = 1) const bool kSkipping = false;
 // Gradient shading (the scene's "lighting"): off, the pipeline has no gradient fetches or lighting.
 layout(constant_id = 2) const bool kShading = false;
+// Pre-integration (render.preintegration): a segment's optics from the values at its two ends.
+layout(constant_id = 3) const bool kPreintegration = false;
 
 layout(binding = 0) uniform sampler3D volume;
 layout(binding = 1) uniform sampler1D transfer_function;
 layout(binding = 2, std140) uniform ParamsBlock { RayCastParams params; };
 layout(binding = 3, rgba32f) uniform writeonly image2D radiance_image;
 layout(binding = 4, std430) writeonly buffer SampleCounts { uint samples_per_workgroup[]; };
-layout(binding = 5) uniform sampler3D occupancy;  // per macro cell: 0 where every sample has sigma 0
+// Per macro cell: 0 where every segment has sigma 0, 0.5 where only point samples do (macro_cells.hpp).
+layout(binding = 5) uniform sampler3D occupancy;
+layout(binding = 6) uniform sampler2D preintegrated;  // x: front value, y: back value (preintegration.hpp)
 
 shared uint workgroup_samples;
 
@@ -34,6 +38,20 @@ vec4 transfer_function_at(float value) {
   int i = min(int(x), int(params.transfer.x) - 1);
   return mix(texelFetch(transfer_function, i, 0), texelFetch(transfer_function, i + 1, 0), x - float(i));
 }
+
+// Bilinear by hand from four fetches, for exact weights as in transfer_function_at: a cell of
+// zero-valued texels then reads texel (0, 0) alone, which is what lets it be skipped.
+vec4 preintegrated_at(float front, float back) {
+  vec2 x = clamp(vec2(front, back), 0.0, 1.0) * params.preintegration.x;
+  ivec2 i = min(ivec2(x), ivec2(int(params.preintegration.x) - 1));
+  vec2 f = x - vec2(i);
+  vec4 low = mix(texelFetch(preintegrated, i, 0), texelFetch(preintegrated, i + ivec2(1, 0), 0), f.x);
+  vec4 high = mix(texelFetch(preintegrated, i + ivec2(0, 1), 0), texelFetch(preintegrated, i + ivec2(1, 1), 0), f.x);
+  return mix(low, high, f.y);
+}
+
+vec3 texture_coordinate(vec3 p) { return (p - params.texture_lo.xyz) * params.texel_from_world.xyz; }
+float value_at(vec3 u) { return textureLod(volume, u, 0.0).r * params.lattice.z + params.lattice.w; }
 
 // Six more fetches a sample: central differences of the filtered field (shading.h).
 vec3 gradient_at(vec3 u) {
@@ -56,6 +74,7 @@ struct March {
   float depth_error;
   float transmittance;
   float segment_start;
+  float front;  // pre-integration: the value at segment_start
   float k;
   uint samples;
 };
@@ -70,9 +89,12 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
   // A sample of another brick weighs nothing. Branch-free: lavapipe runs a divergent branch around a
   // texture fetch slower than the fetch itself.
   bool mine = !kBricked || owned(p);
-  vec3 u = (p - params.texture_lo.xyz) * params.texel_from_world.xyz;
-  float value = textureLod(volume, u, 0.0).r * params.lattice.z + params.lattice.w;
-  vec4 optical = transfer_function_at(value);
+  // Pre-integration reads the field at the segment's end (its start is the previous end): still one
+  // fetch a sample, and the same points in every brick. The ownership stays with the lattice point.
+  vec3 u = texture_coordinate(kPreintegration ? o + segment_end * d : p);
+  float value = value_at(u);
+  vec4 optical = kPreintegration ? preintegrated_at(m.front, value) : transfer_function_at(value);
+  m.front = value;
   // A sample of sigma 0 adds nothing, shaded or not: its six gradient fetches are skipped.
   if (kShading && optical.a > 0.0)
     optical.rgb = shade_blinn_phong(optical.rgb, gradient_at(u), d, params.lighting, params.gradient_delta.w);
@@ -87,18 +109,21 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
 // How many samples from m.k on can be skipped: those before the ray leaves the macro cell of sample
 // m.k's point when that cell is empty (engine/macro_cells.hpp), else 0. The count is exact up to the
 // float rounding of the cell's exit, which the cells' half-voxel margin absorbs.
+// With pre-integration a segment is skipped when both its ends lie in the empty cell: the cell of the
+// segment's start, up to the last segment ending before the ray leaves it.
 float empty_run(March m, vec3 o, vec3 d, float t_enter, float t_exit, float k_last) {
   float step = params.lattice.x;
   vec3 scale = params.cell_from_world.xyz;
-  vec3 p = o + lattice_sample_t(m.k, step, t_enter, t_exit) * d;
+  vec3 p = o + (kPreintegration ? m.segment_start : lattice_sample_t(m.k, step, t_enter, t_exit)) * d;
   vec3 cell = clamp(floor((p - params.texture_lo.xyz) * scale), vec3(0.0), params.cells.xyz - 1.0);
-  if (texelFetch(occupancy, ivec3(cell), 0).r != 0.0) return 0.0;
+  if (texelFetch(occupancy, ivec3(cell), 0).r > (kPreintegration ? 0.25 : 0.75)) return 0.0;
   vec3 c0 = (o - params.texture_lo.xyz) * scale;
   vec3 dc = d * scale;
   vec3 far_plane = cell + vec3(greaterThan(dc, vec3(0.0)));
   vec3 t_planes = mix((far_plane - c0) / dc, vec3(3.0e38), equal(dc, vec3(0.0)));
   float t_cell_exit = min(t_planes.x, min(t_planes.y, t_planes.z));
-  return max(min(floor(t_cell_exit / step), k_last) - m.k + 1.0, 0.0);
+  float last = kPreintegration ? floor(t_cell_exit / step - 0.5) : floor(t_cell_exit / step);
+  return max(min(last, k_last) - m.k + 1.0, 0.0);
 }
 
 // Passes n >= 4 samples of sigma 0 without taking them, leaving the march exactly as taking them
@@ -108,9 +133,11 @@ float empty_run(March m, vec3 o, vec3 d, float t_enter, float t_exit, float k_la
 // within two updates (the first leaves the exact rounding error of the sum, which the second cannot
 // change by more than one tie), so four updates are as good as n; test_optics.cpp checks this.
 // Returns false once the ray is done.
-bool skip_samples(inout March m, float n, float t_exit, float k_last) {
+bool skip_samples(inout March m, vec3 o, vec3 d, float n, float t_exit, float k_last) {
   m.segment_start = clamp(lattice_segment_end(m.k + n - 1.0, params.lattice.x), m.segment_start, t_exit);
   m.k += n;
+  // The value the last skipped segment would have left: fetched at the same float position.
+  if (kPreintegration) m.front = value_at(texture_coordinate(o + m.segment_start * d));
   float termination = params.lattice.y;
   for (int i = 0; i < 4; ++i)
     if (!ray_terminated(m.depth, termination))
@@ -134,7 +161,9 @@ vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
   // exit (the ownership test is exact; this range only bounds the work).
   float k = max(k_first, lattice_index_of(max(march_enter, t_enter), step) - 1.0);
   float k_last = min(lattice_index_of(t_exit, step), lattice_index_of(march_exit, step) + 1.0);
-  March m = March(vec3(0.0), 0.0, 0.0, 1.0, lattice_segment(k, k_first, step, t_enter, t_exit).x, k, 0u);
+  float start = lattice_segment(k, k_first, step, t_enter, t_exit).x;
+  float front = kPreintegration ? value_at(texture_coordinate(o + start * d)) : 0.0;
+  March m = March(vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
   // Four samples an iteration: llvmpipe ends a shader's loops after 65535 iterations in all (its guard
   // against runaway shaders), so one sample an iteration would cut rays of more than 65535 samples
   // short; ray_cast_setup.cpp refuses steps that need more than this loop allows.
@@ -143,7 +172,7 @@ vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
     if (kSkipping) {
       float n = empty_run(m, o, d, t_enter, t_exit, k_last);
       if (n >= 4.0) {
-        if (!skip_samples(m, n, t_exit, k_last)) break;
+        if (!skip_samples(m, o, d, n, t_exit, k_last)) break;
         continue;
       }
     }

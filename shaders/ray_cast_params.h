@@ -47,6 +47,7 @@ struct RayCastParams {
   vec4 lighting;      // shading: x ambient, y diffuse, z specular, w shininess (shading.h)
   vec4 gradient_delta;   // xyz: one voxel in texture coordinates per axis; w: epsilon^2 of shading.h
   vec4 gradient_scale;   // xyz: value scale / (2 spacing): texel differences to value per world unit
+  vec4 preintegration;   // x: n - 1 for the n x n pre-integrated table
 };
 
 #ifdef __cplusplus

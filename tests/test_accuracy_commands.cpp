@@ -33,8 +33,8 @@ nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(re
 TEST(BenchSweep, TinySweepWritesParsableFilesAndErrorFallsWithTheStep) {
   testing::TempDir dir;
   std::string scene = std::string(STRATA_SOURCE_DIR) + "/scenes/default.json";
-  ASSERT_EQ(run("bench sweep --scenes " + scene + " --size 32 --steps 0.5,4 --ert 0 --frames 1 --quiet --out " +
-                dir.path().string()),
+  ASSERT_EQ(run("bench sweep --scenes " + scene + " --size 32 --steps 0.5,4 --ert 0 --shading 0,1 --preintegration 0 " +
+                "--frames 1 --quiet --out " + dir.path().string()),
             0);
   nlohmann::json results = read_json(dir.path() / "results.json");
   ASSERT_EQ(results["scenes"].size(), 1u);

@@ -406,6 +406,9 @@ TEST(Scene, LightingTurnsShadingOn) {
 TEST(Scene, SkippingIsOnUnlessTheSceneTurnsItOff) {
   EXPECT_TRUE(parse(with(R"("render": {"step": 0.5})")).render.skipping);
   EXPECT_FALSE(parse(with(R"("render": {"skipping": false})")).render.skipping);
+  EXPECT_FALSE(parse(with(R"("render": {"step": 0.5})")).render.preintegration);
+  EXPECT_TRUE(parse(with(R"("render": {"preintegration": true})")).render.preintegration);
+  EXPECT_INPUT_ERROR(with(R"("render": {"preintegration": "on"})"), "render.preintegration: must be true or false");
 }
 
 void expect_same_scene(const Scene& a, const Scene& b) {

@@ -100,6 +100,14 @@ TEST_F(Skipping, StereoPairOfBricksIsBitIdentical) {
   expect_lossless(scene, 2, eyes);
 }
 
+TEST_F(Skipping, PreintegratedBricksAreBitIdentical) {
+  Scene scene = testing::marschner_lobb_scene(48, 64);
+  scene.render.preintegration = true;
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  auto [with, without] = expect_lossless(scene, 3, std::span(&rays, 1));
+  EXPECT_LT(with, without);
+}
+
 // An eye inside the volume, in empty space: rays start in an empty cell.
 TEST_F(Skipping, EyeInsideEmptySpaceIsBitIdentical) {
   Scene scene = sparse_scene();

@@ -9,6 +9,7 @@
 
 #include "embedded_shaders.hpp"
 #include "macro_cells.hpp"
+#include "preintegration.hpp"
 #include "vulkan/brick_texels.hpp"
 #include "vulkan/compute_pipeline.hpp"
 #include "vulkan/vk_check.hpp"
@@ -45,13 +46,16 @@ struct RayCaster::ResidentBrick {
 
 RayCaster::RayCaster(vk::Device& device, const TransferFunction& transfer_function, RayCastProgram program,
                      VolumeStorage storage)
-    : device_(device), storage_(storage), program_(program), transfer_(device) {
+    : device_(device), storage_(storage), program_(program), transfer_function_(transfer_function), transfer_(device) {
   table_ = transfer_function.table(kTransferTableSize);
   const std::vector<glm::vec4>& table = table_;
   transfer_image_ = vk::Image(device, {VK_IMAGE_TYPE_1D, VK_FORMAT_R32G32B32A32_SFLOAT,
                                        {uint32_t(kTransferTableSize), 1, 1},
                                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
   vk::upload_image(device, transfer_image_, std::as_bytes(std::span(table)));
+  // Every pipeline declares the pre-integrated table, so its binding always needs an image: a 2 x 2
+  // stand-in until a render asks for pre-integration (ensure_preintegration).
+  create_preintegration_image(std::vector<glm::vec4>(4, glm::vec4(0.0f)), 2);
 
   VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   sampler.magFilter = sampler.minFilter = VK_FILTER_LINEAR;
@@ -75,10 +79,12 @@ RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFun
 
 RayCaster::~RayCaster() = default;
 
-// Bindings: volume, transfer function, parameters, output image, per-workgroup sample counts, occupancy.
+// Bindings: volume, transfer function, parameters, output image, per-workgroup sample counts, occupancy,
+// pre-integrated transfer function.
 constexpr VkDescriptorType kBindings[] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                                           VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                           VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                          VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                                           VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
 
 void RayCaster::create_pipelines(RayCastProgram) {
@@ -92,10 +98,14 @@ VkPipeline RayCaster::pipeline(unsigned variant) {
   if (pipeline.get() != VK_NULL_HANDLE) return pipeline.get();
   bool renderer = program_ == RayCastProgram::emission_absorption;
   std::span<const uint32_t> code = renderer ? shaders::ray_cast() : shaders::sampling_loop();
-  VkBool32 constants[] = {variant & 1u, (variant >> 1) & 1u, (variant >> 2) & 1u};
-  VkSpecializationMapEntry entries[3];
-  for (uint32_t i = 0; i < 3; ++i) entries[i] = {i, uint32_t(i * sizeof(VkBool32)), sizeof(VkBool32)};
-  VkSpecializationInfo specialization{3, entries, sizeof(constants), constants};
+  constexpr uint32_t kConstants = 4;
+  VkBool32 constants[kConstants];
+  VkSpecializationMapEntry entries[kConstants];
+  for (uint32_t i = 0; i < kConstants; ++i) {
+    constants[i] = (variant >> i) & 1u;
+    entries[i] = {i, uint32_t(i * sizeof(VkBool32)), sizeof(VkBool32)};
+  }
+  VkSpecializationInfo specialization{kConstants, entries, sizeof(constants), constants};
   pipeline = vk::make_compute_pipeline(device_.get(), pipeline_layout_.get(), code,
                                        renderer ? &specialization : nullptr);
   return pipeline.get();
@@ -113,6 +123,30 @@ VkWriteDescriptorSet descriptor_write(VkDescriptorSet set, uint32_t binding, VkD
 }
 
 }  // namespace
+
+void RayCaster::create_preintegration_image(const std::vector<glm::vec4>& texels, int n) {
+  preintegration_image_ = vk::Image(device_, {VK_IMAGE_TYPE_2D, VK_FORMAT_R32G32B32A32_SFLOAT,
+                                              {uint32_t(n), uint32_t(n), 1},
+                                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+  vk::upload_image(device_, preintegration_image_, std::as_bytes(std::span(texels)));
+}
+
+// The table costs about 120 ms to build and 16 MiB, so only casters that render with it pay. Called
+// between frames: the renderer waits for each frame, so no pending dispatch reads the old set.
+void RayCaster::ensure_preintegration() {
+  if (preintegration_ready_) return;
+  preintegration_ready_ = true;
+  create_preintegration_image(preintegration_table(transfer_function_), kPreintegrationTableSize);
+  for (const auto& brick : bricks_)
+    for (const BrickSlot& slot : brick->slots) write_preintegration_descriptor(slot);
+}
+
+void RayCaster::write_preintegration_descriptor(const BrickSlot& slot) {
+  VkDescriptorImageInfo table{sampler_.get(), preintegration_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkWriteDescriptorSet write = descriptor_write(slot.set, 6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
+  write.pImageInfo = &table;
+  vkUpdateDescriptorSets(device_.get(), 1, &write, 0, nullptr);
+}
 
 int RayCaster::add_brick(const Volume& volume, const BrickRegion& region) {
   int handle = add_brick(volume, region, 1);
@@ -147,15 +181,19 @@ int RayCaster::add_brick(const Volume& volume, const BrickRegion& region, int sl
     VkDescriptorImageInfo transfer{sampler_.get(), transfer_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorBufferInfo params{params_.get(), 0, VK_WHOLE_SIZE};
     VkDescriptorImageInfo occupancy{sampler_.get(), slot.occupancy.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorImageInfo preintegrated{sampler_.get(), preintegration_image_.view(),
+                                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkWriteDescriptorSet writes[] = {descriptor_write(slot.set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
                                      descriptor_write(slot.set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
                                      descriptor_write(slot.set, 2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER),
-                                     descriptor_write(slot.set, 5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER)};
+                                     descriptor_write(slot.set, 5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
+                                     descriptor_write(slot.set, 6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER)};
     writes[0].pImageInfo = &volume_info;
     writes[1].pImageInfo = &transfer;
     writes[2].pBufferInfo = &params;
     writes[3].pImageInfo = &occupancy;
-    vkUpdateDescriptorSets(device_.get(), 4, writes, 0, nullptr);
+    writes[4].pImageInfo = &preintegrated;
+    vkUpdateDescriptorSets(device_.get(), 5, writes, 0, nullptr);
     // A brick added after the first frame (moved from a failed device) needs the current output too.
     if (output_image_.get() != VK_NULL_HANDLE) write_output_descriptors(slot);
   }
@@ -207,7 +245,8 @@ vk::SyncPoint RayCaster::upload(int brick_handle, int slot_index, const Volume& 
 // queue's timeline, so one wait covers both. Its cost is a pass over the resident voxels.
 vk::SyncPoint RayCaster::upload_occupancy(const ResidentBrick& brick, BrickSlot& slot, const Volume& volume,
                                           const vk::SyncPoint& last_read) {
-  std::vector<std::uint8_t> occupancy = classify_macro_cells(macro_cell_ranges(volume, brick.region), table_);
+  std::vector<std::uint8_t> occupancy = classify_macro_cells(macro_cell_ranges(volume, brick.region), table_,
+                                                                transfer_function_);
   glm::ivec3 cells = macro_cells(brick.region.resident_hi - brick.region.resident_lo);
   std::size_t slice = std::size_t(cells.x) * std::size_t(cells.y);
   return transfer_.upload(
@@ -227,7 +266,8 @@ vk::UploadStats RayCaster::upload_stats() const {
 // timings measure rendering alone.
 unsigned RayCaster::pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const {
   bool whole = brick.region.voxels_lo == glm::ivec3(0) && brick.region.voxels_hi == brick.info.dims;
-  return (whole ? 0u : 1u) | (settings.skipping ? 2u : 0u) | (settings.shading ? 4u : 0u);
+  return (whole ? 0u : 1u) | (settings.skipping ? 2u : 0u) | (settings.shading ? 4u : 0u) |
+         (settings.preintegration ? 8u : 0u);
 }
 
 void RayCaster::warm_up(int brick, int slot) { warm_up(brick, slot, RenderSettings{}); }
@@ -330,6 +370,7 @@ std::vector<PartialImage> RayCaster::render_partials(int brick_handle, int slot_
                                                      std::span<const CameraRays> eyes, int width, int height,
                                                      std::span<const Rect> footprints,
                                                      const RenderSettings& settings, FrameTimings* timings) {
+  if (settings.preintegration) ensure_preintegration();
   warm_up(brick_handle, slot_index, settings);
   ResidentBrick* resident;
   {

@@ -88,11 +88,15 @@ class RayCaster {
   struct BrickSlot;
   struct ResidentBrick;
   void create_pipelines(RayCastProgram program);
-  // Bits of the specialization constants a render needs: bit 0 bricked, bit 1 skipping, bit 2 shading.
+  // Bits of the specialization constants a render needs: bit 0 bricked, bit 1 skipping, bit 2 shading,
+  // bit 3 pre-integration.
   unsigned pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const;
   VkPipeline pipeline(unsigned variant);
   void ensure_output(int width, int height);
   void write_output_descriptors(const BrickSlot& slot);
+  void create_preintegration_image(const std::vector<glm::vec4>& texels, int n);
+  void ensure_preintegration();
+  void write_preintegration_descriptor(const BrickSlot& slot);
   void record(VkPipeline pipeline, const BrickSlot& slot, std::span<const Rect> footprints, bool acquire);
   vk::SyncPoint upload_occupancy(const ResidentBrick& brick, BrickSlot& slot, const Volume& volume,
                                  const vk::SyncPoint& last_read);
@@ -104,13 +108,16 @@ class RayCaster {
   vk::Owned<VkDescriptorSetLayout> set_layout_;
   vk::Owned<VkPipelineLayout> pipeline_layout_;
   // By pipeline_variant(), created at first use: a scene pays only for the variants it renders with.
-  static constexpr unsigned kVariants = 8;
+  static constexpr unsigned kVariants = 16;
   RayCastProgram program_;
   vk::Owned<VkPipeline> pipelines_[kVariants];
   bool warmed_up_[kVariants] = {};
   // The GPU transfer-function table, kept for classifying macro cells at upload (read-only after
   // construction, so uploader threads may read it).
   std::vector<glm::vec4> table_;
+  TransferFunction transfer_function_;
+  vk::Image preintegration_image_;  // 2D, kPreintegrationTableSize^2 (preintegration.hpp) once ready
+  bool preintegration_ready_ = false;
   vk::Buffer params_;
   std::vector<std::unique_ptr<ResidentBrick>> bricks_;
   // Sized for the largest image rendered so far; a footprint uses its top-left corner.
