@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <iostream>
+#include <map>
+#include <tuple>
 
 #include "commands.hpp"
 #include "render_report.hpp"
@@ -55,16 +57,28 @@ SceneResult sweep_scene(vk::Device& device, const SweepScene& s, const SweepOpti
   SceneResult result{s.name, s.file.string(), s.scene.width, s.scene.height,
                      std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z})};
   if (!options.quiet) std::cerr << "bench sweep: " << s.name << ", " << s.scene.width << "x" << s.scene.height << "\n";
-  Image reference = cached_reference(s, volume, options.out, result);
-  if (!options.quiet)
-    std::cerr << "  reference: step " << result.reference_step << ", "
-              << (result.reference_ms > 0 ? std::to_string(int(result.reference_ms)) + " ms" : "from the cache") << "\n";
   std::vector<SweepAxis> axes = sweep_axes(options);
+  // One reference per combination of the axes that change the model, rendered when first needed.
+  std::map<std::vector<double>, Image> references;
+  auto reference_for = [&](const std::vector<double>& values) -> const Image& {
+    SweepScene model = s;
+    std::vector<double> key;
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      if (axes[a].changes_reference) key.push_back(values[a]), axes[a].apply(model.scene.render, volume, values[a]);
+    auto found = references.find(key);
+    if (found != references.end()) return found->second;
+    Image& reference = references[key] = cached_reference(model, volume, options.out, result);
+    if (!options.quiet)
+      std::cerr << "  reference: step " << result.reference_step << ", "
+                << (result.reference_ms > 0 ? std::to_string(int(result.reference_ms)) + " ms" : "from the cache") << "\n";
+    return reference;
+  };
   std::vector<std::vector<double>> settings = combinations(axes);
   RayCaster caster(device, volume, s.scene.transfer_function);  // compiles the pipeline, outside the timings
   CameraRays rays = camera_rays(s.scene.camera, s.scene.width, s.scene.height);
   Progress progress("  settings", int(settings.size()), options.quiet);
   for (std::size_t i = 0; i < settings.size(); ++i) {
+    const Image& reference = reference_for(settings[i]);
     result.measurements.push_back(measure(caster, s, volume, rays, axes, settings[i], frames, reference));
     const Measurement& m = result.measurements.back();
     progress.update(int(i + 1), std::to_string(int(m.frame_ms)) + " ms, rmse " + std::to_string(m.linear.rmse));
@@ -99,12 +113,24 @@ std::vector<SweepAxis> sweep_axes(const SweepOptions& options) {
   if (steps.empty()) steps = {0.25, 0.5, 1, 2, 4};
   if (options.steps.empty() && options.quick) steps.pop_back();
   std::vector<double> ert = options.ert.empty() ? std::vector<double>{0.0, 1e-3, 1e-2} : options.ert;
+  auto or_default = [](const std::vector<double>& given, std::vector<double> fallback) {
+    return given.empty() ? fallback : given;
+  };
   return {
       {"step_voxels", steps,
        [](RenderSettings& s, const Volume& v, double x) {
          s.step = x * std::min({v.spacing.x, v.spacing.y, v.spacing.z});
        }},
       {"ert_transmittance", ert, [](RenderSettings& s, const Volume&, double x) { s.ert_transmittance = x; }},
+      // Lossless: the error columns of 0 and 1 agree exactly; the frame times show the speed-up.
+      {"skipping", or_default(options.skipping, {0, 1}),
+       [](RenderSettings& s, const Volume&, double x) { s.skipping = x != 0.0; }},
+      // On (--shading 0,1) with the scene's lighting or the default coefficients, each value against
+      // its own reference. Default off: it is a model, not an accuracy setting.
+      {"shading", or_default(options.shading, {0}),
+       [](RenderSettings& s, const Volume&, double x) { s.shading = x != 0.0; }, true},
+      {"preintegration", or_default(options.preintegration, {0, 1}),
+       [](RenderSettings& s, const Volume&, double x) { s.preintegration = x != 0.0; }},
   };
 }
 
@@ -134,6 +160,12 @@ Command add_bench_sweep(CLI::App& bench) {
   sub->add_option("--ert", options->ert, "Early-termination transmittances, comma-separated (0: off)")
       ->delimiter(',')
       ->check(CLI::Range(0.0, 0.999999));
+  for (auto [flag, values, what] : {std::tuple{"--skipping", &options->skipping, "Empty-space skipping"},
+                                    std::tuple{"--shading", &options->shading, "Gradient shading"},
+                                    std::tuple{"--preintegration", &options->preintegration, "Pre-integration"}})
+    sub->add_option(flag, *values, std::string(what) + " values, comma-separated 0 and 1 (default: see docs/accuracy.md)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({0.0, 1.0}));
   sub->add_flag("--quiet", options->quiet, "No progress, only notes about skipped scenes and errors");
   return {sub, [options] { return sweep::run_sweep(*options); }};
 }

@@ -37,6 +37,9 @@ struct RenderOptions {
   int radix_k = 4;
   std::string stereo;
   std::optional<double> eye_separation, convergence;
+  std::string skipping;  // on|off: overrides render.skipping
+  std::string shading;   // on|off: overrides the scene's lighting (on without it: default coefficients)
+  std::string preintegration;  // on|off: overrides render.preintegration
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -45,6 +48,9 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.height) scene.height = *options.height;
   if (options.step) scene.render.step = *options.step;
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
+  if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
+  if (!options.shading.empty()) scene.render.shading = options.shading == "on";
+  if (!options.preintegration.empty()) scene.render.preintegration = options.preintegration == "on";
   try {
     if (!options.stereo.empty()) scene.stereo.mode = parse_stereo_mode(options.stereo);
   } catch (const std::invalid_argument& e) {
@@ -215,6 +221,13 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--ert-transmittance", options->ert_transmittance,
                   "Stop a ray once its transmittance is below this (0: never)")
       ->check(CLI::Range(0.0, 0.999999));
+  sub->add_option("--skipping", options->skipping, "Empty-space skipping, lossless (default: the scene's, on)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--preintegration", options->preintegration,
+                  "Pre-integrated transfer function (default: the scene's render.preintegration, off)")
+      ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--shading", options->shading, "Gradient shading (default: on when the scene has \"lighting\")")
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--frames", options->frames,
                   "Frames to render: a count (frame i shows time step i mod T; of a static volume, repeats for "
                   "timing) or 'all' (every time step once; --out then needs a pattern such as frames/%04d.exr)");

@@ -1,5 +1,7 @@
 #include "ray_cast_setup.hpp"
 
+#include "preintegration.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -36,6 +38,11 @@ void check_lattice_range(const Volume& volume, const CameraRays& rays, double st
 
 double termination_depth(double ert_transmittance) {
   return ert_transmittance > 0.0 ? -std::log(ert_transmittance) : kUnbounded;
+}
+
+double shading_epsilon2(const Volume& volume) {
+  double epsilon = 1e-3 / std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z});
+  return epsilon * epsilon;
 }
 
 BrickRegion whole_volume_region(const Volume& volume) {
@@ -92,6 +99,15 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
                                    value_map.y));
   p.transfer = glm::vec4(float(kTransferTableSize - 1), 0.0f, 0.0f, 0.0f);
   p.image = glm::ivec4(width, height, int(eyes.size()), footprints[0].height);
+  glm::ivec3 resident = region.resident_hi - region.resident_lo;
+  glm::ivec3 cells = (resident + STRATA_MACRO_CELL_SIZE - 1) / STRATA_MACRO_CELL_SIZE;
+  p.cells = glm::vec4(glm::max(cells, glm::ivec3(1)), 0.0f);
+  p.lighting = glm::vec4(glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
+                                    settings.lighting.shininess));
+  p.gradient_delta = v4(1.0 / glm::dvec3(resident), shading_epsilon2(volume));
+  p.gradient_scale = v4(value_map.x / (2.0 * volume.spacing));
+  p.preintegration = glm::vec4(float(kPreintegrationTableSize - 1), 0.0f, 0.0f, 0.0f);
+  p.cell_from_world = v4(glm::dvec3(resident) / (double(STRATA_MACRO_CELL_SIZE) * (resident_hi - resident_lo)));
   return p;
 }
 

@@ -333,8 +333,15 @@ void parse_image(const Reader& r, const json& j, Scene& scene) {
   if (j.contains("height")) scene.height = r.integer(j["height"], "image.height", 1, 16384);
 }
 
+// An on/off key: true or false.
+bool parse_switch(const Reader& r, const json& j, const char* key, const std::string& path, bool fallback) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_boolean()) r.fail(path, "must be true or false");
+  return j[key].get<bool>();
+}
+
 RenderSettings parse_render(const Reader& r, const json& j) {
-  r.allow_keys(j, "render", {"step", "ert_transmittance", "background"});
+  r.allow_keys(j, "render", {"step", "ert_transmittance", "background", "skipping", "preintegration"});
   RenderSettings render;
   if (j.contains("step")) render.step = r.positive(j["step"], "render.step");
   if (j.contains("ert_transmittance"))
@@ -344,7 +351,21 @@ RenderSettings parse_render(const Reader& r, const json& j) {
     for (std::size_t i = 0; i < 4; ++i)
       render.background[int(i)] = r.in_range(b[i], index("render.background", i), 0.0, 1.0);
   }
+  render.skipping = parse_switch(r, j, "skipping", "render.skipping", render.skipping);
+  render.preintegration = parse_switch(r, j, "preintegration", "render.preintegration", render.preintegration);
   return render;
+}
+
+// "lighting": the Blinn-Phong coefficients; its presence turns shading on.
+Lighting parse_lighting(const Reader& r, const json& j) {
+  r.expect_object(j, "lighting");
+  r.allow_keys(j, "lighting", {"ambient", "diffuse", "specular", "shininess"});
+  Lighting lighting;
+  if (j.contains("ambient")) lighting.ambient = r.in_range(j["ambient"], "lighting.ambient", 0.0, 1e3);
+  if (j.contains("diffuse")) lighting.diffuse = r.in_range(j["diffuse"], "lighting.diffuse", 0.0, 1e3);
+  if (j.contains("specular")) lighting.specular = r.in_range(j["specular"], "lighting.specular", 0.0, 1e3);
+  if (j.contains("shininess")) lighting.shininess = r.in_range(j["shininess"], "lighting.shininess", 1.0, 1e4);
+  return lighting;
 }
 
 StereoSettings parse_stereo(const Reader& r, const json& j) {
@@ -373,7 +394,7 @@ glm::dvec3 parse_spacing(const Reader& r, const json& j) {
 Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin) {
   Reader r(origin.string());
   if (!json.is_object()) r.fail("", std::string("expected a JSON object, got ") + json.type_name());
-  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render", "stereo"});
+  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render", "stereo", "lighting"});
   if (!json.contains("volume")) r.fail("volume", "missing (required)");
   Scene scene;
   scene.volume = parse_volume(r, json["volume"], origin);
@@ -385,6 +406,8 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   if (json.contains("image")) parse_image(r, json["image"], scene);
   if (json.contains("render")) scene.render = parse_render(r, json["render"]);
   if (json.contains("stereo")) scene.stereo = parse_stereo(r, json["stereo"]);
+  if (json.contains("lighting")) scene.render.lighting = parse_lighting(r, json["lighting"]);
+  scene.render.shading = json.contains("lighting");
   if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
     r.fail("stereo.mode", "stereo needs a perspective camera");
   return scene;
