@@ -131,6 +131,11 @@ std::vector<SweepAxis> sweep_axes(const SweepOptions& options) {
        [](RenderSettings& s, const Volume&, double x) { s.shading = x != 0.0; }, true},
       {"preintegration", or_default(options.preintegration, {0, 1}),
        [](RenderSettings& s, const Volume&, double x) { s.preintegration = x != 0.0; }},
+      // 0 linear, 1 cubic. The B-spline smooths the data, so each filter is compared with a reference
+      // that filters the same way: the error is the integration's, not the filter's (docs/optics.md
+      // compares the filters with the continuous signal).
+      {"filter", or_default(options.filter, {0}),
+       [](RenderSettings& s, const Volume&, double x) { s.filter = x != 0.0 ? Filter::cubic : Filter::linear; }, true},
   };
 }
 
@@ -162,7 +167,8 @@ Command add_bench_sweep(CLI::App& bench) {
       ->check(CLI::Range(0.0, 0.999999));
   for (auto [flag, values, what] : {std::tuple{"--skipping", &options->skipping, "Empty-space skipping"},
                                     std::tuple{"--shading", &options->shading, "Gradient shading"},
-                                    std::tuple{"--preintegration", &options->preintegration, "Pre-integration"}})
+                                    std::tuple{"--preintegration", &options->preintegration, "Pre-integration"},
+                                    std::tuple{"--filter", &options->filter, "Filter (0 linear, 1 cubic)"}})
     sub->add_option(flag, *values, std::string(what) + " values, comma-separated 0 and 1 (default: see docs/accuracy.md)")
         ->delimiter(',')
         ->check(CLI::IsMember({0.0, 1.0}));

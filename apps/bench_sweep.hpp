@@ -25,7 +25,7 @@ struct SweepOptions {
   std::vector<double> steps;  // in units of the smallest voxel spacing; empty: the default list
   std::vector<double> ert;    // early-termination transmittances; empty: the default list
   // Accelerations and models, 0 off and 1 on; empty: the defaults of sweep_axes().
-  std::vector<double> skipping, shading, preintegration;
+  std::vector<double> skipping, shading, preintegration, filter;  // filter: 0 linear, 1 cubic
   bool quiet = false;
 };
 

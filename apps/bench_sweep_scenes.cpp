@@ -45,6 +45,7 @@ std::string file_text(const fs::path& path) {
 fs::path cache_path(const SweepScene& s, const fs::path& out) {
   std::string key = file_text(s.file) + "|" + std::to_string(s.scene.width) + "x" + std::to_string(s.scene.height);
   if (s.scene.render.shading) key += "|shading";
+  if (s.scene.render.filter == Filter::cubic) key += "|cubic";
   std::ostringstream name;
   name << s.name << "-" << s.scene.width << "x" << s.scene.height << "-" << std::hex << std::setw(16)
        << std::setfill('0') << std::hash<std::string>{}(key) << ".exr";

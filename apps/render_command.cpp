@@ -35,6 +35,7 @@ struct RenderOptions {
   std::string skipping;  // on|off: overrides render.skipping
   std::string shading;   // on|off: overrides the scene's lighting (on without it: default coefficients)
   std::string preintegration;  // on|off: overrides render.preintegration
+  std::string filter;          // linear|cubic: overrides render.filter
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -46,6 +47,7 @@ Scene prepared_scene(const RenderOptions& options) {
   if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
   if (!options.shading.empty()) scene.render.shading = options.shading == "on";
   if (!options.preintegration.empty()) scene.render.preintegration = options.preintegration == "on";
+  if (!options.filter.empty()) scene.render.filter = options.filter == "cubic" ? Filter::cubic : Filter::linear;
   try {
     if (!options.stereo.empty()) scene.stereo.mode = parse_stereo_mode(options.stereo);
   } catch (const std::invalid_argument& e) {
@@ -178,6 +180,8 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--preintegration", options->preintegration,
                   "Pre-integrated transfer function (default: the scene's render.preintegration, off)")
       ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--filter", options->filter, "Voxel filter: linear, or cubic (tricubic B-spline; default: the scene's)")
+      ->check(CLI::IsMember({"linear", "cubic"}));
   sub->add_option("--shading", options->shading, "Gradient shading (default: on when the scene has \"lighting\")")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--frames", options->frames, "Render this many frames (for timing)")->check(CLI::Range(1, 100000));

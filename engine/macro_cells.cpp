@@ -11,9 +11,9 @@
 namespace strata {
 namespace {
 
-// The voxels [first, last] samples in cell c read, clamped to n voxels.
+// The voxels [first, last] samples in cell c read with either filter, clamped to n voxels.
 std::pair<int, int> cell_voxels(int c, int n) {
-  return {std::max(c * kMacroCellSize - 1, 0), std::min((c + 1) * kMacroCellSize, n - 1)};
+  return {std::max(c * kMacroCellSize - 2, 0), std::min((c + 1) * kMacroCellSize + 1, n - 1)};
 }
 
 // Raw voxel values of one type as ordered keys: min/max run on the stored values, and only the cells'

@@ -5,8 +5,9 @@
 //
 // Macro cell c (per axis) covers texel coordinates [c M, (c + 1) M) of the resident box (M =
 // STRATA_MACRO_CELL_SIZE; texel coordinate = voxel index + 1/2). A trilinear sample there reads voxels
-// c M - 1 .. (c + 1) M, and those are the voxels the cell's range covers (clamped to the box, as
-// clamp-to-edge does). The nearest voxel boundary a sample's neighbourhood changes at is half a voxel
+// c M - 1 .. (c + 1) M, a tricubic B-spline sample one more on each side, c M - 2 .. (c + 1) M + 1:
+// those are the voxels the cell's range covers (clamped to the box, as clamp-to-edge does). Both
+// filters are convex combinations of the voxels they read, so the range bounds every sample. The nearest voxel boundary a sample's neighbourhood changes at is half a voxel
 // from the cell's faces, so the shader's and the sampler's float rounding of positions never reads a
 // voxel outside the range.
 #include <cstdint>

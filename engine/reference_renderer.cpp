@@ -46,6 +46,30 @@ struct VoxelGrid {
     double c11 = lerp(at(i[0], j[1], j[2]), at(j[0], j[1], j[2]), f[0]);
     return lerp(lerp(c00, c10, f[1]), lerp(c01, c11, f[1]), f[2]);
   }
+
+  // The cubic B-spline over the 4^3 voxels around g, indices clamped to the volume (what
+  // clamp-to-edge gives the GPU's eight linear fetches).
+  double tricubic(glm::dvec3 g) const {
+    int first[3];
+    double w[3][4];
+    for (int a = 0; a < 3; ++a) {
+      double i = std::floor(g[a]), f = g[a] - i;
+      first[a] = int(i) - 1;
+      w[a][0] = (1.0 - f) * (1.0 - f) * (1.0 - f) / 6.0;
+      w[a][1] = (4.0 - 6.0 * f * f + 3.0 * f * f * f) / 6.0;
+      w[a][2] = (1.0 + 3.0 * f + 3.0 * f * f - 3.0 * f * f * f) / 6.0;
+      w[a][3] = f * f * f / 6.0;
+    }
+    auto index = [&](int a, int k) { return std::clamp(first[a] + k, 0, dims[a] - 1); };
+    double sum = 0.0;
+    for (int z = 0; z < 4; ++z)
+      for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+          sum += w[0][x] * w[1][y] * w[2][z] * at(index(0, x), index(1, y), index(2, z));
+    return sum;
+  }
+
+  double filtered(glm::dvec3 g, Filter filter) const { return filter == Filter::cubic ? tricubic(g) : trilinear(g); }
 };
 
 // The integer types' full range maps to [0, 1] as UNORM does; int16 is offset by 32768.
@@ -74,6 +98,7 @@ struct RayMarcher {
   glm::dvec4 lighting;
   double epsilon2;
   bool preintegration;
+  Filter filter;
 
   // The emission of the sample at voxel coordinate g, shaded as the GPU shades it (shading.h).
   glm::dvec3 emission(glm::dvec3 color, glm::dvec3 g, glm::dvec3 direction) const {
@@ -82,8 +107,8 @@ struct RayMarcher {
     for (int a = 0; a < 3; ++a) {
       glm::dvec3 h(0.0);
       h[a] = 1.0;
-      forward[a] = grid.trilinear(g + h);
-      backward[a] = grid.trilinear(g - h);
+      forward[a] = grid.filtered(g + h, filter);
+      backward[a] = grid.filtered(g - h, filter);
     }
     glm::dvec3 gradient = shared::central_difference(forward, backward, 1.0 / (2.0 * spacing));
     return shared::shade_blinn_phong(color, gradient, direction, lighting, epsilon2);
@@ -103,8 +128,9 @@ struct RayMarcher {
       // Pre-integration: the segment's optics from the values at its ends, exactly integrated.
       double at = preintegration ? segment.y : shared::lattice_sample_t(k, step, t_enter, t_exit);
       glm::dvec3 g = (ray.origin + at * ray.direction - lo) / spacing - 0.5;
-      double value = grid.trilinear(g);
-      if (preintegration && k == k_first) front = grid.trilinear((ray.origin + segment.x * ray.direction - lo) / spacing - 0.5);
+      double value = grid.filtered(g, filter);
+      if (preintegration && k == k_first)
+        front = grid.filtered((ray.origin + segment.x * ray.direction - lo) / spacing - 0.5, filter);
       glm::dvec4 optical = preintegration ? strata::preintegrated(tf, front, value) : tf.evaluate(value);
       front = value;
       shared::accumulate_segment(radiance, depth, depth_error, transmittance,
@@ -126,7 +152,7 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
                         termination_depth(settings.ert_transmittance), max_samples, settings.shading,
                         glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
                                    settings.lighting.shininess),
-                        shading_epsilon2(volume), settings.preintegration};
+                        shading_epsilon2(volume), settings.preintegration, settings.filter};
   Image image(width, height);
   std::atomic<int> next_row{0};
   std::atomic<uint64_t> samples{0};
@@ -168,6 +194,17 @@ RenderSettings converged_settings(const Volume& volume, const RenderSettings& se
   converged.step = std::min(settings.step, finest);
   if (settings.ert_transmittance > 0.0) converged.ert_transmittance = std::min(settings.ert_transmittance, 1e-7);
   return converged;
+}
+
+double sample_tricubic(const Volume& volume, glm::dvec3 p) {
+  glm::dvec3 g = (p - volume.box_lo()) / volume.spacing - 0.5;
+  switch (volume.type) {
+    case VoxelType::uint8: return grid_of<uint8_t>(volume).tricubic(g);
+    case VoxelType::uint16: return grid_of<uint16_t>(volume).tricubic(g);
+    case VoxelType::int16: return grid_of<int16_t>(volume).tricubic(g);
+    case VoxelType::float32: return grid_of<float>(volume).tricubic(g);
+  }
+  return 0.0;
 }
 
 double sample_trilinear(const Volume& volume, glm::dvec3 p) {

@@ -29,5 +29,7 @@ RenderSettings converged_settings(const Volume& volume, const RenderSettings& se
 // Trilinear interpolation of the normalized voxel values at world position p, clamped to the edge as
 // a sampler with CLAMP_TO_EDGE does.
 double sample_trilinear(const Volume& volume, glm::dvec3 p);
+// The same with the tricubic B-spline (render.filter "cubic"), indices clamped to the volume.
+double sample_tricubic(const Volume& volume, glm::dvec3 p);
 
 }  // namespace strata

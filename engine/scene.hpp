@@ -54,6 +54,10 @@ struct Lighting {
   double shininess = 24.0;
 };
 
+// How the voxels are interpolated: trilinear, or the tricubic B-spline (8 linear fetches, smoother
+// and not interpolating: see docs/optics.md).
+enum class Filter { linear, cubic };
+
 struct RenderSettings {
   double step = 0.5;                 // world units between lattice samples
   double ert_transmittance = 1e-3;   // stop a ray once its transmittance falls below this; 0 disables
@@ -61,6 +65,7 @@ struct RenderSettings {
   bool skipping = true;              // empty-space skipping: lossless (bit-identical images), so on by default
   bool shading = false;              // gradient shading; on when the scene has "lighting"
   bool preintegration = false;       // pre-integrated transfer function over each segment's value ramp
+  Filter filter = Filter::linear;
   Lighting lighting;
 };
 

@@ -341,7 +341,7 @@ bool parse_switch(const Reader& r, const json& j, const char* key, const std::st
 }
 
 RenderSettings parse_render(const Reader& r, const json& j) {
-  r.allow_keys(j, "render", {"step", "ert_transmittance", "background", "skipping", "preintegration"});
+  r.allow_keys(j, "render", {"step", "ert_transmittance", "background", "skipping", "preintegration", "filter"});
   RenderSettings render;
   if (j.contains("step")) render.step = r.positive(j["step"], "render.step");
   if (j.contains("ert_transmittance"))
@@ -353,6 +353,12 @@ RenderSettings parse_render(const Reader& r, const json& j) {
   }
   render.skipping = parse_switch(r, j, "skipping", "render.skipping", render.skipping);
   render.preintegration = parse_switch(r, j, "preintegration", "render.preintegration", render.preintegration);
+  if (j.contains("filter")) {
+    std::string filter = r.string(j["filter"], "render.filter");
+    if (filter != "linear" && filter != "cubic")
+      r.fail("render.filter", "must be \"linear\" or \"cubic\", got \"" + filter + "\"");
+    render.filter = filter == "cubic" ? Filter::cubic : Filter::linear;
+  }
   return render;
 }
 

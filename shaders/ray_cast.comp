@@ -18,6 +18,8 @@ layout(constant_id = 1) const bool kSkipping = false;
 layout(constant_id = 2) const bool kShading = false;
 // Pre-integration (render.preintegration): a segment's optics from the values at its two ends.
 layout(constant_id = 3) const bool kPreintegration = false;
+// The tricubic B-spline filter (render.filter "cubic"): eight trilinear fetches a sample instead of one.
+layout(constant_id = 4) const bool kCubic = false;
 
 layout(binding = 0) uniform sampler3D volume;
 layout(binding = 1) uniform sampler1D transfer_function;
@@ -51,15 +53,38 @@ vec4 preintegrated_at(float front, float back) {
 }
 
 vec3 texture_coordinate(vec3 p) { return (p - params.texture_lo.xyz) * params.texel_from_world.xyz; }
-float value_at(vec3 u) { return textureLod(volume, u, 0.0).r * params.lattice.z + params.lattice.w; }
+// The cubic B-spline as eight trilinear fetches (Sigg and Hadwiger, GPU Gems 2, ch. 20): along each
+// axis the weights of voxels i-1, i and i+1, i+2 are folded into one linear fetch each, placed
+// between the pair where the linear filter gives their weighted mean. Clamp-to-edge then clamps the
+// voxel indices, as the reference does.
+float bspline(vec3 u) {
+  vec3 size = vec3(textureSize(volume, 0));
+  vec3 x = u * size - 0.5;
+  vec3 i = floor(x);
+  vec3 f = x - i;
+  vec3 f2 = f * f, f3 = f2 * f;
+  vec3 w0 = (1.0 - 3.0 * f + 3.0 * f2 - f3) / 6.0, w1 = (4.0 - 6.0 * f2 + 3.0 * f3) / 6.0;
+  vec3 w2 = (1.0 + 3.0 * f + 3.0 * f2 - 3.0 * f3) / 6.0, w3 = f3 / 6.0;
+  vec3 g0 = w0 + w1, g1 = w2 + w3;
+  vec3 h0 = (i - 0.5 + w1 / g0) / size, h1 = (i + 1.5 + w3 / g1) / size;
+  float v000 = textureLod(volume, vec3(h0.x, h0.y, h0.z), 0.0).r, v100 = textureLod(volume, vec3(h1.x, h0.y, h0.z), 0.0).r;
+  float v010 = textureLod(volume, vec3(h0.x, h1.y, h0.z), 0.0).r, v110 = textureLod(volume, vec3(h1.x, h1.y, h0.z), 0.0).r;
+  float v001 = textureLod(volume, vec3(h0.x, h0.y, h1.z), 0.0).r, v101 = textureLod(volume, vec3(h1.x, h0.y, h1.z), 0.0).r;
+  float v011 = textureLod(volume, vec3(h0.x, h1.y, h1.z), 0.0).r, v111 = textureLod(volume, vec3(h1.x, h1.y, h1.z), 0.0).r;
+  float near_z = g0.y * (g0.x * v000 + g1.x * v100) + g1.y * (g0.x * v010 + g1.x * v110);
+  float far_z = g0.y * (g0.x * v001 + g1.x * v101) + g1.y * (g0.x * v011 + g1.x * v111);
+  return g0.z * near_z + g1.z * far_z;
+}
+
+// The filtered texel value (before the value mapping).
+float filtered(vec3 u) { return kCubic ? bspline(u) : textureLod(volume, u, 0.0).r; }
+float value_at(vec3 u) { return filtered(u) * params.lattice.z + params.lattice.w; }
 
 // Six more fetches a sample: central differences of the filtered field (shading.h).
 vec3 gradient_at(vec3 u) {
   vec3 h = params.gradient_delta.xyz;
-  vec3 forward = vec3(textureLod(volume, u + vec3(h.x, 0.0, 0.0), 0.0).r, textureLod(volume, u + vec3(0.0, h.y, 0.0), 0.0).r,
-                      textureLod(volume, u + vec3(0.0, 0.0, h.z), 0.0).r);
-  vec3 backward = vec3(textureLod(volume, u - vec3(h.x, 0.0, 0.0), 0.0).r, textureLod(volume, u - vec3(0.0, h.y, 0.0), 0.0).r,
-                       textureLod(volume, u - vec3(0.0, 0.0, h.z), 0.0).r);
+  vec3 forward = vec3(filtered(u + vec3(h.x, 0.0, 0.0)), filtered(u + vec3(0.0, h.y, 0.0)), filtered(u + vec3(0.0, 0.0, h.z)));
+  vec3 backward = vec3(filtered(u - vec3(h.x, 0.0, 0.0)), filtered(u - vec3(0.0, h.y, 0.0)), filtered(u - vec3(0.0, 0.0, h.z)));
   return central_difference(forward, backward, params.gradient_scale.xyz);
 }
 

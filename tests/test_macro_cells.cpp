@@ -37,8 +37,8 @@ TEST(MacroCells, RangesCoverEveryVoxelASampleInTheCellReads) {
       for (int cx = 0; cx < grid.cells.x; ++cx) {
         glm::ivec3 c(cx, cy, cz);
         double lo = 2.0, hi = -1.0;
-        glm::ivec3 first = glm::max(c * kMacroCellSize - 1, glm::ivec3(0));
-        glm::ivec3 last = glm::min((c + 1) * kMacroCellSize, size - 1);
+        glm::ivec3 first = glm::max(c * kMacroCellSize - 2, glm::ivec3(0));  // the B-spline's reach
+        glm::ivec3 last = glm::min((c + 1) * kMacroCellSize + 1, size - 1);
         for (int z = first.z; z <= last.z; ++z)
           for (int y = first.y; y <= last.y; ++y)
             for (int x = first.x; x <= last.x; ++x) {

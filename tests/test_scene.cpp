@@ -409,6 +409,9 @@ TEST(Scene, SkippingIsOnUnlessTheSceneTurnsItOff) {
   EXPECT_FALSE(parse(with(R"("render": {"step": 0.5})")).render.preintegration);
   EXPECT_TRUE(parse(with(R"("render": {"preintegration": true})")).render.preintegration);
   EXPECT_INPUT_ERROR(with(R"("render": {"preintegration": "on"})"), "render.preintegration: must be true or false");
+  EXPECT_EQ(parse(with(R"("render": {"step": 0.5})")).render.filter, Filter::linear);
+  EXPECT_EQ(parse(with(R"("render": {"filter": "cubic"})")).render.filter, Filter::cubic);
+  EXPECT_INPUT_ERROR(with(R"("render": {"filter": "nearest"})"), "render.filter: must be \"linear\" or \"cubic\"");
 }
 
 void expect_same_scene(const Scene& a, const Scene& b) {

@@ -98,7 +98,7 @@ VkPipeline RayCaster::pipeline(unsigned variant) {
   if (pipeline.get() != VK_NULL_HANDLE) return pipeline.get();
   bool renderer = program_ == RayCastProgram::emission_absorption;
   std::span<const uint32_t> code = renderer ? shaders::ray_cast() : shaders::sampling_loop();
-  constexpr uint32_t kConstants = 4;
+  constexpr uint32_t kConstants = 5;
   VkBool32 constants[kConstants];
   VkSpecializationMapEntry entries[kConstants];
   for (uint32_t i = 0; i < kConstants; ++i) {
@@ -267,7 +267,7 @@ vk::UploadStats RayCaster::upload_stats() const {
 unsigned RayCaster::pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const {
   bool whole = brick.region.voxels_lo == glm::ivec3(0) && brick.region.voxels_hi == brick.info.dims;
   return (whole ? 0u : 1u) | (settings.skipping ? 2u : 0u) | (settings.shading ? 4u : 0u) |
-         (settings.preintegration ? 8u : 0u);
+         (settings.preintegration ? 8u : 0u) | (settings.filter == Filter::cubic ? 16u : 0u);
 }
 
 void RayCaster::warm_up(int brick, int slot) { warm_up(brick, slot, RenderSettings{}); }

@@ -89,7 +89,7 @@ class RayCaster {
   struct ResidentBrick;
   void create_pipelines(RayCastProgram program);
   // Bits of the specialization constants a render needs: bit 0 bricked, bit 1 skipping, bit 2 shading,
-  // bit 3 pre-integration.
+  // bit 3 pre-integration, bit 4 cubic filter.
   unsigned pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const;
   VkPipeline pipeline(unsigned variant);
   void ensure_output(int width, int height);
@@ -108,7 +108,7 @@ class RayCaster {
   vk::Owned<VkDescriptorSetLayout> set_layout_;
   vk::Owned<VkPipelineLayout> pipeline_layout_;
   // By pipeline_variant(), created at first use: a scene pays only for the variants it renders with.
-  static constexpr unsigned kVariants = 16;
+  static constexpr unsigned kVariants = 32;
   RayCastProgram program_;
   vk::Owned<VkPipeline> pipelines_[kVariants];
   bool warmed_up_[kVariants] = {};
