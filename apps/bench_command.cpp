@@ -34,6 +34,8 @@ void time_frame(RayCaster& caster, const Scene& scene, const CameraRays& rays, R
 int run_sampling_bench(const BenchOptions& options) {
   Scene scene = options.scene.empty() ? default_scene() : load_scene_file(options.scene);
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
+  // The cost of a sample is measured: the ray caster takes every sample the loop takes.
+  scene.render.skipping = false;
   Volume volume = make_volume(scene);
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   vk::Instance instance;
