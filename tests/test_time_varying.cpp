@@ -121,8 +121,10 @@ TEST_F(TimeVarying, UploadsGoInSlabsThroughTheStagingRing) {
   int brick = caster.add_brick(sequence.description(), whole_volume_region(sequence.description()), 2);
   caster.upload(brick, 0, *sequence.load(0));
   caster.upload(brick, 1, *sequence.load(1));
-  EXPECT_EQ(caster.upload_stats().slabs, 2 * 32 / 8);
-  EXPECT_EQ(caster.upload_stats().bytes, std::size_t(2) * 40 * 36 * 32 * 2);
+  // Each upload is 32 / 8 slabs of texels, then one of the slot's occupancy grid (8^3-voxel cells,
+  // one byte each: 5 x 5 x 4) for empty-space skipping.
+  EXPECT_EQ(caster.upload_stats().slabs, 2 * (32 / 8 + 1));
+  EXPECT_EQ(caster.upload_stats().bytes, std::size_t(2) * (40 * 36 * 32 * 2 + 5 * 5 * 4));
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   Rect whole{0, 0, scene.width, scene.height};
   PartialImage one = std::move(caster.render_partials(brick, 1, std::span(&rays, 1), scene.width, scene.height,
