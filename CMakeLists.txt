@@ -48,3 +48,11 @@ option(STRATA_FUZZ "Build the libFuzzer targets of the volume file readers (clan
 if(STRATA_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# The IceT comparison harness (tools/icet_compare, docs/cluster.md), off by default so that no build
+# needs IceT: -DSTRATA_ICET_DIR=/usr with Debian's paraview-dev installed, or the prefix of its
+# extracted .debs (/tmp/pv/usr).
+set(STRATA_ICET_DIR "" CACHE PATH "Prefix of ParaView's IceT, to build strata_icet_compare (empty: not built)")
+if(STRATA_ICET_DIR)
+  add_subdirectory(tools/icet_compare)
+endif()

@@ -5,7 +5,6 @@
 #include <cstring>
 #include <iomanip>
 #include <iostream>
-#include <random>
 #include <thread>
 
 #include "commands.hpp"
@@ -14,6 +13,7 @@
 #include "mpi_communicator.hpp"
 #include "render_report.hpp"
 #include "strategy.hpp"
+#include "synthetic_layer.hpp"
 
 namespace strata::app {
 namespace {
@@ -25,30 +25,6 @@ struct RanksBenchOptions {
   int radix_k = 4;
   bool mpi = false;
 };
-
-// Rank r's layer, as a brick's footprint looks: a rect of 60% of the image at a rank-dependent place,
-// active inside an ellipse (the volume's silhouette), transparent around it.
-PartialImage synthetic_layer(int rank, int ranks, int size) {
-  std::mt19937 rng(unsigned(rank * 7919 + size));
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  const int w = size * 3 / 5, h = size * 3 / 5;
-  const int x = (size - w) * rank / std::max(1, ranks - 1), y = (size - h) * (ranks - 1 - rank) / std::max(1, ranks - 1);
-  PartialImage p{rank, Rect{x, y, w, h}, std::vector<glm::vec4>(std::size_t(w) * std::size_t(h), glm::vec4(0.0f))};
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const double u = 2.0 * (i + 0.5) / w - 1.0, v = 2.0 * (j + 0.5) / h - 1.0;
-      if (u * u + v * v > 1.0) continue;
-      const float a = 0.2f + 0.5f * unit(rng);
-      p.pixels[std::size_t(j) * std::size_t(w) + std::size_t(i)] = {a * unit(rng), a * unit(rng), a * unit(rng), a};
-    }
-  return p;
-}
-
-CompositeOrder identity_order(int ranks) {
-  CompositeOrder order;
-  for (int r = 0; r < ranks; ++r) order.front_to_back_bricks.push_back(r), order.brick_rank.push_back(r);
-  return order;
-}
 
 struct Measured {
   double ms = 0.0;     // median over repetitions, rank 0

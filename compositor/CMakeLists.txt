@@ -17,6 +17,7 @@ add_library(strata_compositor STATIC
   strategies/radix_k.cpp
   strategies/select.cpp
   strategy_selector.cpp
+  synthetic_layer.cpp
 )
 target_include_directories(strata_compositor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/strategies)
