@@ -96,7 +96,8 @@ void print_row(int ranks, int size, StrategyKind kind, int k, const Measured& m)
             << std::setw(8) << m.ms << " ms/frame, " << std::setw(8) << m.bytes / 1e6 << " MB sent\n";
 }
 
-const StrategyKind kKinds[] = {StrategyKind::direct, StrategyKind::binary_swap, StrategyKind::radix_k};
+const StrategyKind kKinds[] = {StrategyKind::direct, StrategyKind::binary_swap, StrategyKind::radix_k,
+                               StrategyKind::tree};
 
 int run_threads(const RanksBenchOptions& o) {
   std::cout << std::fixed << std::setprecision(3) << "in-process ranks on threads, " << std::thread::hardware_concurrency()

@@ -106,8 +106,9 @@ int render_on_rank(const ClusterRenderRequest& request, MpiCommunicator& mpi) {
     auto composite_start = std::chrono::steady_clock::now();
     for (std::size_t eye = 0; eye < views.size(); ++eye) {
       std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
-      images.eyes[eye] =
-          selector.composite(counted, own_partials(partials, options), orders[eye], scene.width, scene.height);
+      // Into last frame's image: a fresh one would fault its pages in again.
+      selector.composite(counted, own_partials(partials, options), orders[eye], scene.width, scene.height,
+                         images.eyes[eye]);
     }
     mine.composite_ms.push_back(ms_since(composite_start));
     mine.render_ms.push_back(frame.render_ms);

@@ -50,17 +50,20 @@ void play_bricks(TimeRun& run, MultiDeviceRenderer& renderer, StrategySelector& 
   for (const EyeView& view : run.views)
     orders.push_back(composite_order(renderer, run.options, run.sequence.description(), run.scene, view));
   CountingCommunicator counted(run.mpi);
+  // Reused step after step: a fresh image would fault its pages in again.
+  FrameImages images{0, 0, std::vector<Image>(run.views.size())};
   for (std::size_t i = 0; i < run.plan.steps.size(); ++i) {
     MultiDeviceFrame frame = renderer.render_step(run.plan.steps[i], run.rays, run.scene.width, run.scene.height,
                                                   run.scene.render);
     run.mpi.barrier();  // waiting for the slowest rank's render is not compositing time
     counted.reset();
     auto start = std::chrono::steady_clock::now();
-    FrameImages images{int(i), frame.step, {}};
+    images.frame = int(i);
+    images.step = frame.step;
     for (std::size_t eye = 0; eye < run.views.size(); ++eye) {
       std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
-      images.eyes.push_back(selector.composite(counted, own_partials(partials, run.options), orders[eye],
-                                               run.scene.width, run.scene.height));
+      selector.composite(counted, own_partials(partials, run.options), orders[eye], run.scene.width,
+                         run.scene.height, images.eyes[eye]);
     }
     run.composite_ms.push_back(ms_since(start));
     run.render_ms.push_back(frame.render_ms);

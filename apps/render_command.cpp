@@ -262,9 +262,9 @@ Command add_render_command(CLI::App& app) {
                 "Render as one rank of an MPI job (mpirun -np R strata render --mpi ...): --devices per rank, "
                 "one kd-tree over all ranks, the image on rank 0 (docs/cluster.md)");
   sub->add_option("--composite", options->composite,
-                  "Compositing across MPI ranks: direct, binary-swap, radix-k, or auto (time each on the first "
+                  "Compositing across MPI ranks: direct, binary-swap, radix-k, tree, or auto (time each on the first "
                   "frame, keep the fastest)")
-      ->check(CLI::IsMember({"direct", "binary-swap", "radix-k", "auto"}));
+      ->check(CLI::IsMember({"direct", "binary-swap", "radix-k", "tree", "auto"}));
   sub->add_option("--radix-k", options->radix_k, "Group size of radix-k compositing")->check(CLI::Range(2, 1024));
   return {sub, [options] { return run_render(*options); }};
 }

@@ -15,6 +15,7 @@ add_library(strata_compositor STATIC
   strategies/direct_send.cpp
   strategies/binary_swap.cpp
   strategies/radix_k.cpp
+  strategies/tree.cpp
   strategies/select.cpp
   strategy_selector.cpp
   synthetic_layer.cpp

@@ -3,6 +3,7 @@
 // radix-k later) are written against this interface only, so running them across processes means
 // adding an adapter (MPI, sockets), not rewriting them. InProcessHub provides ranks on threads.
 #include <cstddef>
+#include <span>
 #include <vector>
 
 namespace strata {
@@ -16,6 +17,16 @@ class Communicator {
   // the message is received; receive blocks until a message from `from` arrives.
   virtual void send(int to, std::vector<std::byte> message) = 0;
   virtual std::vector<std::byte> receive(int from) = 0;
+
+  // Buffer reuse, for transports that can: a fresh multi-megabyte buffer pays a page fault per 4 KiB
+  // on its first write (1-2 GB/s here), several times a frame. The defaults allocate, as above.
+  // A buffer whose send has finished, to encode the next message into (empty when none is free).
+  virtual std::vector<std::byte> spare_buffer() { return {}; }
+  // Receives into `buffer`, grown but never shrunk so its pages stay mapped; returns the message.
+  virtual std::span<const std::byte> receive_into(int from, std::vector<std::byte>& buffer) {
+    buffer = receive(from);
+    return buffer;
+  }
 };
 
 }  // namespace strata

@@ -18,6 +18,10 @@ class CountingCommunicator final : public Communicator {
     inner_.send(to, std::move(message));
   }
   std::vector<std::byte> receive(int from) override { return inner_.receive(from); }
+  std::vector<std::byte> spare_buffer() override { return inner_.spare_buffer(); }
+  std::span<const std::byte> receive_into(int from, std::vector<std::byte>& buffer) override {
+    return inner_.receive_into(from, buffer);
+  }
 
   uint64_t bytes_sent() const { return bytes_sent_; }
   uint64_t messages_sent() const { return messages_sent_; }

@@ -72,22 +72,39 @@ void MpiCommunicator::send(int to, std::vector<std::byte> message) {
 }
 
 std::vector<std::byte> MpiCommunicator::receive(int from) {
+  std::vector<std::byte> message;
+  message.resize(receive_into(from, message).size());
+  return message;
+}
+
+std::span<const std::byte> MpiCommunicator::receive_into(int from, std::vector<std::byte>& buffer) {
   MPI_Status status;
   check(MPI_Probe(from, kTag, handle_->comm, &status), "MPI_Probe");
   int count = 0;
   check(MPI_Get_count(&status, MPI_BYTE, &count), "MPI_Get_count");
-  std::vector<std::byte> message(static_cast<std::size_t>(count));
-  check(MPI_Recv(message.data(), count, MPI_BYTE, from, kTag, handle_->comm, MPI_STATUS_IGNORE), "MPI_Recv");
+  if (buffer.size() < std::size_t(count)) buffer.resize(std::size_t(count));
+  check(MPI_Recv(buffer.data(), count, MPI_BYTE, from, kTag, handle_->comm, MPI_STATUS_IGNORE), "MPI_Recv");
   retire_finished_sends();
-  return message;
+  return std::span<const std::byte>(buffer.data(), std::size_t(count));
+}
+
+std::vector<std::byte> MpiCommunicator::spare_buffer() {
+  retire_finished_sends();
+  if (spares_.empty()) return {};
+  std::vector<std::byte> buffer = std::move(spares_.back());
+  spares_.pop_back();
+  return buffer;
 }
 
 void MpiCommunicator::barrier() { check(MPI_Barrier(handle_->comm), "MPI_Barrier"); }
 
 void MpiCommunicator::retire_finished_sends() {
-  std::erase_if(pending_, [](const std::unique_ptr<Pending>& p) {
+  // A frame sends at most a few messages per peer; more spares than that would only hold memory.
+  const std::size_t kept = 2 * std::size_t(size_) + 2;
+  std::erase_if(pending_, [&](const std::unique_ptr<Pending>& p) {
     int done = 0;
     MPI_Test(&p->request, &done, MPI_STATUS_IGNORE);
+    if (done != 0 && spares_.size() < kept) spares_.push_back(std::move(p->buffer));
     return done != 0;
   });
 }

@@ -32,6 +32,8 @@ class MpiCommunicator final : public Communicator {
   int size() const override { return size_; }
   void send(int to, std::vector<std::byte> message) override;
   std::vector<std::byte> receive(int from) override;
+  std::vector<std::byte> spare_buffer() override;
+  std::span<const std::byte> receive_into(int from, std::vector<std::byte>& buffer) override;
   // Every rank waits here until all have arrived (for timing frames alike on all ranks).
   void barrier();
 
@@ -43,6 +45,8 @@ class MpiCommunicator final : public Communicator {
   std::unique_ptr<Handle> handle_;
   int rank_ = 0, size_ = 1;
   std::vector<std::unique_ptr<Pending>> pending_;
+  // Buffers of finished sends, handed out again by spare_buffer: their pages are already mapped.
+  std::vector<std::vector<std::byte>> spares_;
 };
 
 }  // namespace strata

@@ -43,10 +43,10 @@ many() {  # many NAME SCENE RANKS STRATEGY [ARGS]: R ranks must equal one device
 
 for s in oblique inside plane corner; do one "$s"; done
 for r in 1 2 3 4 5 8; do
-  for strategy in direct binary-swap radix-k auto; do many oblique oblique "$r" "$strategy"; done
+  for strategy in direct binary-swap radix-k tree auto; do many oblique oblique "$r" "$strategy"; done
 done
 for r in 3 8; do
-  for strategy in direct binary-swap radix-k; do
+  for strategy in direct binary-swap radix-k tree; do
     many "EyeInsideTheVolume" inside "$r" "$strategy"
     many "EyeOnASplitPlane" plane "$r" "$strategy"
   done
@@ -58,7 +58,7 @@ check "stats list every rank" grep -c '"rank":' "$work/last.json"
 check "stats have bytes sent" grep -q '"bytes_sent"' "$work/last.json"
 
 # RanksWithoutData: with 8 ranks, six hold bricks outside the narrow view; they send nothing.
-for strategy in direct binary-swap radix-k; do
+for strategy in direct binary-swap radix-k tree; do
   many "RanksWithoutData" corner 8 "$strategy"
   check "RanksWithoutData: $strategy, idle ranks send no bytes" \
     bash -c "[ \$(grep -c '\"bytes_sent\": 0.0' '$work/last.json') -ge 4 ]"
@@ -70,7 +70,7 @@ for size in "1 1" "17 5" "1023 1"; do
   one oblique --width "$1" --height "$2"
   cp "$work/oblique_one.exr" "$work/odd_one.exr"
   for r in 3 5 8; do
-    for strategy in binary-swap radix-k; do
+    for strategy in binary-swap radix-k tree; do
       cp "$work/odd_one.exr" "$work/oblique_one.exr"
       many "OddImageSizes ${1}x$2" oblique "$r" "$strategy" --width "$1" --height "$2"
     done

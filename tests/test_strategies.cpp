@@ -124,7 +124,8 @@ std::vector<Named> every_strategy() {
           {"radix-k 2", make_strategy(StrategyKind::radix_k, 2)},
           {"radix-k 3", make_strategy(StrategyKind::radix_k, 3)},
           {"radix-k 4", make_strategy(StrategyKind::radix_k, 4)},
-          {"radix-k 8", make_strategy(StrategyKind::radix_k, 8)}};
+          {"radix-k 8", make_strategy(StrategyKind::radix_k, 8)},
+          {"tree", make_strategy(StrategyKind::tree)}};
 }
 
 void expect_matches(const Case& c, unsigned seed) {
@@ -174,7 +175,8 @@ TEST(Strategies, PixelsForAnInactiveBrickAreRejected) {
 
 TEST(Strategies, UnknownNamesAndBadRadixAreRejected) {
   EXPECT_EQ(parse_strategy("binary-swap"), StrategyKind::binary_swap);
-  EXPECT_THROW(parse_strategy("tree"), std::invalid_argument);
+  EXPECT_EQ(parse_strategy("tree"), StrategyKind::tree);
+  EXPECT_THROW(parse_strategy("sequential"), std::invalid_argument);
   EXPECT_THROW(make_strategy(StrategyKind::radix_k, 1), std::invalid_argument);
 }
 

@@ -9,16 +9,16 @@
 
 namespace strata {
 
-Image binary_swap_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
-                           int width, int height) {
+void binary_swap_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
+                          int width, int height, CompositeBuffers& buffers, Image& out) {
   exchange::State state = exchange::begin(communicator, std::move(local), order, width, height);
   int power = 1;
   while (power * 2 <= int(state.ranks.size())) power *= 2;
-  exchange::fold(communicator, state, power);
+  exchange::fold(communicator, state, power, buffers);
   std::vector<int> factors;
   for (int p = power; p > 1; p /= 2) factors.push_back(2);
-  exchange::rounds(communicator, state, factors);
-  return exchange::gather_on_root(communicator, state, width, height);
+  exchange::rounds(communicator, state, factors, buffers);
+  exchange::gather_on_root(communicator, state, buffers, out);
 }
 
 }  // namespace strata

@@ -6,12 +6,12 @@
 
 namespace strata {
 
-Image direct_send_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
-                           int width, int height) {
+void direct_send_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
+                          int width, int height, CompositeBuffers& buffers, Image& out) {
   exchange::State state = exchange::begin(communicator, std::move(local), order, width, height);
   const int factors[] = {int(state.ranks.size())};
-  exchange::rounds(communicator, state, factors);
-  return exchange::gather_on_root(communicator, state, width, height);
+  exchange::rounds(communicator, state, factors, buffers);
+  exchange::gather_on_root(communicator, state, buffers, out);
 }
 
 }  // namespace strata

@@ -88,16 +88,45 @@ RunView checked_view(std::span<const std::byte> message, Rect piece, int from) {
   return view;
 }
 
-// acc = own (dense, inside piece) with the views blended in order; `own_at` is own's place among them.
-PartialImage blend_in_order(const PartialImage& own, std::size_t own_at, const std::vector<RunView>& views, Rect piece) {
-  Rect rect = intersect(own.rect, piece);
+// Spare layer pixels, area() long; cleared, since each blend assumes a transparent start.
+std::vector<glm::vec4> take_layer_pixels(CompositeBuffers& buffers, std::size_t area) {
+  std::vector<glm::vec4> pixels;
+  if (!buffers.layers.empty()) {
+    pixels = std::move(buffers.layers.back());
+    buffers.layers.pop_back();
+  }
+  pixels.assign(area, glm::vec4(0.0f));
+  return pixels;
+}
+
+// Two spares cover a round's result and the layer it replaces; more would only hold memory.
+void keep_layer_pixels(CompositeBuffers& buffers, std::vector<glm::vec4> pixels) {
+  if (buffers.layers.size() < 2 && pixels.capacity() > 0) buffers.layers.push_back(std::move(pixels));
+}
+
+// state.layer = own (dense, inside piece) with the views blended in order; `own_at` is own's place.
+void blend_in_order(State& state, std::size_t own_at, const std::vector<RunView>& views, Rect piece,
+                    CompositeBuffers& buffers) {
+  Rect rect = intersect(state.layer.rect, piece);
   for (const RunView& v : views) rect = bounding_union(rect, v.rect());
-  PartialImage acc{-1, rect, std::vector<glm::vec4>(rect.area(), glm::vec4(0.0f))};
+  PartialImage acc{-1, rect, take_layer_pixels(buffers, rect.area())};
   for (std::size_t i = 0; i <= views.size(); ++i) {
-    if (i == own_at) blend_behind(acc, own, piece);
+    if (i == own_at) blend_behind(acc, state.layer, piece);
     if (i < views.size()) blend_behind(acc, views[i]);
   }
-  return acc;
+  keep_layer_pixels(buffers, std::move(state.layer.pixels));
+  state.layer = std::move(acc);
+}
+
+void send_runs(Communicator& communicator, int to, const PartialImage& layer, Rect piece) {
+  std::vector<std::byte> message = communicator.spare_buffer();
+  encode_runs(layer, piece, message);
+  communicator.send(to, std::move(message));
+}
+
+std::vector<std::byte>& received(CompositeBuffers& buffers, std::size_t i) {
+  if (buffers.received.size() <= i) buffers.received.resize(i + 1);
+  return buffers.received[i];
 }
 
 }  // namespace
@@ -124,12 +153,12 @@ State begin(const Communicator& communicator, std::vector<PartialImage> local, c
   state.ranks = active_ranks(order, ranks);
   const auto me = std::find(state.ranks.begin(), state.ranks.end(), rank);
   state.position = me == state.ranks.end() ? -1 : int(me - state.ranks.begin());
-  state.region = Rect{0, 0, width, height};
+  state.region = state.whole = Rect{0, 0, width, height};
   state.layer = flatten(std::move(local), positions);
   return state;
 }
 
-void fold(Communicator& communicator, State& state, int count) {
+void fold(Communicator& communicator, State& state, int count, CompositeBuffers& buffers) {
   const int size = int(state.ranks.size()), extra = size - count;
   if (extra <= 0) return;
   std::vector<int> kept;
@@ -138,11 +167,11 @@ void fold(Communicator& communicator, State& state, int count) {
   const int p = state.position;
   if (p >= 0 && p < 2 * extra) {
     if (p % 2 == 1) {
-      communicator.send(state.ranks[std::size_t(p - 1)], encode_runs(state.layer, state.region));
+      send_runs(communicator, state.ranks[std::size_t(p - 1)], state.layer, state.region);
     } else {
       const int from = state.ranks[std::size_t(p + 1)];
-      std::vector<std::byte> message = communicator.receive(from);
-      state.layer = blend_in_order(state.layer, 0, {checked_view(message, state.region, from)}, state.region);
+      const std::span<const std::byte> message = communicator.receive_into(from, received(buffers, 0));
+      blend_in_order(state, 0, {checked_view(message, state.region, from)}, state.region, buffers);
     }
   }
   const int me = p >= 0 ? state.ranks[std::size_t(p)] : -1;
@@ -151,7 +180,7 @@ void fold(Communicator& communicator, State& state, int count) {
   state.position = found == state.ranks.end() ? -1 : int(found - state.ranks.begin());
 }
 
-void rounds(Communicator& communicator, State& state, std::span<const int> factors) {
+void rounds(Communicator& communicator, State& state, std::span<const int> factors, CompositeBuffers& buffers) {
   int stride = 1;
   for (int k : factors) {
     if (k > 1 && state.position >= 0) {
@@ -159,39 +188,52 @@ void rounds(Communicator& communicator, State& state, std::span<const int> facto
       const std::vector<Rect> pieces = split(state.region, k);
       auto member = [&](int s) { return state.ranks[std::size_t(base + s * stride)]; };
       for (int s = 0; s < k; ++s)  // all sends first: transports buffer, so pairs cannot deadlock
-        if (s != digit) communicator.send(member(s), encode_runs(state.layer, pieces[std::size_t(s)]));
-      std::vector<std::vector<std::byte>> messages;
+        if (s != digit) send_runs(communicator, member(s), state.layer, pieces[std::size_t(s)]);
       std::vector<RunView> views;
-      messages.reserve(std::size_t(k));
       for (int s = 0; s < k; ++s) {
         if (s == digit) continue;
-        messages.push_back(communicator.receive(member(s)));
-        views.push_back(checked_view(messages.back(), pieces[std::size_t(digit)], member(s)));
+        const std::span<const std::byte> message = communicator.receive_into(member(s), received(buffers, views.size()));
+        views.push_back(checked_view(message, pieces[std::size_t(digit)], member(s)));
       }
-      state.layer = blend_in_order(state.layer, std::size_t(digit), views, pieces[std::size_t(digit)]);
+      blend_in_order(state, std::size_t(digit), views, pieces[std::size_t(digit)], buffers);
       state.region = pieces[std::size_t(digit)];
     }
     stride *= k;
   }
 }
 
-Image gather_on_root(Communicator& communicator, const State& state, int width, int height) {
+// Pieces cover the image, so each is written whole (empty pixels zeroed) and the image is never
+// cleared first: one write per pixel, as IceT's collect does.
+void gather_on_root(Communicator& communicator, State& state, CompositeBuffers& buffers, Image& out) {
   const int root = 0;
   if (communicator.rank() != root) {
-    if (state.position >= 0) communicator.send(root, encode_runs(state.layer, state.region));
-    return Image{};
-  }
-  Image image(width, height);
-  const Rect whole{0, 0, width, height};
-  for (int from : state.ranks) {
-    if (from == root) {
-      paste(image, state.layer);
-      continue;
+    if (state.position >= 0) {
+      std::vector<std::byte> message = communicator.spare_buffer();
+      encode_runs_covering(state.layer, state.region, message);
+      communicator.send(root, std::move(message));
     }
-    std::vector<std::byte> message = communicator.receive(from);
-    paste(image, checked_view(message, whole, from));
+  } else {
+    const Rect whole = state.whole;
+    if (out.width != whole.width || out.height != whole.height || out.pixels.size() != whole.area())
+      out = Image(whole.width, whole.height);
+    else if (state.ranks.empty())
+      std::fill(out.pixels.begin(), out.pixels.end(), glm::vec4(0.0f));
+    std::size_t covered = 0;
+    for (int from : state.ranks) {
+      if (from == root) {
+        paste_covering(out, state.layer, state.region);
+        covered += state.region.area();
+        continue;
+      }
+      const RunView view = checked_view(communicator.receive_into(from, received(buffers, 0)), whole, from);
+      paste_covering(out, view);
+      covered += view.rect().area();
+    }
+    if (!state.ranks.empty() && covered != whole.area())
+      throw std::runtime_error("composite: the gathered pieces cover " + std::to_string(covered) + " of " +
+                               std::to_string(whole.area()) + " pixels");
   }
-  return image;
+  keep_layer_pixels(buffers, std::move(state.layer.pixels));
 }
 
 }  // namespace strata::exchange

@@ -32,12 +32,12 @@ std::vector<int> radix_factors(int ranks, int k) {
 
 }  // namespace
 
-Image radix_k_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
-                       int width, int height, int k) {
+void radix_k_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
+                      int width, int height, int k, CompositeBuffers& buffers, Image& out) {
   if (k < 2) throw std::invalid_argument("radix-k: k must be at least 2, not " + std::to_string(k));
   exchange::State state = exchange::begin(communicator, std::move(local), order, width, height);
-  exchange::rounds(communicator, state, radix_factors(int(state.ranks.size()), k));
-  return exchange::gather_on_root(communicator, state, width, height);
+  exchange::rounds(communicator, state, radix_factors(int(state.ranks.size()), k), buffers);
+  exchange::gather_on_root(communicator, state, buffers, out);
 }
 
 }  // namespace strata

@@ -36,27 +36,46 @@ struct CompositeOrder {
 using CompositeStrategy = std::function<Image(Communicator&, std::vector<PartialImage> local,
                                               const CompositeOrder& order, int width, int height)>;
 
+// What a strategy keeps from one frame to the next. Every buffer here would otherwise be allocated
+// fresh each frame, and the first write to fresh memory runs at 1-2 GB/s on this machine (page
+// faults): for a 2048^2 frame that was most of the compositing time. Not shared between threads.
+struct CompositeBuffers {
+  std::vector<std::vector<std::byte>> received;  // one per peer of a round or of the gather
+  std::vector<std::vector<glm::vec4>> layers;    // spare layer pixels, for the next blend's result
+};
+
+// A strategy that reuses `buffers` and writes rank 0's image into `out` (resized if its size differs;
+// other ranks' `out` is left as it is). The same image as the CompositeStrategy of the same kind.
+using ReusingStrategy = std::function<void(Communicator&, std::vector<PartialImage> local, const CompositeOrder& order,
+                                           int width, int height, CompositeBuffers& buffers, Image& out)>;
+
 // Direct send: one round in which every active rank owns 1 / P of the image and sends every other
 // rank its piece of its layer; then the pieces are gathered on rank 0.
-Image direct_send_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
-                           int width, int height);
+void direct_send_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
+                          int width, int height, CompositeBuffers& buffers, Image& out);
 
 // Binary swap: log2(P) rounds of pairwise exchange of halves. P that is not a power of two is first
 // folded: the first 2 * (P - 2^floor(log2 P)) ranks in visibility order pair up and one of each pair
 // hands its whole layer to the other.
-Image binary_swap_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
-                           int width, int height);
+void binary_swap_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
+                          int width, int height, CompositeBuffers& buffers, Image& out);
 
 // Radix-k: rounds of groups of k_i ranks with prod k_i = P, each k_i <= k where P's prime factors
 // allow (a prime factor above k is a round of its own). k = 2 on 2^n ranks is binary swap; k >= P is
 // direct send. Throws std::invalid_argument for k < 2.
-Image radix_k_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
-                       int width, int height, int k);
+void radix_k_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
+                      int width, int height, int k, CompositeBuffers& buffers, Image& out);
 
-enum class StrategyKind { direct, binary_swap, radix_k };
+// Binary tree (reduce): rounds in which neighbours in the visibility order pair up and the farther
+// sends its whole layer to the nearer; the last layer is the image, sent to rank 0.
+void tree_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order, int width,
+                   int height, CompositeBuffers& buffers, Image& out);
+
+enum class StrategyKind { direct, binary_swap, radix_k, tree };
 std::string to_string(StrategyKind kind);
-// "direct", "binary-swap", "radix-k"; throws std::invalid_argument for anything else.
+// "direct", "binary-swap", "radix-k", "tree"; throws std::invalid_argument for anything else.
 StrategyKind parse_strategy(const std::string& name);
 CompositeStrategy make_strategy(StrategyKind kind, int radix_k = 4);
+ReusingStrategy make_reusing_strategy(StrategyKind kind, int radix_k = 4);
 
 }  // namespace strata

@@ -10,6 +10,7 @@
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <thread>
@@ -79,15 +80,18 @@ Image serial_reference(int ranks, int size) {
 
 Case strata_case(StrategyKind kind, int k, MpiCommunicator& mpi, const PartialImage& layer,
                  const CompositeOrder& order, int size) {
-  CompositeStrategy strategy = make_strategy(kind, k);
+  ReusingStrategy strategy = make_reusing_strategy(kind, k);
   std::string name = to_string(kind) + (kind == StrategyKind::radix_k ? " k=" + std::to_string(k) : "");
-  return {"Strata", name, [strategy, &mpi, &layer, &order, size] {
+  // Kept across frames, as a renderer keeps them (and as IceT keeps its own buffers).
+  auto buffers = std::make_shared<CompositeBuffers>();
+  auto out = std::make_shared<Image>();
+  return {"Strata", name, [strategy, buffers, out, &mpi, &layer, &order, size] {
             // Copied before the clock: a renderer moves its partials into the strategy.
             std::vector<PartialImage> local{layer};
             mpi.barrier();
             const auto start = std::chrono::steady_clock::now();
-            Image image = strategy(mpi, std::move(local), order, size, size);
-            return Timed{ms_since(start), std::move(image)};
+            strategy(mpi, std::move(local), order, size, size, *buffers, *out);
+            return Timed{ms_since(start), mpi.rank() == 0 ? *out : Image{}};
           }};
 }
 
@@ -110,7 +114,7 @@ Case icet_case(const icet::Method& method, icet::Compositor& icet, MpiCommunicat
 std::vector<Case> make_cases(const Options& o, MpiCommunicator& mpi, icet::Compositor& icet, const PartialImage& layer,
                              const std::vector<glm::vec4>& frame, const CompositeOrder& order, int size) {
   std::vector<Case> cases;
-  for (StrategyKind kind : {StrategyKind::direct, StrategyKind::binary_swap, StrategyKind::radix_k})
+  for (StrategyKind kind : {StrategyKind::direct, StrategyKind::binary_swap, StrategyKind::radix_k, StrategyKind::tree})
     cases.push_back(strata_case(kind, o.radix_k, mpi, layer, order, size));
   for (const icet::Method& method : icet::methods())
     cases.push_back(icet_case(method, icet, mpi, frame, layer.rect, size));
