@@ -15,8 +15,10 @@ add_library(strata_compositor STATIC
   strategies/direct_send.cpp
   strategies/binary_swap.cpp
   strategies/radix_k.cpp
+  strategies/tree.cpp
   strategies/select.cpp
   strategy_selector.cpp
+  synthetic_layer.cpp
 )
 target_include_directories(strata_compositor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_CURRENT_SOURCE_DIR}/strategies)
