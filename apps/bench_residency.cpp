@@ -70,6 +70,7 @@ struct Playback {
   std::vector<double> render_ms;    // per frame
   double uploaded_bytes = 0.0;      // during the timed pass
   int slots = 0;
+  std::vector<std::string> queues;  // which queue uploaded, per device
 };
 
 // Plays every step twice; the second pass is timed (the first fills what the mode keeps resident).
@@ -85,6 +86,7 @@ Playback play(const vk::Instance& instance, const VolumeSequence& sequence, cons
   for (int t = 0; t < sequence.steps(); ++t) steps.push_back(t);
   Playback result;
   result.slots = renderer.residency().slots;
+  result.queues = renderer.transfer_queue_descriptions();
   renderer.render_steps(steps, std::span(&rays, 1), scene.width, scene.height, scene.render);
   auto start = std::chrono::steady_clock::now();
   renderer.render_steps(steps, std::span(&rays, 1), scene.width, scene.height, scene.render,
@@ -156,8 +158,7 @@ int run_residency_bench(const ResidencyBenchOptions& options) {
   std::cout << "overlap (t_stream - t_async) / t_upload: " << median(overlap) << " (runs:";
   for (double o : overlap) std::cout << " " << o;
   std::cout << ")\n";
-  for (const std::string& line : MultiDeviceRenderer(instance, sequence, scene.transfer_function, {}).transfer_queue_descriptions())
-    std::cout << line << "\n";
+  for (const std::string& line : runs[Residency::stream].front().queues) std::cout << line << "\n";
   if (temporary) std::filesystem::remove_all(folder);
   return validation_exit_code(instance);
 }

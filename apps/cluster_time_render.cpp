@@ -79,12 +79,12 @@ void play_bricks(TimeRun& run, MultiDeviceRenderer& renderer, StrategySelector& 
 // ranges alone, so every rank knows how many rounds there are.
 void play_time(TimeRun& run, MultiDeviceRenderer& renderer) {
   const int steps = run.sequence.steps(), ranks = run.mpi.size(), devices = run.options.devices;
-  auto owner = [&](int step) {  // (rank, device) of a step, by the renderer's division
-    for (int r = 0; r < ranks; ++r) {
-      int lo = steps * r / ranks, hi = steps * (r + 1) / ranks;
-      for (int d = 0; d < devices; ++d)
-        if (step >= lo + (hi - lo) * d / devices && step < lo + (hi - lo) * (d + 1) / devices) return r * devices + d;
-    }
+  auto owner = [&](int step) {  // rank * devices + device, by the renderer's own division
+    for (int r = 0; r < ranks; ++r)
+      for (int d = 0; d < devices; ++d) {
+        auto [first, last] = time_partition_range(steps, r, ranks, d, devices);
+        if (step >= first && step < last) return r * devices + d;
+      }
     return 0;
   };
   std::vector<std::vector<int>> frames_of(std::size_t(ranks * devices));

@@ -7,6 +7,7 @@
 #include <map>
 #include <mutex>
 #include <thread>
+#include <tuple>
 
 #include "brick_emptiness.hpp"
 #include "ray_cast_setup.hpp"
@@ -110,17 +111,14 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
     worker->caster = std::make_unique<RayCaster>(*worker->device, transfer_function, RayCastProgram::emission_absorption,
                                                  VolumeStorage::filter_exact, options.staging_slot_bytes);
     if (fault_ && fault_->device == i) worker->fault = fault_->kind;
-    // --partition time: contiguous ranges of steps, as even as the division allows: the rank's range
-    // of all steps, then the device's of the rank's.
-    const int steps = sequence_.steps();
-    const int rank_lo = steps * options.rank / options.ranks, rank_hi = steps * (options.rank + 1) / options.ranks;
-    bool by_time = options.partition == Partition::time;
-    worker->first_step = by_time ? rank_lo + (rank_hi - rank_lo) * i / options.devices : 0;
-    worker->last_step = by_time ? rank_lo + (rank_hi - rank_lo) * (i + 1) / options.devices : steps;
-    step_ranges_.push_back(worker->first_step);
+    if (options.partition == Partition::time) {
+      std::tie(worker->first_step, worker->last_step) =
+          time_partition_range(sequence_.steps(), options.rank, options.ranks, i, options.devices);
+    } else {
+      worker->last_step = sequence_.steps();
+    }
     workers_.push_back(std::move(worker));
   }
-  step_ranges_.push_back(workers_.back()->last_step);
   plan_slots(options);
   if (options.partition == Partition::time) {
     for (auto& worker : workers_)

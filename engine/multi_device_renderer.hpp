@@ -111,8 +111,6 @@ class MultiDeviceRenderer {
                                              int height, const RenderSettings& settings);
   int steps() const { return sequence_.steps(); }
   Partition partition_mode() const { return partition_mode_; }
-  // --partition time: the first step each device owns, and one past the last device's.
-  const std::vector<int>& step_ranges() const { return step_ranges_; }
   const ResidencyPlan& residency() const { return plan_; }
   std::vector<std::string> notes() const { return notes_; }  // choices made for the user, said once
   // How each device uploads (its transfer queue), one line per device.
@@ -155,7 +153,6 @@ class MultiDeviceRenderer {
   const TransferFunction& transfer_function_;
   BrickPartition partition_;
   Partition partition_mode_ = Partition::bricks;
-  std::vector<int> step_ranges_;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::optional<FaultInjection> fault_;
   ResidencyPlan plan_;

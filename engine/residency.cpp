@@ -36,6 +36,11 @@ Partition parse_partition(const std::string& name) {
   throw std::invalid_argument("unknown partition \"" + name + "\", expected bricks or time");
 }
 
+std::pair<int, int> time_partition_range(int steps, int rank, int ranks, int device, int devices) {
+  const int lo = steps * rank / ranks, hi = steps * (rank + 1) / ranks;
+  return {lo + (hi - lo) * device / devices, lo + (hi - lo) * (device + 1) / devices};
+}
+
 ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint64_t step_bytes,
                              std::uint64_t budget, int device) {
   const std::string where = "device " + std::to_string(device);

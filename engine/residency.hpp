@@ -6,6 +6,7 @@
 // budget counts the volume slots only (outputs and tables are small beside them).
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace strata {
 
@@ -18,6 +19,11 @@ std::string to_string(Partition partition);
 Residency parse_residency(const std::string& name);
 // "bricks", "time"; throws std::invalid_argument.
 Partition parse_partition(const std::string& name);
+
+// --partition time: the steps [first, last) of device `device` of rank `rank`, out of `steps`. Ranks
+// get contiguous ranges as even as the division allows, and each rank's devices split its range
+// again. The renderer and the cluster's frame exchange both use this one division.
+std::pair<int, int> time_partition_range(int steps, int rank, int ranks, int device, int devices);
 
 struct ResidencyPlan {
   Residency mode = Residency::cache;  // never automatic

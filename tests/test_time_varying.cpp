@@ -187,6 +187,22 @@ TEST(ResidencyPlan, ChoosesCacheWhenEveryStepFitsAndShrinksTheRingOtherwise) {
   EXPECT_THROW(plan_residency(Residency::stream, 2, 100, 10 * MiB, 9 * MiB, 0), InputError);
 }
 
+TEST(TimePartition, EveryStepBelongsToExactlyOneDeviceOfOneRankInOrder) {
+  for (int steps : {1, 5, 7, 16})
+    for (int ranks : {1, 2, 3})
+      for (int devices : {1, 2, 3}) {
+        int next = 0;  // ranges are contiguous and in rank-major, device-minor order
+        for (int r = 0; r < ranks; ++r)
+          for (int d = 0; d < devices; ++d) {
+            auto [first, last] = time_partition_range(steps, r, ranks, d, devices);
+            EXPECT_EQ(first, next) << steps << " steps, rank " << r << ", device " << d;
+            EXPECT_LE(last - first, (steps + ranks * devices - 1) / (ranks * devices) + 1);
+            next = last;
+          }
+        EXPECT_EQ(next, steps);
+      }
+}
+
 TEST_F(TimeVarying, DeviceMemoryBudgetTooSmallForOneStepIsAClearError) {
   Scene scene = blobs_scene(3);
   VolumeSequence sequence(scene);

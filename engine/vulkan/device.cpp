@@ -181,12 +181,6 @@ void Device::wait(SyncPoint point) const {
   STRATA_VK(vkWaitSemaphores(device_, &wait, UINT64_MAX));
 }
 
-bool Device::reached(SyncPoint point) const {
-  uint64_t value = 0;
-  STRATA_VK(vkGetSemaphoreCounterValue(device_, semaphore(point.queue), &value));
-  return value >= point.value;
-}
-
 VkDeviceSize Device::device_local_bytes() const {
   VkDeviceSize largest = 0;
   for (uint32_t i = 0; i < memory_.memoryHeapCount; ++i)

@@ -73,7 +73,6 @@ class Device {
   SyncPoint submit(const CommandBuffer& commands, std::span<const VkSemaphoreSubmitInfo> waits,
                    std::span<const VkSemaphoreSubmitInfo> signals);
   void wait(SyncPoint point) const;
-  bool reached(SyncPoint point) const;
   // Presenting uses the compute queue too, so it takes the same lock as submitting to it.
   std::mutex& compute_queue_mutex() { return compute_lock_; }
   // A memory type among type_bits with all of `required`; throws if there is none.
