@@ -13,6 +13,17 @@ STRATA_NAMESPACE_BEGIN
 // tau^6 / 5040 relative, about 8e-10: far below float epsilon.
 #define STRATA_ALPHA_SERIES_LIMIT 0.125
 
+// 1 - exp(-tau) for 0 <= tau < STRATA_ALPHA_SERIES_LIMIT only: expm1 in double, in float the
+// Horner form of tau - tau^2/2 + tau^3/6 - tau^4/24 + tau^5/120 - tau^6/720.
+STRATA_FN REAL small_step_alpha(REAL tau) {
+#ifdef __cplusplus
+  if constexpr (std::is_same_v<real, double>) return -std::expm1(-tau);
+#endif
+  return tau * (REAL(1) - tau * (REAL(1) / REAL(2)) * (REAL(1) - tau * (REAL(1) / REAL(3)) *
+               (REAL(1) - tau * (REAL(1) / REAL(4)) * (REAL(1) - tau * (REAL(1) / REAL(5)) *
+               (REAL(1) - tau * (REAL(1) / REAL(6)))))));
+}
+
 // Opacity of a segment of optical depth tau = sigma * length: alpha = 1 - exp(-tau), accurate to a
 // few ulps from tau = 1e-30 to tau = infinity, never 0 for tau > 0, never above 1, never NaN for
 // tau >= 0.
@@ -20,12 +31,7 @@ STRATA_FN REAL step_alpha(REAL tau) {
 #ifdef __cplusplus
   if constexpr (std::is_same_v<real, double>) return -std::expm1(-tau);
 #endif
-  if (tau < REAL(STRATA_ALPHA_SERIES_LIMIT)) {
-    // Horner form of tau - tau^2/2 + tau^3/6 - tau^4/24 + tau^5/120 - tau^6/720.
-    return tau * (REAL(1) - tau * (REAL(1) / REAL(2)) * (REAL(1) - tau * (REAL(1) / REAL(3)) *
-                 (REAL(1) - tau * (REAL(1) / REAL(4)) * (REAL(1) - tau * (REAL(1) / REAL(5)) *
-                 (REAL(1) - tau * (REAL(1) / REAL(6)))))));
-  }
+  if (tau < REAL(STRATA_ALPHA_SERIES_LIMIT)) return small_step_alpha(tau);
   return REAL(1) - exp(-tau);
 }
 
@@ -45,9 +51,21 @@ STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL) optical_dep
   depth_error = (sum - optical_depth) - corrected;
   optical_depth = sum;
   REAL after = exp(-optical_depth);
-  REAL weight = tau < REAL(STRATA_ALPHA_SERIES_LIMIT) ? transmittance * step_alpha(tau) : transmittance - after;
+  // small_step_alpha, not step_alpha: SIMD lanes run both sides of step_alpha's branch, and its exp
+  // there would be a second one a sample.
+  REAL weight = tau < REAL(STRATA_ALPHA_SERIES_LIMIT) ? transmittance * small_step_alpha(tau) : transmittance - after;
   radiance += emission * weight;
   transmittance = after;
+}
+
+// accumulate_segment of a segment with sigma 0, less what it leaves unchanged: the radiance gains
+// exactly zero, and the transmittance is exp(-optical_depth) again, which the caller recomputes once
+// after several of these. The depth still moves: the compensated sum folds its carried error in.
+STRATA_FN void accumulate_empty_segment(INOUT(REAL) optical_depth, INOUT(REAL) depth_error) {
+  PRECISE REAL corrected = REAL(0) - depth_error;
+  PRECISE REAL sum = optical_depth + corrected;
+  depth_error = (sum - optical_depth) - corrected;
+  optical_depth = sum;
 }
 
 // Early ray termination: stop once the transmittance exp(-tau) falls below the threshold, compared

@@ -131,24 +131,33 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
   return !ray_terminated(m.depth, params.lattice.y);
 }
 
+// A ray being cast: its geometry and the range of lattice samples that can lie in this brick.
+struct Ray {
+  vec3 o;
+  vec3 d;
+  float t_enter;
+  float t_exit;
+  float k_last;
+  vec3 cell_origin;   // empty-space skipping: o in macro-cell coordinates,
+  vec3 cell_inverse;  // and 1 / d in them (infinite along an axis d is parallel to)
+};
+
 // How many samples from m.k on can be skipped: those before the ray leaves the macro cell of sample
 // m.k's point when that cell is empty (engine/macro_cells.hpp), else 0. The count is exact up to the
 // float rounding of the cell's exit, which the cells' half-voxel margin absorbs.
 // With pre-integration a segment is skipped when both its ends lie in the empty cell: the cell of the
 // segment's start, up to the last segment ending before the ray leaves it.
-float empty_run(March m, vec3 o, vec3 d, float t_enter, float t_exit, float k_last) {
+float empty_run(March m, Ray ray) {
   float step = params.lattice.x;
-  vec3 scale = params.cell_from_world.xyz;
-  vec3 p = o + (kPreintegration ? m.segment_start : lattice_sample_t(m.k, step, t_enter, t_exit)) * d;
-  vec3 cell = clamp(floor((p - params.texture_lo.xyz) * scale), vec3(0.0), params.cells.xyz - 1.0);
+  float t = kPreintegration ? m.segment_start : lattice_sample_t(m.k, step, ray.t_enter, ray.t_exit);
+  vec3 d = ray.d * params.cell_from_world.xyz;
+  vec3 cell = clamp(floor(ray.cell_origin + t * d), vec3(0.0), params.cells.xyz - 1.0);
   if (texelFetch(occupancy, ivec3(cell), 0).r > (kPreintegration ? 0.25 : 0.75)) return 0.0;
-  vec3 c0 = (o - params.texture_lo.xyz) * scale;
-  vec3 dc = d * scale;
-  vec3 far_plane = cell + vec3(greaterThan(dc, vec3(0.0)));
-  vec3 t_planes = mix((far_plane - c0) / dc, vec3(3.0e38), equal(dc, vec3(0.0)));
+  vec3 far_plane = cell + vec3(greaterThan(d, vec3(0.0)));
+  vec3 t_planes = mix((far_plane - ray.cell_origin) * ray.cell_inverse, vec3(3.0e38), equal(d, vec3(0.0)));
   float t_cell_exit = min(t_planes.x, min(t_planes.y, t_planes.z));
   float last = kPreintegration ? floor(t_cell_exit / step - 0.5) : floor(t_cell_exit / step);
-  return max(min(last, k_last) - m.k + 1.0, 0.0);
+  return max(min(last, ray.k_last) - m.k + 1.0, 0.0);
 }
 
 // Passes n >= 4 samples of sigma 0 without taking them, leaving the march exactly as taking them
@@ -163,48 +172,69 @@ bool skip_samples(inout March m, vec3 o, vec3 d, float n, float t_exit, float k_
   m.k += n;
   // The value the last skipped segment would have left: fetched at the same float position.
   if (kPreintegration) m.front = value_at(texture_coordinate(o + m.segment_start * d));
+  // Written out, not a loop: llvmpipe counts every loop's trips against one limit (main).
   float termination = params.lattice.y;
-  for (int i = 0; i < 4; ++i)
-    if (!ray_terminated(m.depth, termination))
-      accumulate_segment(m.radiance, m.depth, m.depth_error, m.transmittance, vec3(0.0), 0.0, 0.0);
+  if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
+  if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
+  if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
+  if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
+  m.transmittance = exp(-m.depth);
   return m.k <= k_last && !ray_terminated(m.depth, termination);
+}
+
+// Sets up the ray of `pixel` of `eye` and its march; false when it misses the brick's march box.
+bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
+  vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
+  EyeRays rays = params.eye[eye];
+  ray.o = ray_origin(rays.origin.xyz, rays.origin_du.xyz, rays.origin_dv.xyz, uv);
+  ray.d = ray_direction(rays.direction.xyz, rays.direction_du.xyz, rays.direction_dv.xyz, uv);
+  float march_enter, march_exit;
+  m = March(vec3(0.0), 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0u);
+  ray.k_last = -1.0;
+  ray.cell_origin = (ray.o - params.texture_lo.xyz) * params.cell_from_world.xyz;
+  ray.cell_inverse = 1.0 / (ray.d * params.cell_from_world.xyz);
+  if (!intersect_box(ray.o, ray.d, params.volume_lo.xyz, params.volume_hi.xyz, ray.t_enter, ray.t_exit)) return false;
+  if (!intersect_box(ray.o, ray.d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return false;
+  float step = params.lattice.x;
+  float k_first = lattice_index_of(ray.t_enter, step);
+  // The samples that can lie in the brick: from one before the march box's entry to one after its
+  // exit (the ownership test is exact; this range only bounds the work).
+  float k = max(k_first, lattice_index_of(max(march_enter, ray.t_enter), step) - 1.0);
+  ray.k_last = min(lattice_index_of(ray.t_exit, step), lattice_index_of(march_exit, step) + 1.0);
+  float start = lattice_segment(k, k_first, step, ray.t_enter, ray.t_exit).x;
+  float front = kPreintegration ? value_at(texture_coordinate(ray.o + start * ray.d)) : 0.0;
+  m = March(vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
+  return true;
+}
+
+// Four samples. False once the ray is done.
+bool march_run(inout March m, Ray ray) {
+  return march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
+         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
+         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
+         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last);
+}
+
+// One trip of the march loop: a skip past an empty macro cell, or four samples; either way at least
+// STRATA_SAMPLES_PER_TRIP samples (ray_cast_params.h). False once the ray is done.
+bool march_trip(inout March m, Ray ray) {
+  if (kSkipping) {
+    float n = empty_run(m, ray);
+    if (n >= float(STRATA_SAMPLES_PER_TRIP)) return skip_samples(m, ray.o, ray.d, n, ray.t_exit, ray.k_last);
+  }
+  return march_run(m, ray);
 }
 
 // Returns (premultiplied radiance, alpha) of the samples this dispatch owns, and counts them.
 vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
-  vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
-  EyeRays rays = params.eye[eye];
-  vec3 o = ray_origin(rays.origin.xyz, rays.origin_du.xyz, rays.origin_dv.xyz, uv);
-  vec3 d = ray_direction(rays.direction.xyz, rays.direction_du.xyz, rays.direction_dv.xyz, uv);
-  float t_enter, t_exit, march_enter, march_exit;
-  if (!intersect_box(o, d, params.volume_lo.xyz, params.volume_hi.xyz, t_enter, t_exit)) return vec4(0.0);
-  if (!intersect_box(o, d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return vec4(0.0);
-
-  float step = params.lattice.x;
-  float k_first = lattice_index_of(t_enter, step);
-  // The samples that can lie in the brick: from one before the march box's entry to one after its
-  // exit (the ownership test is exact; this range only bounds the work).
-  float k = max(k_first, lattice_index_of(max(march_enter, t_enter), step) - 1.0);
-  float k_last = min(lattice_index_of(t_exit, step), lattice_index_of(march_exit, step) + 1.0);
-  float start = lattice_segment(k, k_first, step, t_enter, t_exit).x;
-  float front = kPreintegration ? value_at(texture_coordinate(o + start * d)) : 0.0;
-  March m = March(vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
-  // Four samples an iteration: llvmpipe ends a shader's loops after 65535 iterations in all (its guard
-  // against runaway shaders), so one sample an iteration would cut rays of more than 65535 samples
-  // short; ray_cast_setup.cpp refuses steps that need more than this loop allows.
-  for (int i = 0; i < STRATA_MAX_MARCH_ITERATIONS; ++i) {
-    // A skip passes at least four samples, so each iteration still advances four or more.
-    if (kSkipping) {
-      float n = empty_run(m, o, d, t_enter, t_exit, k_last);
-      if (n >= 4.0) {
-        if (!skip_samples(m, o, d, n, t_exit, k_last)) break;
-        continue;
-      }
-    }
-    if (!march_sample(m, o, d, t_enter, t_exit, k_last) || !march_sample(m, o, d, t_enter, t_exit, k_last) ||
-        !march_sample(m, o, d, t_enter, t_exit, k_last) || !march_sample(m, o, d, t_enter, t_exit, k_last))
-      break;
-  }
+  Ray ray;
+  March m;
+  if (!begin_ray(eye, pixel, ray, m)) return vec4(0.0);
+  // llvmpipe ends a shader's loops after 65535 trips in all (its guard against runaway shaders), so
+  // a trip takes at least STRATA_SAMPLES_PER_TRIP samples and ray_cast_setup.cpp refuses steps that
+  // need more trips than this loop allows.
+  for (int trip = 0; trip < STRATA_MAX_MARCH_ITERATIONS; ++trip)
+    if (!march_trip(m, ray)) break;
   samples += m.samples;
   return vec4(m.radiance, step_alpha(m.depth));
 }

@@ -11,10 +11,14 @@ using ivec4 = glm::ivec4;
 #endif
 
 // One eye's rays: see rays.h for the six camera vectors.
-// The ray caster takes four samples per loop iteration and at most this many iterations (llvmpipe's
-// limit on a shader's loop iterations is 65535): 262,136 samples per ray.
+// The ray caster's loop makes at most this many trips per ray (llvmpipe ends a shader's loops after
+// 65535 trips in all, counting every loop), each taking or skipping STRATA_SAMPLES_PER_TRIP samples.
 #define STRATA_MAX_MARCH_ITERATIONS 65534
-#define STRATA_MAX_SAMPLES_PER_RAY (4 * STRATA_MAX_MARCH_ITERATIONS)
+// A trip of the march takes (or skips past) at least this many samples. Eight measured slower on
+// lavapipe: the lanes of a SIMD vector run a trip in lockstep, so a longer trip wastes more samples
+// of the lanes whose rays have ended.
+#define STRATA_SAMPLES_PER_TRIP 4
+#define STRATA_MAX_SAMPLES_PER_RAY (STRATA_SAMPLES_PER_TRIP * STRATA_MAX_MARCH_ITERATIONS)
 // Voxels per axis of a macro cell of the empty-space-skipping grid (engine/macro_cells.hpp): big
 // enough that a skip passes many samples, small enough to fit around the sparse scene's sphere.
 #define STRATA_MACRO_CELL_SIZE 8

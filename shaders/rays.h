@@ -23,25 +23,30 @@ STRATA_FN REAL3 ray_direction(REAL3 direction, REAL3 direction_du, REAL3 directi
   return normalize(direction + uv.x * direction_du + uv.y * direction_dv);
 }
 
+// One axis of the slab test below: narrows [t_enter, t_exit] to the slab lo <= o + t d <= hi, or
+// returns false when the ray runs parallel to it outside it.
+STRATA_FN bool clip_to_slab(REAL o, REAL d, REAL lo, REAL hi, INOUT(REAL) t_enter, INOUT(REAL) t_exit) {
+  if (d == REAL(0)) return o >= lo && o <= hi;
+  REAL inverse = REAL(1) / d;
+  REAL ta = (lo - o) * inverse;
+  REAL tb = (hi - o) * inverse;
+  t_enter = max(t_enter, min(ta, tb));
+  t_exit = min(t_exit, max(ta, tb));
+  return true;
+}
+
 // Slab test of the ray o + t d, t >= 0, against the box [lo, hi]. A zero direction component is
 // handled on its own, not through 1/0 = inf, because (lo - o) * inf is NaN when o lies on the slab's
 // plane. A ray that only touches an edge or face (t_enter == t_exit) misses: it has no length inside.
-// An origin inside the box gives t_enter = 0.
+// An origin inside the box gives t_enter = 0. Written out per axis, not as a loop: llvmpipe counts
+// every loop's trips against one limit per invocation (ray_cast.comp).
 STRATA_FN bool intersect_box(REAL3 o, REAL3 d, REAL3 lo, REAL3 hi, OUT(REAL) t_enter, OUT(REAL) t_exit) {
   t_enter = REAL(0);
   t_exit = REAL(3.0e38);
-  for (int axis = 0; axis < 3; ++axis) {
-    if (d[axis] == REAL(0)) {
-      if (o[axis] < lo[axis] || o[axis] > hi[axis]) return false;
-    } else {
-      REAL inverse = REAL(1) / d[axis];
-      REAL ta = (lo[axis] - o[axis]) * inverse;
-      REAL tb = (hi[axis] - o[axis]) * inverse;
-      t_enter = max(t_enter, min(ta, tb));
-      t_exit = min(t_exit, max(ta, tb));
-    }
-  }
-  return t_enter < t_exit;
+  bool x = clip_to_slab(o.x, d.x, lo.x, hi.x, t_enter, t_exit);
+  bool y = clip_to_slab(o.y, d.y, lo.y, hi.y, t_enter, t_exit);
+  bool z = clip_to_slab(o.z, d.z, lo.z, hi.z, t_enter, t_exit);
+  return x && y && z && t_enter < t_exit;
 }
 
 STRATA_NAMESPACE_END

@@ -99,5 +99,27 @@ TEST_F(AnalyticBox, ThinFogOverAHundredThousandStepsOnTheGpu) {
   for (const glm::vec4& pixel : image.pixels) EXPECT_NEAR(pixel.a / exact, 1.0, 1e-5);
 }
 
+TEST_F(AnalyticBox, RaysOfNearlyTheLoopLimitMarchToTheEnd) {
+  // llvmpipe ends a shader's loops after 65535 trips in all, and counts the trips of a loop nested
+  // in the march that its compiler does not unroll (a trial with the ray set-up inside the march
+  // loop was cut at a third of the limit by the box test's loop). 150,000 samples a ray with
+  // skipping on is 37,500 trips of four: a second counted trip per trip would cut it.
+  Scene scene = testing::constant_box_scene({1.0, 1.0, 1.0}, 0.5);
+  scene.camera.projection = Projection::orthographic;
+  scene.camera.eye = {0.0, -4.0, 0.0};
+  scene.camera.ortho_height = 1.0;
+  scene.width = scene.height = 4;
+  scene.render.step = 2.0 / 150000.0;
+  scene.render.ert_transmittance = 0.0;
+  scene.render.skipping = true;
+  Volume volume = make_volume(scene);
+  RayCaster caster(testing::test_device(), volume, scene.transfer_function);
+  FrameTimings timings;
+  Image image = caster.render(camera_rays(scene.camera, 4, 4), 4, 4, scene.render, &timings);
+  EXPECT_GE(timings.samples, 16u * 150000u);
+  double exact = -std::expm1(-0.5 * 2.0);
+  for (const glm::vec4& pixel : image.pixels) EXPECT_NEAR(pixel.a / exact, 1.0, 1e-4);
+}
+
 }  // namespace
 }  // namespace strata
