@@ -172,7 +172,7 @@ bool skip_samples(inout March m, vec3 o, vec3 d, float n, float t_exit, float k_
   m.k += n;
   // The value the last skipped segment would have left: fetched at the same float position.
   if (kPreintegration) m.front = value_at(texture_coordinate(o + m.segment_start * d));
-  // Written out, not a loop: llvmpipe counts every loop's trips against one limit (main).
+  // Each zero update would leave the transmittance at exp(-depth): one exp after the four is the same.
   float termination = params.lattice.y;
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
@@ -189,8 +189,6 @@ bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
   ray.o = ray_origin(rays.origin.xyz, rays.origin_du.xyz, rays.origin_dv.xyz, uv);
   ray.d = ray_direction(rays.direction.xyz, rays.direction_du.xyz, rays.direction_dv.xyz, uv);
   float march_enter, march_exit;
-  m = March(vec3(0.0), 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0u);
-  ray.k_last = -1.0;
   ray.cell_origin = (ray.o - params.texture_lo.xyz) * params.cell_from_world.xyz;
   ray.cell_inverse = 1.0 / (ray.d * params.cell_from_world.xyz);
   if (!intersect_box(ray.o, ray.d, params.volume_lo.xyz, params.volume_hi.xyz, ray.t_enter, ray.t_exit)) return false;
