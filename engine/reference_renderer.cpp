@@ -196,26 +196,24 @@ RenderSettings converged_settings(const Volume& volume, const RenderSettings& se
   return converged;
 }
 
-double sample_tricubic(const Volume& volume, glm::dvec3 p) {
+namespace {
+
+// The volume's filtered value at world point p, dispatched once on the voxel type.
+double sample_filtered(const Volume& volume, glm::dvec3 p, Filter filter) {
   glm::dvec3 g = (p - volume.box_lo()) / volume.spacing - 0.5;
   switch (volume.type) {
-    case VoxelType::uint8: return grid_of<uint8_t>(volume).tricubic(g);
-    case VoxelType::uint16: return grid_of<uint16_t>(volume).tricubic(g);
-    case VoxelType::int16: return grid_of<int16_t>(volume).tricubic(g);
-    case VoxelType::float32: return grid_of<float>(volume).tricubic(g);
+    case VoxelType::uint8: return grid_of<uint8_t>(volume).filtered(g, filter);
+    case VoxelType::uint16: return grid_of<uint16_t>(volume).filtered(g, filter);
+    case VoxelType::int16: return grid_of<int16_t>(volume).filtered(g, filter);
+    case VoxelType::float32: return grid_of<float>(volume).filtered(g, filter);
   }
   return 0.0;
 }
 
-double sample_trilinear(const Volume& volume, glm::dvec3 p) {
-  glm::dvec3 g = (p - volume.box_lo()) / volume.spacing - 0.5;
-  switch (volume.type) {
-    case VoxelType::uint8: return grid_of<uint8_t>(volume).trilinear(g);
-    case VoxelType::uint16: return grid_of<uint16_t>(volume).trilinear(g);
-    case VoxelType::int16: return grid_of<int16_t>(volume).trilinear(g);
-    case VoxelType::float32: return grid_of<float>(volume).trilinear(g);
-  }
-  return 0.0;
-}
+}  // namespace
+
+double sample_tricubic(const Volume& volume, glm::dvec3 p) { return sample_filtered(volume, p, Filter::cubic); }
+
+double sample_trilinear(const Volume& volume, glm::dvec3 p) { return sample_filtered(volume, p, Filter::linear); }
 
 }  // namespace strata

@@ -12,7 +12,8 @@ using ivec4 = glm::ivec4;
 
 // One eye's rays: see rays.h for the six camera vectors.
 // The ray caster's loop makes at most this many trips per ray (llvmpipe ends a shader's loops after
-// 65535 trips in all, counting every loop), each taking or skipping STRATA_SAMPLES_PER_TRIP samples.
+// 65535 trips in all, counting every loop it does not unroll), each taking or skipping
+// STRATA_SAMPLES_PER_TRIP samples.
 #define STRATA_MAX_MARCH_ITERATIONS 65534
 // A trip of the march takes (or skips past) at least this many samples. Eight measured slower on
 // lavapipe: the lanes of a SIMD vector run a trip in lockstep, so a longer trip wastes more samples

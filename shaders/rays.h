@@ -39,7 +39,7 @@ STRATA_FN bool clip_to_slab(REAL o, REAL d, REAL lo, REAL hi, INOUT(REAL) t_ente
 // handled on its own, not through 1/0 = inf, because (lo - o) * inf is NaN when o lies on the slab's
 // plane. A ray that only touches an edge or face (t_enter == t_exit) misses: it has no length inside.
 // An origin inside the box gives t_enter = 0. Written out per axis, not as a loop: llvmpipe counts
-// every loop's trips against one limit per invocation (ray_cast.comp).
+// the trips of every loop it does not unroll against one limit per invocation (ray_cast.comp).
 STRATA_FN bool intersect_box(REAL3 o, REAL3 d, REAL3 lo, REAL3 hi, OUT(REAL) t_enter, OUT(REAL) t_exit) {
   t_enter = REAL(0);
   t_exit = REAL(3.0e38);
