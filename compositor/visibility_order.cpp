@@ -36,9 +36,16 @@ double split_plane(const KdNode& node, const Volume& volume) {
 }
 
 // The one visibility rule, for trees and for paths: is the lower side of this split nearer?
+// It must agree with how the ray caster gives samples to bricks, not only with the geometry: a sample
+// at point p belongs to the upper child when p[axis] >= plane, compared in float (ray_cast.comp's
+// owned(), with the plane and the eye as make_ray_cast_params converts them). Along a ray from the
+// eye, float(o + t d)[axis] is monotonic in t, so the upper child's samples all come first when the
+// eye is at or above the plane: an eye exactly on it owns its first sample (t = 0) to the upper side,
+// and so do rays that run inside the plane. Compared in double instead, an eye less than half a float
+// ulp below the plane would order the lower child first although both round to the same float.
 bool lower_side_first(int axis, double plane, const Camera& camera) {
   if (camera.projection == Projection::orthographic) return (camera.target - camera.eye)[axis] >= 0.0;
-  return camera.eye[axis] <= plane;
+  return float(camera.eye[axis]) < float(plane);
 }
 
 void collect_paths(const BrickPartition& partition, const Volume& volume, int index, KdPath& path,

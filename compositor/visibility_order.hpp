@@ -14,13 +14,15 @@
 namespace strata {
 
 // Brick ids (all of them, empty ones included) such that for any two bricks A before B, no ray
-// leaving `eye` passes through B before A. At each split plane (world coordinate
+// leaving `eye` has a sample of B before a sample of A. At each split plane (world coordinate
 // box_lo[axis] + split * spacing[axis], the bricks' shared face) the child on the eye's side comes
 // first: a ray crosses a plane at most once, so it can only go from the eye's side to the other.
-// An eye exactly on a plane puts the lower child ([lo, split)) first; every order is right there,
-// because a ray from a point on the plane lies on one side of it for all t > 0 (or in the plane,
-// where it meets both children only on their shared face, with no length inside either).
-// Valid for any eye, inside or outside the volume, and for any camera whose rays all start at eye.
+// Samples on a plane belong to the upper child ([split, hi)), as the ray caster's half-open
+// ownership gives them, so an eye on the plane (compared in float, as the ray caster does) puts the
+// upper child first: along every ray the samples whose float position rounds onto the plane (the one
+// at the eye itself, when the eye is inside the volume) come before those below it. Valid for any eye, inside or outside
+// the volume, and for any camera whose rays all start at eye (perspective, and each eye of an
+// off-axis stereo pair).
 std::vector<int> front_to_back(const BrickPartition& partition, const Volume& volume, glm::dvec3 eye);
 
 // The same for parallel rays along view_direction (need not be normalized): at each split the child

@@ -12,6 +12,7 @@ add_executable(strata_unit_tests
   test_over.cpp
   test_brick_partition.cpp
   test_visibility_order.cpp
+  test_degenerate_eyes.cpp
   test_direct_send.cpp
   test_strategies.cpp
   test_region_reader.cpp
@@ -64,6 +65,11 @@ set_tests_properties(fetch_real_data PROPERTIES FIXTURES_SETUP real_data TIMEOUT
 add_test(NAME cli_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_tests.sh $<TARGET_FILE:strata>
          ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(cli_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+
+# Sort-last with the eye exactly on split planes (devices, time partition, stereo, MPI ranks).
+add_test(NAME sort_last_order_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sort_last_order_tests.sh $<TARGET_FILE:strata>
+         ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(sort_last_order_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
 
 # `strata bench sweep` (a tiny sweep) and `strata render --stats --error-estimate`, end to end with
 # validation on: the files exist, parse, and hold sane numbers.

@@ -59,12 +59,50 @@ std::vector<Camera> hard_cameras(const Volume& volume) {
   return cameras;
 }
 
+// Eyes exactly where this partition's order must break ties as the ray caster gives out samples:
+// inside the volume on the first split plane, on a brick's corner (two or three planes, or the
+// volume's outer faces), on the outer face itself, and orthographic rays inside the first split
+// plane (an odd width puts the centre column's rays exactly on it).
+std::vector<Camera> degenerate_cameras(const BrickPartition& partition, const Volume& volume) {
+  const KdNode& root = partition.nodes()[std::size_t(partition.root())];
+  const double plane = volume.box_lo()[root.axis] + double(root.split) * volume.spacing[root.axis];
+  const glm::dvec3 inside = volume.box_lo() + glm::dvec3(0.37, 0.29, 0.61) * volume.extent();
+  std::vector<Camera> cameras;
+  Camera on_plane;
+  on_plane.eye = inside;
+  on_plane.eye[root.axis] = plane;
+  on_plane.target = on_plane.eye + glm::dvec3(-0.8, 1.0, 0.3);
+  on_plane.fov_y_deg = 110.0;
+  cameras.push_back(on_plane);
+  Camera corner = on_plane;
+  corner.eye = partition.world_bounds(int(partition.bricks().size()) - 1, volume).first;
+  corner.target = corner.eye + glm::dvec3(-1.0, 0.7, -0.4);
+  cameras.push_back(corner);
+  Camera face = on_plane;
+  face.eye.y = volume.box_lo().y;
+  face.target = face.eye + glm::dvec3(0.2, 1.0, 0.1);
+  cameras.push_back(face);
+  Camera ortho;
+  ortho.projection = Projection::orthographic;
+  ortho.eye = on_plane.eye;
+  ortho.target = ortho.eye;
+  ortho.target[(root.axis + 1) % 3] += 1.0;
+  ortho.up = glm::dvec3(0.0);
+  ortho.up[(root.axis + 2) % 3] = 1.0;
+  ortho.ortho_height = 1.5 * glm::length(volume.extent());
+  cameras.push_back(ortho);
+  return cameras;
+}
+
 void expect_bricks_equal_one_device(Scene scene) {
   scene.render.ert_transmittance = 0.0;
+  scene.width = scene.height = 47;  // odd: the centre column's rays start exactly on the camera's axis
   Volume volume = make_volume(scene);
-  for (int devices : {2, 3, 4, 7, 8}) {
+  for (int devices = 2; devices <= 8; ++devices) {
     MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {devices, 1, {}});
-    for (const Camera& camera : hard_cameras(volume)) {
+    std::vector<Camera> cameras = hard_cameras(volume);
+    for (const Camera& camera : degenerate_cameras(renderer.partition(), volume)) cameras.push_back(camera);
+    for (const Camera& camera : cameras) {
       scene.camera = camera;
       double error = compare(composited(renderer, scene, volume), single_device(scene, volume)).max_abs;
       EXPECT_LE(error, 1e-5) << devices << " devices, eye " << camera.eye.x << " " << camera.eye.y << " "

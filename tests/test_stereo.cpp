@@ -172,6 +172,32 @@ TEST_F(Stereo, ASplitPlaneBetweenTheEyesGivesEachEyeItsOwnOrder) {
   EXPECT_LE(testing::compare(eyes[1], single.render(pair.right, 48, 48, scene.render)).max_abs, 1e-5);
 }
 
+// Regression: the left eye exactly on the first split plane, inside the volume, on 2 to 8 devices.
+// Looking along y moves the eyes along x exactly (right = (1, 0, 0)), so centring the pair half the
+// separation above the plane puts the left eye on it to the bit.
+TEST_F(Stereo, AnEyeOnASplitPlaneInsideTheVolumeEqualsOneDevice) {
+  Scene scene = testing::marschner_lobb_scene(32, 40);
+  scene.render.ert_transmittance = 0.0;
+  Volume volume = make_volume(scene);
+  RayCaster single(testing::test_device(), volume, scene.transfer_function);
+  for (int devices = 2; devices <= 8; ++devices) {
+    MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {devices, 1, {}});
+    const KdNode& root = renderer.partition().nodes()[0];
+    ASSERT_EQ(root.axis, 0) << "a cube splits along x first";
+    Camera camera;
+    camera.eye = {volume.box_lo().x + root.split * volume.spacing.x + 0.125, -0.3, 0.1};
+    camera.target = camera.eye + glm::dvec3(0.0, 1.0, 0.0);
+    camera.fov_y_deg = 100.0;
+    StereoSettings settings;
+    settings.eye_separation = 0.25;
+    StereoPair pair = stereo_pair(camera, 40, 40, settings);
+    ASSERT_EQ(pair.left_eye.x, volume.box_lo().x + root.split * volume.spacing.x);
+    std::vector<Image> eyes = render_eyes(renderer, volume, camera, settings, 40, 40, scene.render);
+    EXPECT_LE(testing::compare(eyes[0], single.render(pair.left, 40, 40, scene.render)).max_abs, 1e-5) << devices;
+    EXPECT_LE(testing::compare(eyes[1], single.render(pair.right, 40, 40, scene.render)).max_abs, 1e-5) << devices;
+  }
+}
+
 TEST(StereoImages, LayoutsPutEachEyeWhereItBelongs) {
   Image left(3, 2), right(3, 2);
   left.at(1, 1) = glm::vec4(1, 0, 0, 1);

@@ -235,12 +235,15 @@ TEST(VisibilityOrder, CentreDistanceFailsWhereTheKdOrderHolds) {
   EXPECT_EQ(first_violation(boxes, kd, rays), "");
 }
 
-TEST(VisibilityOrder, EyeOnASplitPlaneTakesTheLowerChildFirst) {
+// The ray caster gives a sample on a plane to the upper child, and a ray from an eye on the plane
+// starts there (test_degenerate_eyes.cpp checks this sample by sample).
+TEST(VisibilityOrder, EyeOnASplitPlaneTakesTheUpperChildFirst) {
   const Volume v = uniform_volume({16, 8, 8});
   const TransferFunction everywhere({{0.0, glm::dvec3(1.0), 1.0}, {1.0, glm::dvec3(1.0), 1.0}});
   const BrickPartition p = BrickPartition::build(v, everywhere, 2);
   ASSERT_EQ(p.nodes()[std::size_t(p.root())].split, 8);  // world x = 0
-  EXPECT_EQ(front_to_back(p, v, {0.0, 3.0, -20.0}), (std::vector<int>{0, 1}));
+  EXPECT_EQ(front_to_back(p, v, {0.0, 3.0, -20.0}), (std::vector<int>{1, 0}));
+  EXPECT_EQ(front_to_back(p, v, {-1e-60, 3.0, -20.0}), (std::vector<int>{1, 0})) << "the same float as the plane";
   EXPECT_EQ(front_to_back(p, v, {1e-12, 3.0, -20.0}), (std::vector<int>{1, 0}));
   EXPECT_EQ(front_to_back(p, v, {-1e-12, 3.0, -20.0}), (std::vector<int>{0, 1}));
   EXPECT_EQ(front_to_back_orthographic(p, {0.0, 1.0, 0.0}), (std::vector<int>{0, 1}));
