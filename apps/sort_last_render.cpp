@@ -94,6 +94,9 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
   int completed = 0;
   auto on_frame = [&](std::size_t index, MultiDeviceFrame&& frame) {
     auto composite_start = std::chrono::steady_clock::now();
+    // The final-image device was dropped this frame: composite on the survivor that took its place.
+    if (gpu_compositor && &gpu_compositor->device() != &renderer.final_image_device())
+      gpu_compositor.emplace(renderer.final_image_device());
     for (std::size_t eye = 0; eye < views.size(); ++eye) {
       const std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
       std::vector<const PartialImage*> ordered;

@@ -27,6 +27,7 @@ class GpuCompositor {
   // workgroup counts (the CPU path, composite_front_to_back, has no such limit), and
   // std::invalid_argument on a partial with fewer pixels than its rect. Waits for the device.
   Image composite(std::span<const PartialImage* const> front_to_back, int width, int height);
+  vk::Device& device() const { return device_; }
 
  private:
   struct Sizes {

@@ -1,5 +1,7 @@
 #include "multi_device_renderer.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <exception>
 #include <stdexcept>
@@ -44,18 +46,28 @@ struct MultiDeviceRenderer::Worker {
 std::optional<FaultInjection> fault_from_environment() {
   const char* value = std::getenv("STRATA_FAULT");
   if (value == nullptr || *value == '\0') return std::nullopt;
-  std::string text(value);
-  auto colon = text.find(':');
-  std::string kind = text.substr(0, colon);
+  const std::string text(value);
+  auto malformed = [&] {
+    return InputError("STRATA_FAULT: expected device-lost:K[,K...] or out-of-memory:K[,K...] (device indices), got '" +
+                      text + "'");
+  };
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos) throw malformed();
   FaultInjection fault;
+  const std::string kind = text.substr(0, colon);
   if (kind == "device-lost") fault.kind = FaultKind::device_lost;
   else if (kind == "out-of-memory") fault.kind = FaultKind::out_of_memory;
-  else colon = std::string::npos;
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument(text);
-    fault.device = std::stoi(text.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw InputError("STRATA_FAULT: expected device-lost:K or out-of-memory:K, got '" + text + "'");
+  else throw malformed();
+  for (std::size_t at = colon + 1;; ++at) {
+    const std::size_t end = std::min(text.find(',', at), text.size());
+    int device = -1;
+    auto [ptr, error] = std::from_chars(text.data() + at, text.data() + end, device);
+    if (error != std::errc() || ptr != text.data() + end || device < 0) throw malformed();
+    if (std::find(fault.devices.begin(), fault.devices.end(), device) != fault.devices.end())
+      throw InputError("STRATA_FAULT: lists device " + std::to_string(device) + " twice");
+    fault.devices.push_back(device);
+    at = end;
+    if (at == text.size()) break;
   }
   return fault;
 }
@@ -101,6 +113,11 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
   if (partition_.bricks().size() != std::size_t(expected))
     throw std::invalid_argument("MultiDeviceRenderer: the partition has " + std::to_string(partition_.bricks().size()) +
                                 " bricks, not ranks * devices * bricks_per_device");
+  if (fault_)
+    for (int device : fault_->devices)
+      if (device >= options.devices)
+        throw InputError("STRATA_FAULT: device " + std::to_string(device) + " does not exist: this rank has " +
+                         std::to_string(options.devices) + " device(s), 0 to " + std::to_string(options.devices - 1));
   if (options.rank < 0 || options.rank >= options.ranks)
     throw std::invalid_argument("MultiDeviceRenderer: rank " + std::to_string(options.rank) + " of " +
                                 std::to_string(options.ranks));
@@ -110,7 +127,8 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
     worker->device = std::make_unique<vk::Device>(instance, std::size_t(i));  // round-robin over GPUs
     worker->caster = std::make_unique<RayCaster>(*worker->device, transfer_function, RayCastProgram::emission_absorption,
                                                  VolumeStorage::filter_exact, options.staging_slot_bytes);
-    if (fault_ && fault_->device == i) worker->fault = fault_->kind;
+    if (fault_ && std::find(fault_->devices.begin(), fault_->devices.end(), i) != fault_->devices.end())
+      worker->fault = fault_->kind;
     if (options.partition == Partition::time) {
       std::tie(worker->first_step, worker->last_step) =
           time_partition_range(sequence_.steps(), options.rank, options.ranks, i, options.devices);
@@ -255,7 +273,7 @@ void MultiDeviceRenderer::start_prefetch(Worker& worker, int step) {
 std::vector<std::string> MultiDeviceRenderer::transfer_queue_descriptions() const {
   std::vector<std::string> lines;
   for (const auto& w : workers_) {
-    if (!w->device) continue;
+    if (!w->alive) continue;
     const vk::QueueChoice& q = w->device->queues();
     lines.push_back("device " + std::to_string(w->index) + ": uploads on " + vk::to_string(q.kind) + " (family " +
                     std::to_string(q.transfer_family) + ", queue " + std::to_string(q.transfer_index) +
@@ -310,9 +328,15 @@ void MultiDeviceRenderer::reassign_bricks_of(Worker& failed, std::vector<std::st
     events.push_back("brick " + std::to_string(brick_id) + " moved to device " + std::to_string(to.index));
   }
   failed.bricks.clear();
+  retire(failed);
+}
+
+// A dropped device keeps its VkDevice until the renderer goes: objects that others made on it (the
+// GPU compositor's buffers on the final-image device) must be destroyed before it, and their owners
+// learn of the drop only after the frame. Its own resources go now.
+void MultiDeviceRenderer::retire(Worker& failed) {
   if (failed.uploader.joinable()) failed.uploader.join();
-  failed.caster.reset();  // its resources go before its device does
-  failed.device.reset();
+  failed.caster.reset();
 }
 
 MultiDeviceFrame MultiDeviceRenderer::render(const CameraRays& rays, int width, int height,
@@ -526,9 +550,7 @@ void MultiDeviceRenderer::render_time_ranges(std::span<const int> steps, std::sp
         events.push_back("device " + std::to_string(w->index) + " dropped: " + w->failure +
                          "; its time steps go to another device");
         w->bricks.clear();
-        if (w->uploader.joinable()) w->uploader.join();
-        w->caster.reset();
-        w->device.reset();
+        retire(*w);
         again = true;
       }
     if (again && devices_alive() == 0) throw std::runtime_error("every device failed; the last: " + events.back());

@@ -35,21 +35,22 @@ namespace strata {
 
 enum class FaultKind { device_lost, out_of_memory };
 
-// A failure injected for tests: the device with this index fails when it starts rendering frame
-// `frame` (counted from 0).
+// Failures injected for tests: each listed device (an index on this rank) fails when it starts
+// rendering frame `frame` (counted from 0).
 struct FaultInjection {
   FaultKind kind = FaultKind::device_lost;
-  int device = 0;
+  std::vector<int> devices;
   int frame = 0;
 };
 
-// STRATA_FAULT=device-lost:K or out-of-memory:K; nothing when unset. Throws InputError when malformed.
+// STRATA_FAULT=device-lost:K[,K...] or out-of-memory:K[,K...]; nothing when unset. Throws InputError
+// naming the variable when malformed. The renderer checks the indices against its device count.
 std::optional<FaultInjection> fault_from_environment();
 
 struct MultiDeviceOptions {
   int devices = 1;  // on this rank
   int bricks_per_device = 1;
-  std::optional<FaultInjection> fault;  // device index on this rank
+  std::optional<FaultInjection> fault;  // device indices on this rank
   // Sort-last across processes: one kd-tree of ranks * devices * bricks_per_device bricks, built the
   // same on every rank, with each rank's bricks one subtree (BrickPartition's group_size): rank r
   // renders bricks [r * devices * bricks_per_device, (r + 1) * devices * bricks_per_device) only.
@@ -122,7 +123,9 @@ class MultiDeviceRenderer {
   int uploads() const;     // bricks uploaded, over all devices and frames
   int dispatches() const;  // brick dispatches, over all devices and frames
   std::string device_name() const;
-  // The first surviving device: where the final image is composited on the GPU path.
+  // The first surviving device: where the final image is composited on the GPU path. It changes when
+  // that device is dropped; the one before stays valid (idle) until the renderer is destroyed, so
+  // whatever a caller made on it can still be destroyed first.
   vk::Device& final_image_device() const;
 
  private:
@@ -132,6 +135,7 @@ class MultiDeviceRenderer {
                       std::optional<BrickPartition> partition, MultiDeviceOptions options);
   void assign(int brick, Worker& worker);
   void reassign_bricks_of(Worker& failed, std::vector<std::string>& events);
+  void retire(Worker& failed);
   void plan_slots(const MultiDeviceOptions& options);
   void fill_initial_slots();
   int slot_of(const Worker& worker, int step) const;

@@ -71,6 +71,11 @@ add_test(NAME sort_last_order_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sort_las
          ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(sort_last_order_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
 
+# Injected device failures (STRATA_FAULT): device 0 with GPU blending, several devices, bad lists.
+add_test(NAME fault_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fault_tests.sh $<TARGET_FILE:strata>
+         ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(fault_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
+
 # `strata bench sweep` (a tiny sweep) and `strata render --stats --error-estimate`, end to end with
 # validation on: the files exist, parse, and hold sane numbers.
 add_executable(strata_accuracy_command_tests test_accuracy_commands.cpp)

@@ -187,7 +187,7 @@ TEST_F(MultiDevice, ALostDeviceIsDroppedAndTheImageIsTheSame) {
   // At the first frame, and at a later one, when the survivors' outputs already exist.
   for (auto [kind, at_frame] : {std::pair{FaultKind::device_lost, 0}, std::pair{FaultKind::out_of_memory, 1}}) {
     MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function,
-                                 {4, 1, FaultInjection{kind, 2, at_frame}});
+                                 {4, 1, FaultInjection{kind, {2}, at_frame}});
     MultiDeviceFrame frame;
     for (int f = 0; f <= at_frame; ++f) frame = renderer.render(rays, scene.width, scene.height, scene.render);
     EXPECT_EQ(renderer.devices_lost(), 1);
