@@ -19,6 +19,7 @@ add_executable(strata_unit_tests
   test_macro_cells.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
+target_compile_definitions(strata_unit_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(strata_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Vulkan tests on lavapipe. The validation layer (synchronization validation on) runs in every one and

@@ -48,7 +48,8 @@ std::string with_volume(const std::string& volume) { return R"({"volume": )" + v
     EXPECT_EQ(message_.find('\n'), std::string::npos) << message_;                \
   } while (0)
 
-fs::path source_dir() { return fs::path(__FILE__).parent_path().parent_path(); }
+// Not __FILE__: a compiler cache may hand the compiler relative paths.
+fs::path source_dir() { return STRATA_SOURCE_DIR; }
 
 using testing::TempDir;
 
