@@ -19,15 +19,21 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+// `render` is this run's id; `suffix` names the view ("" mono, "_left", "_right").
 void write_partials(const MultiDeviceRenderer& renderer, const std::vector<PartialImage>& partials,
-                    const Scene& scene, const Volume& volume, const std::string& folder, const std::string& suffix) {
+                    const Scene& scene, const Volume& volume, const std::string& folder, const std::string& render,
+                    const std::string& suffix) {
   std::error_code error;
   std::filesystem::create_directories(folder, error);
   if (error) throw InputError("--partials " + folder + ": " + error.message());
   std::vector<KdPath> paths = kd_paths(renderer.partition(), volume);
+  PartialSet set{render, suffix.empty() ? "" : suffix.substr(1), int(paths.size()), {}};
+  for (const PartialImage& partial : partials)
+    if (!partial.rect.empty()) set.written.push_back(partial.brick);
   for (const PartialImage& partial : partials) {
     if (partial.rect.empty()) continue;
     PartialMetadata metadata;
+    metadata.set = set;
     std::tie(metadata.brick_lo, metadata.brick_hi) = renderer.partition().world_bounds(partial.brick, volume);
     metadata.image_width = scene.width;
     metadata.image_height = scene.height;
@@ -92,6 +98,7 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
   const int frames = int(options.frame_steps.size());
   Progress progress(frames > 1 && sequence.steps() > 1 ? "time step" : "frame", frames, options.quiet);
   int completed = 0;
+  const std::string render_id = options.partials_dir.empty() ? "" : new_render_id();
   auto on_frame = [&](std::size_t index, MultiDeviceFrame&& frame) {
     auto composite_start = std::chrono::steady_clock::now();
     // The final-image device was dropped this frame: composite on the survivor that took its place.
@@ -117,7 +124,7 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
         Scene eye_scene = scene;
         eye_scene.camera = views[eye].camera;
         write_partials(renderer, eye == 0 ? frame.partials : frame.second_eye_partials, eye_scene, volume,
-                       options.partials_dir, views[eye].suffix);
+                       options.partials_dir, render_id, views[eye].suffix);
       }
     if (sink) sink(int(index), frame.step, images);
     progress.update(++completed, std::to_string(int(report.frames.back().frame_ms())) + " ms");

@@ -34,6 +34,16 @@ check "four devices equal one" "$strata" compare "$work/one.exr" "$work/four.exr
 check "composite the partial files" "$strata" composite --quiet "$work"/partials/*.exr --out "$work/composited.exr"
 check "composite reproduces the in-process image exactly" "$strata" compare "$work/four.exr" "$work/composited.exr" \
   --tolerance 0
+first_partial=$(ls "$work"/partials/*.exr | head -1)
+expect_error "CompositeRefusesAPartialGivenTwice" 2 'given twice' composite --quiet "$work"/partials/*.exr \
+  "$first_partial" --out "$work/twice.exr"
+check "four devices again, another render" "$strata" render "${small[@]}" --devices 4 --bricks-per-device 2 \
+  --out "$work/four_again.exr" --partials "$work/partials_again"
+expect_error "CompositeRefusesPartialsOfTwoRenders" 2 'from another render' composite --quiet \
+  $(ls "$work"/partials/*.exr | head -n -1) "$(ls "$work"/partials_again/*.exr | tail -1)" --out "$work/mixed.exr"
+expect_error "CompositeRefusesAMissingBrick" 2 'is missing' composite --quiet $(ls "$work"/partials/*.exr | tail -n +2) \
+  --out "$work/missing.exr"
+check "refused composites write nothing" test ! -e "$work/twice.exr" -a ! -e "$work/mixed.exr" -a ! -e "$work/missing.exr"
 check "a lost device is survived" env STRATA_FAULT=device-lost:2 "$strata" render "${small[@]}" --devices 4 \
   --out "$work/lost.exr" --stats "$work/lost.json"
 check "the survivors' image equals one device's" "$strata" compare "$work/one.exr" "$work/lost.exr" --tolerance 1e-5
