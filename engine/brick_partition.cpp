@@ -13,6 +13,24 @@
 
 namespace strata {
 
+std::uint64_t max_bricks(glm::ivec3 dims) {
+  std::uint64_t most = 1;
+  for (int a = 0; a < 3; ++a) most *= std::uint64_t(std::max(1, dims[a] / kMinBrickSide));
+  return most;
+}
+
+void check_brick_count(glm::ivec3 dims, int ranks, int devices, int bricks_per_device) {
+  const std::uint64_t asked = std::uint64_t(ranks) * std::uint64_t(devices) * std::uint64_t(bricks_per_device);
+  if (asked <= max_bricks(dims)) return;
+  std::string what = (ranks > 1 ? std::to_string(ranks) + " ranks x " : "") + std::to_string(devices) +
+                     " device(s) x " + std::to_string(bricks_per_device) + " brick(s) per device = " +
+                     std::to_string(asked) + " bricks";
+  throw InputError(what + ": a " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                   std::to_string(dims.z) + " volume makes at most " + std::to_string(max_bricks(dims)) +
+                   " (bricks of at least " + std::to_string(kMinBrickSide) +
+                   " voxels a side); use fewer devices or bricks per device");
+}
+
 double max_sigma_in(const TransferFunction& tf, double lo, double hi) {
   if (hi < lo) std::swap(lo, hi);
   double result = std::max(tf.evaluate(lo).w, tf.evaluate(hi).w);

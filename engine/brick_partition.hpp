@@ -10,6 +10,7 @@
 // (up to) 8 cells that touch its box can contribute, so a brick (a box of whole voxels) counts the
 // cells that straddle its faces too. Its cost is (counting voxels) + empty_voxel_cost * (all voxels):
 // traversing empty space is cheap but not free.
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -29,6 +30,16 @@ inline constexpr double empty_voxel_cost = 0.05;
 // piecewise linear (constant beyond the first and last points), so the maximum lies at an end of the
 // interval or at a control point inside it. lo may be -infinity and hi +infinity.
 double max_sigma_in(const TransferFunction& tf, double lo, double hi);
+
+// Bricks thinner than this many voxels along an axis cost more in ghost layers (2 a side), dispatches
+// and partial images than splitting saves: a volume is cut into at most max_bricks(dims) bricks,
+// floor(dims / kMinBrickSide) per axis (1 for an axis shorter than that).
+inline constexpr int kMinBrickSide = 4;
+std::uint64_t max_bricks(glm::ivec3 dims);
+
+// Throws InputError saying what was asked for (`ranks` x `devices` x `bricks_per_device` bricks,
+// the terms of the command line) and the most a volume of `dims` allows.
+void check_brick_count(glm::ivec3 dims, int ranks, int devices, int bricks_per_device);
 
 struct Brick {
   int id = -1;           // index in BrickPartition::bricks()

@@ -91,6 +91,8 @@ namespace {
 
 BrickPartition build_partition(const VolumeSequence& sequence, const TransferFunction& tf,
                                const MultiDeviceOptions& options) {
+  if (options.partition == Partition::bricks)
+    check_brick_count(sequence.description().dims, options.ranks, options.devices, options.bricks_per_device);
   std::shared_ptr<const Volume> first = sequence.load(0);
   if (options.partition == Partition::time) return BrickPartition::build(*first, tf, 1);
   return BrickPartition::build(*first, tf, options.ranks * options.devices * options.bricks_per_device,

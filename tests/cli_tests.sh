@@ -44,6 +44,13 @@ expect_error "CompositeRefusesPartialsOfTwoRenders" 2 'from another render' comp
 expect_error "CompositeRefusesAMissingBrick" 2 'is missing' composite --quiet $(ls "$work"/partials/*.exr | tail -n +2) \
   --out "$work/missing.exr"
 check "refused composites write nothing" test ! -e "$work/twice.exr" -a ! -e "$work/mixed.exr" -a ! -e "$work/missing.exr"
+echo '{"volume": {"generator": "constant", "dims": [1, 1, 1]}, "image": {"width": 8, "height": 8}}' >"$work/one_voxel.json"
+expect_error "MoreDevicesThanAOneVoxelVolumeCanSplit" 2 '7 bricks: a 1x1x1 volume makes at most 1' render \
+  --scene "$work/one_voxel.json" --devices 7 --quiet --out "$work/one_voxel.exr"
+echo '{"volume": {"generator": "marschner-lobb", "dims": [16, 16, 16]}, "image": {"width": 32, "height": 32}}' \
+  >"$work/ml16.json"
+expect_error "BricksSmallerThanFourVoxelsAreRefused" 2 '4096 bricks: a 16x16x16 volume makes at most 64' render \
+  --scene "$work/ml16.json" --devices 64 --bricks-per-device 64 --quiet --out "$work/ml16.exr"
 check "a lost device is survived" env STRATA_FAULT=device-lost:2 "$strata" render "${small[@]}" --devices 4 \
   --out "$work/lost.exr" --stats "$work/lost.json"
 check "the survivors' image equals one device's" "$strata" compare "$work/one.exr" "$work/lost.exr" --tolerance 1e-5

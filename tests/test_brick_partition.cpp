@@ -445,5 +445,16 @@ TEST(BrickPartitionFromCoarseGrid, RejectsAGridOfOtherDims) {
   EXPECT_THROW(BrickPartition::build(coarse_cost_grid(v), v.spacing, zero_below(0.5), 4, 3), std::invalid_argument);
 }
 
+TEST(BrickCount, AtMostFourVoxelsASidePerAxis) {
+  EXPECT_EQ(max_bricks({16, 16, 16}), 64u);
+  EXPECT_EQ(max_bricks({1, 1, 1}), 1u);
+  EXPECT_EQ(max_bricks({7, 3, 4096}), 1024u);  // 1 x 1 x 1024: the short axes are not cut
+  EXPECT_EQ(max_bricks({65536, 65536, 65536}), 16384ull * 16384ull * 16384ull);
+  EXPECT_NO_THROW(check_brick_count({16, 16, 16}, 1, 64, 1));
+  EXPECT_NO_THROW(check_brick_count({16, 16, 16}, 4, 4, 4));
+  EXPECT_THROW(check_brick_count({16, 16, 16}, 4, 4, 5), InputError);
+  EXPECT_THROW(check_brick_count({1, 1, 1}, 1, 7, 1), InputError);
+}
+
 }  // namespace
 }  // namespace strata
