@@ -57,7 +57,7 @@ void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, 
   report.devices = options.devices;
   report.step = scene.render.step;
   report.bricks = int(renderer.partition().bricks().size());
-  for (const Brick& brick : renderer.partition().bricks()) report.empty_bricks += brick.empty;
+  report.empty_bricks = renderer.empty_bricks();
   report.uploads = renderer.uploads();
   report.time_steps = renderer.steps();
   report.residency = to_string(renderer.residency().mode);
@@ -78,6 +78,7 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
   devices.prefetch = options.prefetch;
   devices.partition = options.partition;
   devices.device_memory = options.device_memory;
+  devices.reach = sample_reach(scene.render, sequence.description().spacing);
   MultiDeviceRenderer renderer(instance, sequence, scene.transfer_function, devices);
   report.startup_ms = ms_since(start);
   describe_renderer(renderer, scene, options, report);

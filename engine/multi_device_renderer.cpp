@@ -108,6 +108,7 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
       sequence_(owned_sequence_ ? *owned_sequence_ : *sequence),
       volume_(sequence_.description()),
       transfer_function_(transfer_function),
+      reach_(options.reach),
       partition_(partition ? std::move(*partition) : build_partition(sequence_, transfer_function, options)),
       partition_mode_(options.partition),
       fault_(options.fault) {
@@ -146,12 +147,32 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
   } else {
     // Consecutive bricks of the kd-tree (depth-first order) go to the same device: spatial neighbours
     // share a device, so its partials could be composited locally before the global exchange.
+    judge_static_emptiness(options);
     auto [first, last] = rank_bricks(options, options.rank);
     for (int id = first; id < last; ++id)
-      if (!partition_.bricks()[std::size_t(id)].empty || sequence_.steps() > 1)
-        assign(id, *workers_[std::size_t((id - first) * options.devices / (last - first))]);
+      if (!brick_empty(id)) assign(id, *workers_[std::size_t((id - first) * options.devices / (last - first))]);
   }
   fill_initial_slots();
+}
+
+// A static volume's bricks are judged once. The partition's judgement is exact for samples that read
+// the trilinear cell past a face; settings that read further (cubic, pre-integration) are judged
+// again on the values within their reach, which can only turn empty bricks into non-empty ones.
+void MultiDeviceRenderer::judge_static_emptiness(const MultiDeviceOptions& options) {
+  for (const Brick& brick : partition_.bricks()) empty_.push_back(brick.empty);
+  if (sequence_.steps() > 1 || reach_.values <= 1) return;
+  std::shared_ptr<const Volume> volume = sequence_.load(0);
+  auto [first, last] = rank_bricks(options, options.rank);
+  for (int id = first; id < last; ++id) {
+    const Brick& brick = partition_.bricks()[std::size_t(id)];
+    if (brick.empty)
+      empty_[std::size_t(id)] =
+          step_brick_empty(*volume, transfer_function_, brick_region(volume_, brick.lo, brick.hi, reach_.values));
+  }
+}
+
+bool MultiDeviceRenderer::brick_empty(int brick_id) const {
+  return sequence_.steps() == 1 && empty_.at(std::size_t(brick_id));
 }
 
 // The slots per brick, the same on every device: sized for the device holding the most.
@@ -168,7 +189,7 @@ void MultiDeviceRenderer::plan_slots(const MultiDeviceOptions& options) {
                             (id - first) * options.devices / (last - first) == worker->index;
       if (!mine) continue;
       const Brick& brick = partition_.bricks()[std::size_t(id)];
-      BrickRegion region = brick_region(volume_, brick.lo, brick.hi);
+      BrickRegion region = brick_region(volume_, brick.lo, brick.hi, reach_.ghosts);
       glm::ivec3 size = region.resident_hi - region.resident_lo;
       bytes += resident_bytes(volume_, region, VolumeStorage::filter_exact, 0, size.z);
     }
@@ -208,7 +229,8 @@ MultiDeviceRenderer::~MultiDeviceRenderer() = default;
 
 void MultiDeviceRenderer::assign(int brick_id, Worker& worker) {
   const Brick& brick = partition_.bricks()[std::size_t(brick_id)];
-  worker.bricks[brick_id] = worker.caster->add_brick(volume_, brick_region(volume_, brick.lo, brick.hi), plan_.slots);
+  worker.bricks[brick_id] =
+      worker.caster->add_brick(volume_, brick_region(volume_, brick.lo, brick.hi, reach_.ghosts), plan_.slots);
   std::lock_guard lock(worker.resident_mutex);
   worker.resident[brick_id] = std::vector<Worker::Resident>(std::size_t(plan_.slots));
 }
@@ -238,9 +260,9 @@ std::vector<int> MultiDeviceRenderer::steps_after(const Worker& worker, int step
 
 bool MultiDeviceRenderer::brick_empty_at(int brick_id, const Volume& volume) const {
   const Brick& brick = partition_.bricks()[std::size_t(brick_id)];
-  // A static volume's partition judged every brick exactly; empty ones were never assigned.
-  if (sequence_.steps() == 1) return brick.empty;
-  return step_brick_empty(volume, transfer_function_, brick_region(volume_, brick.lo, brick.hi));
+  // A static volume's bricks were judged at construction; empty ones were never assigned.
+  if (sequence_.steps() == 1) return brick_empty(brick_id);
+  return step_brick_empty(volume, transfer_function_, brick_region(volume_, brick.lo, brick.hi, reach_.ghosts));
 }
 
 // Uploads the worker's bricks of `step` that are not resident yet (empty ones are only marked).
@@ -289,6 +311,12 @@ int MultiDeviceRenderer::devices_alive() const {
   int alive = 0;
   for (const auto& w : workers_) alive += w->alive;
   return alive;
+}
+
+int MultiDeviceRenderer::empty_bricks() const {
+  int empty = 0;
+  for (int id = 0; id < int(partition_.bricks().size()); ++id) empty += brick_empty(id);
+  return empty;
 }
 
 int MultiDeviceRenderer::devices_lost() const { return int(workers_.size()) - devices_alive(); }
@@ -367,6 +395,11 @@ std::vector<MultiDeviceFrame> MultiDeviceRenderer::render_steps(std::span<const 
 
 void MultiDeviceRenderer::render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width,
                                        int height, const RenderSettings& settings, const FrameCallback& on_frame) {
+  const SampleReach needed = sample_reach(settings, volume_.spacing);
+  if (needed.values > reach_.values || needed.ghosts > reach_.ghosts)
+    throw std::invalid_argument("MultiDeviceRenderer: these render settings read " + std::to_string(needed.ghosts) +
+                                " voxels past a brick, but it was built for " + std::to_string(reach_.ghosts) +
+                                " (MultiDeviceOptions::reach)");
   for (int step : steps)
     if (step < 0 || step >= sequence_.steps())
       throw std::out_of_range("MultiDeviceRenderer: step " + std::to_string(step) + " of " +

@@ -23,6 +23,7 @@
 #include "brick_partition.hpp"
 #include "camera.hpp"
 #include "partial_image.hpp"
+#include "ray_cast_setup.hpp"
 #include "residency.hpp"
 #include "scene.hpp"
 #include "transfer_function.hpp"
@@ -61,6 +62,9 @@ struct MultiDeviceOptions {
   Partition partition = Partition::bricks;
   std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
   std::uint64_t staging_slot_bytes = 4u << 20;  // each slot of a device's staging ring (transfer_queue.hpp)
+  // How far past its box each brick is read and held (ghost layers): at least what the settings of
+  // every render need, sample_reach(settings, spacing); render throws std::invalid_argument otherwise.
+  SampleReach reach;
 };
 
 // The bricks a rank renders under `options`: [first, last).
@@ -118,6 +122,11 @@ class MultiDeviceRenderer {
   std::vector<std::string> transfer_queue_descriptions() const;
 
   const BrickPartition& partition() const { return partition_; }
+  // Whether a brick of a static volume is empty for the transfer function within the options' reach:
+  // neither uploaded nor dispatched, its partial always empty. False for time-varying volumes, whose
+  // bricks are judged step by step.
+  bool brick_empty(int brick) const;
+  int empty_bricks() const;
   int devices_alive() const;
   int devices_lost() const;
   int uploads() const;     // bricks uploaded, over all devices and frames
@@ -137,6 +146,7 @@ class MultiDeviceRenderer {
   void reassign_bricks_of(Worker& failed, std::vector<std::string>& events);
   void retire(Worker& failed);
   void plan_slots(const MultiDeviceOptions& options);
+  void judge_static_emptiness(const MultiDeviceOptions& options);
   void fill_initial_slots();
   int slot_of(const Worker& worker, int step) const;
   std::vector<int> steps_after(const Worker& worker, int step) const;
@@ -155,7 +165,9 @@ class MultiDeviceRenderer {
   const VolumeSequence& sequence_;
   const Volume& volume_;  // description of every step: dims, spacing, type; no voxels
   const TransferFunction& transfer_function_;
+  SampleReach reach_;
   BrickPartition partition_;
+  std::vector<bool> empty_;  // static volumes: brick_empty, by brick id
   Partition partition_mode_ = Partition::bricks;
   std::vector<std::unique_ptr<Worker>> workers_;
   std::optional<FaultInjection> fault_;

@@ -45,6 +45,17 @@ double shading_epsilon2(const Volume& volume) {
   return epsilon * epsilon;
 }
 
+SampleReach sample_reach(const RenderSettings& settings, glm::dvec3 spacing) {
+  SampleReach reach;
+  // A point d voxels past a face reads voxels up to floor(d + 1/2) past it with the trilinear cell,
+  // at most ceil(d) + 1; the step is capped so the count stays an int for any accepted scene.
+  const double half_step_voxels = 0.5 * settings.step / std::min({spacing.x, spacing.y, spacing.z});
+  const int segment_ends = settings.preintegration ? int(std::ceil(std::min(half_step_voxels, 1e6))) : 0;
+  reach.values = 1 + (settings.filter == Filter::cubic ? 1 : 0) + segment_ends;
+  reach.ghosts = std::max(kGhostLayers, reach.values + (settings.shading ? 1 : 0));
+  return reach;
+}
+
 BrickRegion whole_volume_region(const Volume& volume) {
   return {glm::ivec3(0), volume.dims, glm::ivec3(0), volume.dims};
 }

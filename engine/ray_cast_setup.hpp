@@ -22,9 +22,24 @@ struct BrickRegion {
   glm::ivec3 resident_lo{0}, resident_hi{0};  // what the device holds: the brick plus ghost layers
 };
 
-// Ghost layers a brick keeps by default: what the widest filter needs. Trilinear samples need 1;
-// central-difference gradients (shading) read one voxel further, 2.
+// Ghost layers a brick keeps at least (sample_reach may ask for more). Trilinear samples need 1;
+// central-difference gradients (shading) or the cubic B-spline read one voxel further, 2.
 inline constexpr int kGhostLayers = 2;
+
+// How far beyond a brick's box, in voxels along any axis, the ray caster reads the volume for the
+// samples the brick owns under `settings`. `values` decides whether a sample has sigma > 0: the
+// trilinear cell that straddles a face (1), the cubic B-spline's one voxel more, and with
+// pre-integration the segment ends, up to half a step past the owned lattice point. `ghosts` is what
+// the brick must hold for every fetch to filter as on the whole volume: `values`, plus one for
+// shading's one-voxel gradient offsets, and never below kGhostLayers. A brick with fewer ghosts
+// renders another image than one device does; one judged empty on fewer values can skip samples
+// that are not empty.
+struct SampleReach {
+  int values = 1;
+  int ghosts = kGhostLayers;
+  bool operator==(const SampleReach&) const = default;
+};
+SampleReach sample_reach(const RenderSettings& settings, glm::dvec3 spacing);
 
 // The whole volume as one brick (no ghosts needed: clamp to edge is the volume's own boundary rule).
 BrickRegion whole_volume_region(const Volume& volume);

@@ -130,7 +130,9 @@ TEST_F(CubicFilter, BricksEqualOneDeviceAndSkippingStaysBitIdentical) {
   no_skipping.skipping = false;
   Image unskipped = caster.render(rays, scene.width, scene.height, no_skipping);
   EXPECT_EQ(std::memcmp(single.pixels.data(), unskipped.pixels.data(), single.pixels.size() * sizeof(glm::vec4)), 0);
-  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {4, 1, {}});
+  MultiDeviceOptions options{4, 1, {}};
+  options.reach = sample_reach(scene.render, volume.spacing);
+  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
   MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
   std::vector<const PartialImage*> ordered;
   for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
@@ -138,6 +140,27 @@ TEST_F(CubicFilter, BricksEqualOneDeviceAndSkippingStaysBitIdentical) {
   double error = compare(composite_front_to_back(ordered, scene.width, scene.height), single).max_abs;
   std::printf("cubic, 4 bricks vs one device: max %.3g\n", error);
   EXPECT_LE(error, 1e-5);
+}
+
+// Regression: the gradient of the cubic field reads two voxels past a sample's cell, one more than
+// the two ghost layers held, and bricks differed from one device by 4.6e-3.
+TEST_F(CubicFilter, ShadedBricksEqualOneDevice) {
+  Scene scene = cubic_scene(24, 40);
+  scene.render.ert_transmittance = 0.0;
+  scene.render.shading = true;
+  Volume volume = make_volume(scene);
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  RayCaster caster(testing::test_device(), volume, scene.transfer_function);
+  Image single = caster.render(rays, scene.width, scene.height, scene.render);
+  MultiDeviceOptions options{4, 1, {}};
+  options.reach = sample_reach(scene.render, volume.spacing);
+  EXPECT_EQ(options.reach.ghosts, 3);
+  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+  MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
+  std::vector<const PartialImage*> ordered;
+  for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
+    ordered.push_back(&frame.partials[std::size_t(brick)]);
+  EXPECT_LE(compare(composite_front_to_back(ordered, scene.width, scene.height), single).max_abs, 1e-5);
 }
 
 }  // namespace

@@ -201,6 +201,41 @@ TEST_F(MultiDevice, ALostDeviceIsDroppedAndTheImageIsTheSame) {
   }
 }
 
+// A slab of dense voxels at x = 5, 6 of a 32x8x8 volume, zero elsewhere: in 3 bricks the partition
+// cuts at x = 8, and the brick [8, 32) is empty for trilinear samples (they read voxels from x = 7
+// on). A cubic sample there reads x = 6 too, and a pre-integrated segment's end reaches back further:
+// regression, both skipped the brick and lost its samples.
+TEST_F(MultiDevice, BricksThatAWiderFilterReachesIntoAreRendered) {
+  Scene scene;
+  scene.volume.dims = {32, 8, 8};
+  scene.transfer_function = TransferFunction(
+      {{0.0, glm::dvec3(1.0), 0.0}, {0.5, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0, 0.5, 0.2), 20.0}});
+  scene.camera.eye = {30.0, -14.0, 9.0};
+  scene.camera.target = {4.0, 0.0, 0.0};
+  scene.width = scene.height = 32;
+  scene.render.ert_transmittance = 0.0;
+  Volume volume;
+  volume.dims = scene.volume.dims;
+  volume.data.assign(volume.voxel_count(), std::byte{0});
+  for (int z = 0; z < 8; ++z)
+    for (int y = 0; y < 8; ++y)
+      for (int x : {5, 6}) volume.data[(std::size_t(z) * 8 + y) * 32 + x] = std::byte{255};
+  RenderSettings cubic = scene.render, preintegrated = scene.render;
+  cubic.filter = Filter::cubic;
+  preintegrated.preintegration = true;
+  preintegrated.step = 3.0;
+  for (const RenderSettings& settings : {cubic, preintegrated}) {
+    scene.render = settings;
+    MultiDeviceOptions options{1, 3, {}};
+    options.reach = sample_reach(settings, volume.spacing);
+    MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+    ASSERT_EQ(renderer.partition().bricks()[2].lo.x, 8);
+    ASSERT_TRUE(renderer.partition().bricks()[2].empty) << "empty for trilinear samples";
+    EXPECT_FALSE(renderer.brick_empty(2));
+    EXPECT_LE(compare(composited(renderer, scene, volume), single_device(scene, volume)).max_abs, 1e-5);
+  }
+}
+
 // Regression: a brick moved to a surviving device after that device had rendered a frame found its
 // descriptor set without the output image, and rendered nothing.
 TEST_F(MultiDevice, ABrickAddedAfterAFrameRendersLikeOneAddedBefore) {

@@ -134,27 +134,36 @@ TEST_F(PreintegrationGpu, GpuMatchesTheReferenceWithTheSameModel) {
   }
 }
 
-// A segment's ends lie within half a step of its owned lattice point, inside the two ghost layers
-// for steps up to 3 voxels: bricks then add up to the single-device image.
-TEST_F(PreintegrationGpu, BricksEqualOneDeviceUpToThreeVoxelSteps) {
+// A segment's ends lie within half a step of its owned lattice point; the bricks hold ghost layers
+// that reach that far (sample_reach), so bricks add up to the single-device image at any step.
+// Regression: with two ghost layers whatever the step, 10-voxel steps differed by 0.023 (0.24 shaded).
+TEST_F(PreintegrationGpu, BricksEqualOneDeviceAtAnyStep) {
   Scene scene = testing::marschner_lobb_scene(40, 48);
   scene.render.preintegration = true;
   scene.render.ert_transmittance = 0.0;  // each brick would stop on its own opacity
   Volume volume = make_volume(scene);
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   RayCaster caster(testing::test_device(), volume, scene.transfer_function);
-  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {3, 1, {}});
-  for (double steps : {0.5, 3.0}) {
-    scene.render.step = steps * volume.spacing.x;
-    Image single = caster.render(rays, scene.width, scene.height, scene.render);
-    MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
-    std::vector<const PartialImage*> ordered;
-    for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
-      ordered.push_back(&frame.partials[std::size_t(brick)]);
-    double error = compare(composite_front_to_back(ordered, scene.width, scene.height), single).max_abs;
-    std::printf("pre-integrated, step %.1f voxels, 3 bricks vs one device: max %.3g\n", steps, error);
-    EXPECT_LE(error, 1e-5);
-  }
+  for (bool shading : {false, true})
+    for (double steps : {0.5, 3.0, 10.0}) {
+      scene.render.step = steps * volume.spacing.x;
+      scene.render.shading = shading;
+      MultiDeviceOptions options{3, 1, {}};
+      options.reach = sample_reach(scene.render, volume.spacing);
+      MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+      Image single = caster.render(rays, scene.width, scene.height, scene.render);
+      MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
+      std::vector<const PartialImage*> ordered;
+      for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
+        ordered.push_back(&frame.partials[std::size_t(brick)]);
+      double error = compare(composite_front_to_back(ordered, scene.width, scene.height), single).max_abs;
+      std::printf("pre-integrated%s, step %.1f voxels, 3 bricks vs one device: max %.3g\n",
+                  shading ? ", shaded" : "", steps, error);
+      // Shaded, the gradient's direction amplifies the last-bit differences of texture coordinates
+      // taken from another box origin where the field is nearly flat (measured up to 5.8e-5 at 10
+      // voxels, and as large with more ghost layers than needed: rounding, not missing voxels).
+      EXPECT_LE(error, shading ? 1e-4 : 1e-5) << steps << " voxels" << (shading ? ", shaded" : "");
+    }
 }
 
 TEST_F(PreintegrationGpu, SkippingStaysBitIdentical) {
