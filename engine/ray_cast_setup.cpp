@@ -14,9 +14,8 @@ constexpr double kUnbounded = 3.0e38;  // a float-representable "infinity" for o
 
 glm::vec4 v4(glm::dvec3 v, double w = 0.0) { return glm::vec4(glm::dvec4(v, w)); }
 
-// Lattice indices are floats in the shader: k = t / step must stay below 2^24 to be exact, so the
-// farthest point of the box seen from any ray origin bounds the step.
-void check_lattice_range(const Volume& volume, const CameraRays& rays, double step) {
+// The farthest point of the volume's box from any of the rays' origins.
+double farthest_reach(const Volume& volume, const CameraRays& rays) {
   double origin_spread = glm::length(rays.origin_du) + glm::length(rays.origin_dv);
   double farthest = 0.0;
   for (int corner = 0; corner < 8; ++corner) {
@@ -24,17 +23,35 @@ void check_lattice_range(const Volume& volume, const CameraRays& rays, double st
                  corner & 4 ? volume.box_hi().z : volume.box_lo().z);
     farthest = std::max(farthest, glm::length(c - rays.origin) + origin_spread);
   }
-  if (!(step > 0.0) || farthest / step > double(1 << 24))
+  return farthest;
+}
+
+// Lattice indices are floats in the shader: k = t / step must stay below 2^24 to be exact, so the
+// farthest point of the box seen from any ray origin bounds the step.
+double smallest_lattice_step(double farthest) { return farthest / double(1 << 24); }
+
+// A ray's chord through the box, plus the two samples of its ends, within the ray caster's loop.
+double smallest_sample_step(const Volume& volume) {
+  return glm::length(volume.extent()) / (double(STRATA_MAX_SAMPLES_PER_RAY) - 2.0);
+}
+
+void check_lattice_range(const Volume& volume, const CameraRays& rays, double step) {
+  double farthest = farthest_reach(volume, rays);
+  if (!(step > 0.0) || step < smallest_lattice_step(farthest))
     throw InputError("render.step: " + std::to_string(step) + " is too small for this view: rays reach " +
                      std::to_string(farthest) + " world units, more than 2^24 steps");
   double chord = glm::length(volume.extent()) / step + 2.0;
-  if (chord > double(STRATA_MAX_SAMPLES_PER_RAY))
+  if (step < smallest_sample_step(volume))
     throw InputError("render.step: " + std::to_string(step) + " is too small for this volume: a ray through it would " +
                      "take " + std::to_string(std::llround(chord)) + " samples, more than the ray caster's " +
                      std::to_string(STRATA_MAX_SAMPLES_PER_RAY));
 }
 
 }  // namespace
+
+double smallest_step(const Volume& volume, const CameraRays& rays) {
+  return std::max(smallest_lattice_step(farthest_reach(volume, rays)), smallest_sample_step(volume));
+}
 
 double termination_depth(double ert_transmittance) {
   return ert_transmittance > 0.0 ? -std::log(ert_transmittance) : kUnbounded;

@@ -45,6 +45,10 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region,
                                            std::span<const CameraRays> eyes, int width, int height,
                                            std::span<const Rect> footprints, const RenderSettings& settings);
+// The smallest step make_ray_cast_params accepts for `rays` on `volume` (smaller ones throw): lattice
+// indices stay below 2^24 at the box's farthest point from any ray origin, and a ray through the box
+// takes at most STRATA_MAX_SAMPLES_PER_RAY samples. The viewer clamps its step keys to it.
+double smallest_step(const Volume& volume, const CameraRays& rays);
 // epsilon^2 of shade_blinn_phong (shading.h): a gradient of 1e-3 normalized value per voxel of the
 // finest spacing, far above float noise in flat regions and far below any surface worth shading.
 double shading_epsilon2(const Volume& volume);
