@@ -18,7 +18,6 @@ expect_error() {  # expect_error NAME CODE PATTERN COMMAND...: exits CODE with a
 # Without a display: one line that says how to run headless, exit 2.
 expect_error "no display" 2 "no display.*xvfb-run -a strata view" \
   env -u DISPLAY -u WAYLAND_DISPLAY "$strata" view --frames 1
-expect_error "--screenshot needs --frames" 2 "needs --frames" "$strata" view --screenshot "$work/x.png"
 expect_error "--screenshot must be a PNG" 2 "use a .png name" "$strata" view --frames 1 --screenshot "$work/x.exr"
 expect_error "a stereo mode the viewer lacks is bad input" 2 "stereo" "$strata" view --frames 1 --stereo top-bottom
 
@@ -63,9 +62,13 @@ check "view plays" view --scene "$work/blobs.json" --play --frames 4 --screensho
 check "the fourth frame shows step 3" "$png_diff" "$work/played.png" "$work/steps/3.png" --max-diff 2
 check "which is not step 0" "$png_diff" "$work/played.png" "$work/steps/0.png" --min-diff 20
 
-# Keys and mouse, read off the window title (xdotool drives the window).
+# Keys and mouse, read off the window title (xdotool drives the window); then each input held past
+# its limit, and window resizes against renders at the new sizes.
 if command -v xdotool >/dev/null; then
   check "keys: S, [, ], T, drag, Esc" xvfb-run -a "$(dirname "$0")/viewer_keys.sh" "$strata"
+  check "no key or drag ends the viewer" xvfb-run -a "$(dirname "$0")/viewer_limits.sh" "$strata" "$work"
+  check "the image follows the window's size" xvfb-run -a "$(dirname "$0")/viewer_resize.sh" "$strata" "$png_diff" \
+    "$work"
 else
   failures=$((failures + 1)); echo "FAIL: xdotool is not installed (Debian: xdotool; scripts/setup.sh installs it)"
 fi

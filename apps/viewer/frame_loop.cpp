@@ -1,5 +1,7 @@
 #include "viewer/frame_loop.hpp"
 
+#include <algorithm>
+
 #include "viewer/display_pixels.hpp"
 
 namespace strata::viewer {
@@ -25,28 +27,31 @@ FrameLoop::FrameLoop(Window& window, Presenter& presenter, ViewRenderer& rendere
       renderer_(renderer),
       scene_(scene),
       options_(options),
-      controller_(scene.camera),
+      controller_(scene.camera, renderer.volume().box_lo(), renderer.volume().box_hi()),
       mode_(mode),
       settings_(scene.render),
+      largest_step_(std::max(scene.render.step, glm::length(renderer.volume().extent()))),
       playing_(options.play && renderer.steps() > 1) {}
 
 const FrameTimer& FrameLoop::run() {
   bool last_was_half = false;
   while (!window_.should_close() && (options_.frames == 0 || timer_.frames() < options_.frames)) {
     // Sleep only when there is nothing to draw: no benchmark frames, no change, nothing to refine.
-    const bool idle = options_.frames == 0 && !redraw_ && !last_was_half;
+    // A minimized window has nothing to draw into: sleep until it is restored.
+    const bool minimized = size_change(window_.framebuffer_size(), presenter_.extent()) == SizeChange::minimized;
+    const bool idle = minimized || (options_.frames == 0 && !redraw_ && !last_was_half);
     bool moved = apply(window_.poll(idle));
     if (options_.orbit) {
       controller_.orbit(kOrbitPerFrame);
-      moved = true;
+      moved = touched_ = true;
     }
     if (playing_ && timer_.frames() > 0) {
       step_ = (step_ + 1) % renderer_.steps();
       redraw_ = true;
     }
     if (!moved && !redraw_ && !last_was_half && options_.frames == 0) continue;
-    const bool last = options_.frames > 0 && timer_.frames() + 1 == options_.frames;
-    if (!draw(moved, last && options_.keep_last)) {  // resized: draw again at the new size
+    const bool last = options_.frames == 0 || timer_.frames() + 1 == options_.frames;
+    if (!draw(moved, last && options_.keep_last)) {  // resized or minimized: draw again at the new size
       redraw_ = true;
       continue;
     }
@@ -57,6 +62,8 @@ const FrameTimer& FrameLoop::run() {
 }
 
 bool FrameLoop::apply(const InputEvents& input) {
+  if (input.any()) touched_ = true;
+  if (input.resized) redraw_ = true;
   for (unsigned codepoint : input.typed) on_typed(codepoint);
   if (input.orbit != glm::dvec2(0.0)) controller_.orbit(input.orbit);
   if (input.pan != glm::dvec2(0.0)) controller_.pan(input.pan, int(presenter_.extent().height));
@@ -68,8 +75,8 @@ void FrameLoop::on_typed(unsigned codepoint) {
   redraw_ = true;
   switch (codepoint) {
     case 's': case 'S': mode_ = next_stereo_mode(mode_, controller_.camera()); break;
-    case '[': settings_.step *= 0.5; break;
-    case ']': settings_.step *= 2.0; break;
+    case '[': settings_.step = std::max(0.5 * settings_.step, renderer_.smallest_step(request(false))); break;
+    case ']': settings_.step = std::min(2.0 * settings_.step, largest_step_); break;
     case 't': case 'T': renderer_.next_transfer_function(); break;
     case ' ': playing_ = !playing_ && renderer_.steps() > 1; break;
     case '.':
@@ -80,20 +87,36 @@ void FrameLoop::on_typed(unsigned codepoint) {
   }
 }
 
-bool FrameLoop::draw(bool half_resolution, bool read_back) {
-  timer_.start_frame();
+ViewRequest FrameLoop::request(bool half_resolution) const {
   const VkExtent2D extent = presenter_.extent();
-  const ViewRequest request{controller_.camera(), mode_, int(extent.width), int(extent.height),
-                            half_resolution ? 2 : 1, settings_, step_};
-  const Image& image = renderer_.render(request);
+  return {controller_.camera(), mode_, int(extent.width), int(extent.height), half_resolution ? 2 : 1, settings_,
+          touched_, step_};
+}
+
+std::string FrameLoop::step_limit() const {
+  if (renderer_.step_shown_is_smallest()) return "smallest for this view";
+  return settings_.step >= largest_step_ ? "largest" : "";
+}
+
+bool FrameLoop::draw(bool half_resolution, bool read_back) {
+  const VkExtent2D window = window_.framebuffer_size();
+  switch (size_change(window, presenter_.extent())) {
+    case SizeChange::minimized: return false;
+    case SizeChange::resized: presenter_.resize(window); break;
+    case SizeChange::none: break;
+  }
+  timer_.start_frame();
+  const ViewRequest view = request(half_resolution);
+  const Image& image = renderer_.render(view);
   const vk::PixelOrder order = presenter_.format().order;
   auto fill = [&](std::byte* pixels) {
-    encode_for_display(image, scene_.render.background, order, int(extent.width), int(extent.height), pixels);
+    encode_for_display(image, scene_.render.background, order, view.width, view.height, pixels);
   };
-  if (!presenter_.present(fill, read_back, window_.framebuffer_size())) return false;
+  if (!presenter_.present(fill, read_back, window)) return false;
   timer_.end_frame();
-  window_.set_title(window_title({timer_.recent_ms(), to_string(mode_), renderer_.transfer_function_name(),
-                                  settings_.step, half_resolution, step_, renderer_.steps()}));
+  window_.set_title(window_title({view.width, view.height, timer_.recent_ms(), to_string(mode_),
+                                  renderer_.transfer_function_name(), renderer_.step_shown(), step_limit(),
+                                  half_resolution, step_, renderer_.steps()}));
   return true;
 }
 

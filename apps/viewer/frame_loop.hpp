@@ -1,7 +1,11 @@
 #pragma once
 // The viewer's loop: gather input, move the camera, render (at half resolution while the camera
 // moves, then once more at full resolution when it stops), present, and put the frame time in the
-// title. A time-varying scene plays one step a frame (space: play/pause, '.': one step on). With nothing moving and nothing to refine it sleeps until the next event.
+// title. A time-varying scene plays one step a frame (space: play/pause, '.': one step on). With
+// nothing moving and nothing to refine it sleeps until the next event. Each frame is drawn at the
+// window's framebuffer size (the swapchain is made anew when they differ); none while minimized. No
+// key or drag can end the loop: the step keys stop at the limits the view allows, and the camera
+// stays within the orbit controller's.
 #include "scene.hpp"
 #include "viewer/frame_timer.hpp"
 #include "viewer/orbit_controller.hpp"
@@ -14,7 +18,9 @@ namespace strata::viewer {
 struct LoopOptions {
   int frames = 0;        // stop after this many frames (0: when the window closes), drawing every one
   bool orbit = false;    // turn the camera a little every frame, as a left drag would (the benchmark)
-  bool keep_last = false;  // read the last frame back from the swapchain image for a screenshot
+  // Read the last frame back from the swapchain image for a screenshot: the last of `frames`, or
+  // without them every frame (the one shown when the window closes is kept).
+  bool keep_last = false;
   bool play = false;       // a time-varying scene starts playing (one step a frame)
 };
 
@@ -28,7 +34,9 @@ class FrameLoop {
  private:
   bool apply(const InputEvents& input);  // true when the camera moved
   void on_typed(unsigned codepoint);
-  bool draw(bool half_resolution, bool read_back);
+  ViewRequest request(bool half_resolution) const;  // the view as it stands, at the swapchain's size
+  bool draw(bool half_resolution, bool read_back);  // false when nothing was drawn (resized, minimized)
+  std::string step_limit() const;
 
   Window& window_;
   Presenter& presenter_;
@@ -38,6 +46,10 @@ class FrameLoop {
   OrbitController controller_;
   StereoMode mode_;
   RenderSettings settings_;
+  double largest_step_;  // what ] stops at: the volume's diagonal (a sample or two a ray), or the scene's
+  // Until the first input the view is the scene's own and its step is not clamped: a scene that
+  // `strata render` refuses ends the viewer with the same message.
+  bool touched_ = false;
   bool redraw_ = true;  // something other than the camera changed: draw at full resolution
   int step_ = 0;        // the time step shown
   bool playing_ = false;

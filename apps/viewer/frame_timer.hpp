@@ -25,14 +25,16 @@ class FrameTimer {
 };
 
 struct TitleInfo {
+  int width = 0, height = 0;  // of the image shown
   double frame_ms = 0.0;
   std::string stereo, transfer_function;
   double step = 0.0;
+  std::string step_limit;  // "smallest for this view" or "largest" when a step key is at its end
   bool half_resolution = false;
   int time_step = 0, time_steps = 1;  // shown as "t 3/16" when there are several
 };
 
-// "strata view: 140.2 ms (7.1 fps), mono, step 0.0078, tf scene [moving: half resolution]"
+// "strata view: 512x512, 140.2 ms (7.1 fps), mono, step 0.0078 (largest), tf scene [moving: half resolution]"
 std::string window_title(const TitleInfo& info);
 
 }  // namespace strata::viewer

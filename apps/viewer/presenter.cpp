@@ -74,7 +74,13 @@ void Presenter::make_slots() {
   while (ready_.size() < swapchain_->images().size()) ready_.push_back(binary_semaphore(device_.get()));
 }
 
-void Presenter::recreate(VkExtent2D wanted) {
+SizeChange size_change(VkExtent2D framebuffer, VkExtent2D swapchain) {
+  if (framebuffer.width == 0 || framebuffer.height == 0) return SizeChange::minimized;
+  if (framebuffer.width != swapchain.width || framebuffer.height != swapchain.height) return SizeChange::resized;
+  return SizeChange::none;
+}
+
+void Presenter::resize(VkExtent2D wanted) {
   wait_until_presents_are_done();
   auto fresh = std::make_unique<vk::Swapchain>(device_, surface_, wanted, swapchain_->get());
   swapchain_ = std::move(fresh);  // the old one, retired by the new, goes now
@@ -86,7 +92,7 @@ bool Presenter::present(const Fill& fill, bool read_back, VkExtent2D wanted) {
   device_.wait(slot.done);  // its staging buffer and semaphore are free again
   std::optional<uint32_t> index = swapchain_->acquire(slot.acquired.get());
   if (!index) {
-    recreate(wanted);
+    resize(wanted);
     return false;
   }
   fill(slot.staging.mapped());  // host writes before the submit are visible to it
@@ -96,7 +102,7 @@ bool Presenter::present(const Fill& fill, bool read_back, VkExtent2D wanted) {
   VkSemaphoreSubmitInfo signal = semaphore_info(ready_[*index].get(), VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
   slot.done = device_.submit(slot.commands, std::span(&wait, 1), std::span(&signal, 1));
   if (read_back) keep_screenshot(slot);
-  if (!swapchain_->present(*index, ready_[*index].get())) recreate(wanted);
+  if (!swapchain_->present(*index, ready_[*index].get())) resize(wanted);
   return true;
 }
 

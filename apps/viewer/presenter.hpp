@@ -22,6 +22,12 @@ struct Screenshot {
   std::vector<std::byte> pixels;  // width * height * 4
 };
 
+// What a frame must do about the window's size before it draws: a swapchain of another size is made
+// anew (X11 drivers, lavapipe's among them, need not report a resize as out of date), and a
+// minimized window (0 x 0) has nothing to draw into.
+enum class SizeChange { none, resized, minimized };
+SizeChange size_change(VkExtent2D framebuffer, VkExtent2D swapchain);
+
 class Presenter {
  public:
   Presenter(vk::Device& device, VkSurfaceKHR surface, VkExtent2D wanted);
@@ -39,11 +45,13 @@ class Presenter {
   bool present(const Fill& fill, bool read_back, VkExtent2D wanted);
   // The image of the last present() with read_back, as it is in the swapchain image.
   const Screenshot& screenshot() const;
+  // A new swapchain, staging and read-back buffers for a window now `wanted` (not 0 x 0) in size.
+  // Waits for the queue: only on a resize.
+  void resize(VkExtent2D wanted);
 
  private:
   struct Slot;
   void make_slots();
-  void recreate(VkExtent2D wanted);
   void record(Slot& slot, VkImage image, bool read_back) const;
   void wait_until_presents_are_done() const;
   void keep_screenshot(const Slot& slot);

@@ -40,8 +40,6 @@ Scene prepared_scene(const ViewOptions& options) {
   if (options.convergence) scene.stereo.convergence = *options.convergence;
   if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
     throw InputError("--stereo: stereo needs a perspective camera");
-  if (!options.screenshot.empty() && options.frames == 0)
-    throw InputError("--screenshot: needs --frames N (the screenshot is the last of N frames)");
   if (options.orbit && options.frames == 0) throw InputError("--orbit: needs --frames N");
   return scene;
 }
@@ -100,7 +98,7 @@ Command add_view_command(CLI::App& app) {
       ->check(CLI::Range(1, 512));
   sub->add_option("--frames", options->frames, "Draw this many frames, then quit (tests, benchmarks)")
       ->check(CLI::Range(1, 100000));
-  sub->add_option("--screenshot", options->screenshot, "With --frames: save the last presented image (PNG)");
+  sub->add_option("--screenshot", options->screenshot, "Save the last presented image (PNG): the last of --frames N, or the one shown when the window closes");
   sub->add_option("--stereo", options->stereo, "Start in this stereo mode (the S key cycles them)")
       ->check(CLI::IsMember({"mono", "side-by-side", "anaglyph"}));
   sub->add_option("--eye-separation", options->eye_separation, "Distance between the eyes, world units")

@@ -20,7 +20,10 @@ struct ViewRequest {
   StereoMode mode = StereoMode::mono;  // mono, side_by_side or anaglyph
   int width = 0, height = 0;           // of the window
   int divisor = 1;                     // 2 renders every eye at half resolution (while moving)
-  RenderSettings settings;
+  RenderSettings settings;             // settings.step: the step asked for
+  // Raise the step to the smallest the renderer accepts for these eyes. Off only while the view is
+  // the scene's own, so that a scene `strata render` refuses is refused here too.
+  bool clamp_step = true;
   int step = 0;                        // the time step shown
 };
 
@@ -31,8 +34,15 @@ class ViewRenderer {
                MultiDeviceOptions options);
   int steps() const { return sequence_.steps(); }
 
+  const Volume& volume() const { return volume_; }
+
   // The image to present: width/divisor x height/divisor (rounded down, at least 1).
   const Image& render(const ViewRequest& request);
+  // The smallest step the renderer accepts for the request's eyes (smallest_step of each).
+  double smallest_step(const ViewRequest& request) const;
+  // The step the last render() used, and whether it was the smallest its eyes allow.
+  double step_shown() const { return step_shown_; }
+  bool step_shown_is_smallest() const { return step_shown_is_smallest_; }
   // The next transfer-function preset: the renderer is made anew, because the bricks' emptiness and
   // every device's lookup table depend on it.
   void next_transfer_function();
@@ -49,6 +59,8 @@ class ViewRenderer {
   std::unique_ptr<MultiDeviceRenderer> renderer_;
   std::vector<Image> eyes_;  // reused across frames: the compositor writes into them
   Image shown_;
+  double step_shown_ = 0.0;
+  bool step_shown_is_smallest_ = false;
 };
 
 }  // namespace strata::viewer

@@ -1,5 +1,6 @@
 #include "viewer/window.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -50,6 +51,8 @@ Window::Window(int width, int height, const std::string& title) {
   glfwSetScrollCallback(window_, on_scroll);
   glfwSetCharCallback(window_, on_char);
   glfwSetKeyCallback(window_, on_key);
+  glfwSetFramebufferSizeCallback(window_, on_framebuffer_size);
+  glfwSetWindowIconifyCallback(window_, on_iconify);
 }
 
 Window::~Window() {
@@ -83,9 +86,10 @@ InputEvents Window::poll(bool wait) {
 }
 
 VkExtent2D Window::framebuffer_size() const {
+  if (glfwGetWindowAttrib(window_, GLFW_ICONIFIED) == GLFW_TRUE) return {0, 0};
   int width = 0, height = 0;
   glfwGetFramebufferSize(window_, &width, &height);
-  return {uint32_t(width), uint32_t(height)};
+  return {uint32_t(std::max(width, 0)), uint32_t(std::max(height, 0))};
 }
 
 void Window::set_title(const std::string& title) { glfwSetWindowTitle(window_, title.c_str()); }
@@ -109,6 +113,14 @@ void Window::on_scroll(GLFWwindow* window, double, double dy) {
 
 void Window::on_char(GLFWwindow* window, unsigned codepoint) {
   static_cast<Window*>(glfwGetWindowUserPointer(window))->pending_.typed.push_back(codepoint);
+}
+
+void Window::on_framebuffer_size(GLFWwindow* window, int, int) {
+  static_cast<Window*>(glfwGetWindowUserPointer(window))->pending_.resized = true;
+}
+
+void Window::on_iconify(GLFWwindow* window, int) {
+  static_cast<Window*>(glfwGetWindowUserPointer(window))->pending_.resized = true;
 }
 
 void Window::on_key(GLFWwindow* window, int key, int, int action, int) {

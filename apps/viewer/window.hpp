@@ -21,7 +21,10 @@ struct InputEvents {
   glm::dvec2 pan{0.0};    // right or middle button
   double zoom = 0.0;      // wheel steps, positive away from the user
   std::vector<unsigned> typed;
-  bool any() const { return orbit != glm::dvec2(0.0) || pan != glm::dvec2(0.0) || zoom != 0.0 || !typed.empty(); }
+  bool resized = false;   // the framebuffer changed size (or the window was minimized or restored)
+  bool any() const {
+    return orbit != glm::dvec2(0.0) || pan != glm::dvec2(0.0) || zoom != 0.0 || !typed.empty() || resized;
+  }
 };
 
 class Window {
@@ -40,6 +43,8 @@ class Window {
   bool should_close() const;
   // Gathers input; with `wait`, sleeps until something happens (nothing to refine, nothing moving).
   InputEvents poll(bool wait);
+  // In pixels; 0 x 0 while the window is minimized (GLFW on X11 reports the size it had), when there is
+  // nothing to draw into.
   VkExtent2D framebuffer_size() const;
   void set_title(const std::string& title);
 
@@ -48,6 +53,8 @@ class Window {
   static void on_scroll(GLFWwindow* window, double dx, double dy);
   static void on_char(GLFWwindow* window, unsigned codepoint);
   static void on_key(GLFWwindow* window, int key, int scancode, int action, int mods);
+  static void on_framebuffer_size(GLFWwindow* window, int width, int height);
+  static void on_iconify(GLFWwindow* window, int iconified);
 
   GLFWwindow* window_ = nullptr;
   InputEvents pending_;
