@@ -45,13 +45,18 @@ ViewRenderer::ViewRenderer(const vk::Instance& instance, const Scene& scene, con
       volume_(sequence.description()),
       options_(options),
       presets_(transfer_presets(scene.transfer_function, *sequence.load(0))) {
+  options_.reach = sample_reach(scene.render, volume_.spacing);
+  rebuild();
+}
+
+void ViewRenderer::rebuild() {
+  renderer_.reset();  // its devices go before the new ones are made: half the memory at the peak
   renderer_ = std::make_unique<MultiDeviceRenderer>(instance_, sequence_, presets_[preset_].function, options_);
 }
 
 void ViewRenderer::next_transfer_function() {
   preset_ = (preset_ + 1) % presets_.size();
-  renderer_.reset();  // its devices go before the new ones are made: half the memory at the peak
-  renderer_ = std::make_unique<MultiDeviceRenderer>(instance_, sequence_, presets_[preset_].function, options_);
+  rebuild();
 }
 
 double ViewRenderer::smallest_step(const ViewRequest& request) const {
@@ -64,6 +69,12 @@ const Image& ViewRenderer::render(const ViewRequest& request) {
   const double smallest = smallest_step_of(volume_, rays);
   RenderSettings settings = request.settings;
   if (request.clamp_step) settings.step = std::max(settings.step, smallest);
+  // A longer pre-integrated step reads further past each brick: hold more ghost layers, then render.
+  const SampleReach needed = sample_reach(settings, volume_.spacing);
+  if (needed.values > options_.reach.values || needed.ghosts > options_.reach.ghosts) {
+    options_.reach = {std::max(needed.values, options_.reach.values), std::max(needed.ghosts, options_.reach.ghosts)};
+    rebuild();
+  }
   MultiDeviceFrame frame = renderer_->render_step(request.step % sequence_.steps(), rays, size.x, size.y, settings);
   step_shown_ = settings.step;
   step_shown_is_smallest_ = settings.step <= smallest;

@@ -49,6 +49,7 @@ class ViewRenderer {
   const std::string& transfer_function_name() const { return presets_[preset_].name; }
 
  private:
+  void rebuild();  // the devices and bricks again, for another preset or a wider reach
   const vk::Instance& instance_;
   const Scene& scene_;
   const VolumeSequence& sequence_;
