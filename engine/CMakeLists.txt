@@ -5,9 +5,12 @@ add_library(strata_engine STATIC
   brick_partition.cpp
   macro_cells.cpp
   preintegration.cpp
+  byte_size.cpp
   camera.cpp
+  checked_file.cpp
   coarse_cost_grid.cpp
   default_scene.cpp
+  exr_output.cpp
   image_files.cpp
   ray_cast_setup.cpp
   reference_renderer.cpp

@@ -2,27 +2,23 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <csetjmp>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <new>
 #include <stdexcept>
-#include <system_error>
 
 #include <ImfChannelList.h>
 #include <ImfCompression.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
-#include <ImfOutputFile.h>
-#include <ImfStdIO.h>
 #include <ImfStringAttribute.h>
 #include <png.h>
 
+#include "checked_file.hpp"
+#include "exr_output.hpp"
 #include "scene.hpp"
 
 namespace strata {
@@ -172,9 +168,18 @@ struct PngError {
 
 void on_png_warning(png_structp, png_const_charp) {}  // libpng would print them; they are harmless
 
+// libpng's I/O through the CheckedFile, which keeps the errno of a failed write for the message.
+void on_png_write(png_structp png, png_bytep data, std::size_t bytes) {
+  if (!static_cast<CheckedFile*>(png_get_io_ptr(png))->write(data, bytes)) png_error(png, "write failed");
+}
+
+void on_png_flush(png_structp png) {
+  if (!static_cast<CheckedFile*>(png_get_io_ptr(png))->flush()) png_error(png, "write failed");
+}
+
 // The only frame libpng may longjmp out of: it holds nothing with a destructor, which is why the
 // buffers are prepared by the caller. Returns false with `error` set on failure.
-bool write_png_rows(std::FILE* file, png_uint_32 width, png_uint_32 height, png_bytepp rows,
+bool write_png_rows(CheckedFile& file, png_uint_32 width, png_uint_32 height, png_bytepp rows,
                     PngError& error) noexcept {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, on_png_error, on_png_warning);
   if (!png) return false;
@@ -187,7 +192,7 @@ bool write_png_rows(std::FILE* file, png_uint_32 width, png_uint_32 height, png_
     png_destroy_write_struct(&png, &info);
     return false;
   }
-  png_init_io(png, file);
+  png_set_write_fn(png, &file, on_png_write, on_png_flush);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);  // says how the bytes are encoded
@@ -250,21 +255,8 @@ void write_exr(const Image& image, const std::filesystem::path& path,
                const std::map<std::string, std::string>& attributes) {
   require_valid_image(image, path);
   const Imf::Header header = exr_header(image, attributes, path);
-  // Our own stream, because OutputFile writes the line offset table in its destructor and swallows
-  // errors there; the stream's state after close() still tells.
-  std::ofstream stream(path, std::ios::binary | std::ios::trunc);
-  if (!stream) throw std::runtime_error(path_message(path, std::string("cannot open for writing: ") + std::strerror(errno)));
-  try {
-    Imf::StdOFStream exr_stream(stream, path.string().c_str());
-    Imf::OutputFile file(exr_stream, header);
-    auto* pixels = const_cast<glm::vec4*>(image.pixels.data());  // OpenEXR only reads through it
-    file.setFrameBuffer(exr_frame_buffer(pixels, header.dataWindow()));
-    file.writePixels(image.height);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path_message(path, e.what()));
-  }
-  stream.close();
-  if (!stream) throw std::runtime_error(path_message(path, "write failed"));
+  auto* pixels = const_cast<glm::vec4*>(image.pixels.data());  // OpenEXR only reads through it
+  write_exr_file(path, header, exr_frame_buffer(pixels, header.dataWindow()), image.height);
 }
 
 ExrImage read_exr(const std::filesystem::path& path) {
@@ -286,13 +278,12 @@ void write_png(const Image& image, glm::dvec4 background, const std::filesystem:
   std::vector<png_bytep> rows(std::size_t(image.height));
   for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = bytes.data() + y * std::size_t(image.width) * 4;
 
-  std::FILE* file = std::fopen(path.string().c_str(), "wb");
-  if (!file) throw std::runtime_error(path_message(path, std::string("cannot open for writing: ") + std::strerror(errno)));
+  CheckedFile file(path);
   PngError error;
-  const bool written = write_png_rows(file, png_uint_32(image.width), png_uint_32(image.height), rows.data(), error);
-  const bool closed = std::fclose(file) == 0;  // buffered data may only fail to reach the disk here
-  if (!written) throw std::runtime_error(path_message(path, std::string("PNG write failed: ") + error.message));
-  if (!closed) throw std::runtime_error(path_message(path, std::string("write failed: ") + std::strerror(errno)));
+  if (!write_png_rows(file, png_uint_32(image.width), png_uint_32(image.height), rows.data(), error) &&
+      !file.failed())
+    throw std::runtime_error(path_message(path, std::string("PNG write failed: ") + error.message));
+  file.close();  // throws the first failed write's reason; buffered data may only fail to reach the disk here
 }
 
 Image read_png(const std::filesystem::path& path) {

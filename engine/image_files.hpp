@@ -20,7 +20,10 @@ double srgb_decode(double encoded);
 // Writes a scanline EXR with FLOAT channels R, G, B, A (premultiplied, as EXR defines it) and ZIP
 // compression. `attributes` become string attributes of the header (e.g. a partial image's brick
 // bounds). Throws std::invalid_argument for an empty or inconsistent image or an attribute name that
-// is empty or clashes with a standard one, and std::runtime_error naming the path if writing fails.
+// is empty or clashes with a standard one, std::system_error "<path>: <reason>" when the file cannot be
+// opened or a write or the close fails (a full disk: "No space left on device"), and std::runtime_error
+// naming the path for another OpenEXR failure. A failed write leaves what it wrote (OutputSet, in
+// apps/, writes to a temporary file and removes it).
 void write_exr(const Image& image, const std::filesystem::path& path,
                const std::map<std::string, std::string>& attributes = {});
 
@@ -38,7 +41,8 @@ ExrImage read_exr(const std::filesystem::path& path);
 
 // Writes an 8-bit sRGB RGBA PNG: the premultiplied image composited over `background` (straight RGBA
 // in [0, 1]), un-premultiplied, clamped, sRGB encoded, rounded to nearest; alpha stays linear.
-// Throws std::runtime_error naming the path if writing fails.
+// Throws std::system_error "<path>: <reason>" when the file cannot be opened or a write or the close
+// fails, as write_exr.
 void write_png(const Image& image, glm::dvec4 background, const std::filesystem::path& path);
 
 // The bytes write_png stores, without the file: straight 8-bit sRGB RGBA over `background`, 4 per

@@ -8,9 +8,9 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfMultiView.h>
-#include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 
+#include "exr_output.hpp"
 #include "scene.hpp"
 
 namespace strata {
@@ -81,13 +81,7 @@ void write_multiview_exr(const Image& left, const Image& right, const std::files
   Imf::FrameBuffer buffer;
   add_slices(buffer, left, "", &header);
   add_slices(buffer, right, "right.", &header);
-  try {
-    Imf::OutputFile file(path.c_str(), header);
-    file.setFrameBuffer(buffer);
-    file.writePixels(left.height);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path.string() + ": cannot write EXR: " + e.what());
-  }
+  write_exr_file(path, header, buffer, left.height);
 }
 
 std::pair<Image, Image> read_multiview_exr(const std::filesystem::path& path) {

@@ -17,7 +17,8 @@ Image anaglyph_dubois(const Image& left, const Image& right);
 
 // An OpenEXR multi-view file: the standard multiView attribute lists "left" and "right"; the left
 // eye, the default view, has channels R, G, B, A and the right eye right.R, right.G, right.B, right.A,
-// so compositing tools open both eyes from one file. 32-bit float, premultiplied.
+// so compositing tools open both eyes from one file. 32-bit float, premultiplied. Throws
+// std::system_error "<path>: <reason>" when a write or the close fails, as write_exr.
 void write_multiview_exr(const Image& left, const Image& right, const std::filesystem::path& path);
 // Throws InputError naming the file when it lacks either view.
 std::pair<Image, Image> read_multiview_exr(const std::filesystem::path& path);
