@@ -3,15 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "byte_size.hpp"
 #include "scene.hpp"
 
 namespace strata {
-namespace {
-
-std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 20) - 1) >> 20) + " MiB"; }
-
-}  // namespace
-
 std::string to_string(Residency residency) {
   switch (residency) {
     case Residency::automatic: return "auto";
@@ -45,15 +40,15 @@ ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint6
                              std::uint64_t budget, int device) {
   const std::string where = "device " + std::to_string(device);
   if (step_bytes > budget)
-    throw InputError("--device-memory: one time step needs " + mib(step_bytes) + " on " + where +
-                     ", more than its budget of " + mib(budget) + "; use more devices (--devices) or a larger budget");
+    throw InputError("--device-memory: one time step needs " + byte_size_text(step_bytes) + " on " + where +
+                     ", more than its budget of " + byte_size_text(budget) + "; use more devices (--devices) or a larger budget");
   const std::uint64_t fit = budget / std::max<std::uint64_t>(step_bytes, 1);
   const int fitting = int(std::min<std::uint64_t>(fit, std::uint64_t(steps)));
   ResidencyPlan plan;
   if (mode == Residency::automatic) {
     plan.mode = fitting >= steps ? Residency::cache : Residency::async;
     plan.note = "residency auto: " + to_string(plan.mode) + " (" + std::to_string(steps) + " steps of " +
-                mib(step_bytes) + " on " + where + ", budget " + mib(budget) + ")";
+                byte_size_text(step_bytes) + " on " + where + ", budget " + byte_size_text(budget) + ")";
   } else {
     plan.mode = mode;
   }
@@ -61,8 +56,8 @@ ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint6
     case Residency::cache:
       if (fitting < steps)
         throw InputError("--residency cache: " + std::to_string(steps) + " time steps need " +
-                         mib(step_bytes * std::uint64_t(steps)) + " on " + where + ", more than its budget of " +
-                         mib(budget) + " (" + std::to_string(fitting) + " fit); use --residency async or stream");
+                         byte_size_text(step_bytes * std::uint64_t(steps)) + " on " + where + ", more than its budget of " +
+                         byte_size_text(budget) + " (" + std::to_string(fitting) + " fit); use --residency async or stream");
       plan.slots = std::max(steps, 1);
       break;
     case Residency::stream: plan.slots = 1; break;
@@ -71,7 +66,7 @@ ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint6
       plan.slots = std::min(wanted, fitting);
       if (plan.slots < wanted)
         plan.note = "residency async: " + std::to_string(plan.slots) + " slots per brick fit the budget of " +
-                    mib(budget) + " on " + where + ", not " + std::to_string(wanted);
+                    byte_size_text(budget) + " on " + where + ", not " + std::to_string(wanted);
       if (plan.slots == 1) plan.mode = Residency::stream;
       break;
     }

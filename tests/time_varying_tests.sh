@@ -57,7 +57,7 @@ expect_command_error "several steps need a frame pattern" 2 'frame pattern such 
 expect_command_error "--frames takes a count or all" 2 '--frames: expected a count in \[1, 100000\] or "all", got "many"' \
   "$strata" render --scene "$work/blobs.json" --frames many --out "$work/x.exr"
 sed 's/"dims": \[32, 28, 24\]/"dims": [128, 128, 16]/' "$work/blobs.json" >"$work/mid.json"
-expect_command_error "cache beyond the budget" 2 '--residency cache: 5 time steps need 3 MiB .* use --residency async or stream' \
+expect_command_error "cache beyond the budget" 2 '--residency cache: 5 time steps need 2.5 MiB .* use --residency async or stream' \
   "$strata" render --scene "$work/mid.json" --frames all --residency cache --device-memory 1 --quiet --out "$work/b/%d.exr"
 check "async shrinks its ring to the budget" bash -c "'$strata' render --scene '$work/mid.json' --frames all \
   --residency async --prefetch 4 --device-memory 1 --out '$work/mid/%d.exr' --stats '$work/mid.json.stats' 2>'$work/mid.err'"
