@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "volume_files/volume_file.hpp"
+#include "volume_files/voxel_stream.hpp"
 #include "volume_generators.hpp"
 
 namespace strata {
@@ -56,12 +57,14 @@ std::pair<int, int> scene_steps(const Scene& scene);
 
 int count_time_steps(const Scene& scene) { return scene_steps(scene).first; }
 
+int first_step_number(const Scene& scene) { return scene_steps(scene).second; }
+
 namespace {
 
 // How many steps a scene's volume has, and the scene step number of the first.
 std::pair<int, int> scene_steps(const Scene& scene) {
   const VolumeSource& source = scene.volume;
-  if (source.time_step_given) return {1, source.time_step};
+  if (source.time_step_given) return {1, (source.files.empty() ? 0 : source.file_steps.x) + source.time_step};
   if (source.generator) return {source.steps, 0};
   if (!source.files.empty()) {
     for (int t = 0; t < source.steps; ++t)
@@ -76,9 +79,32 @@ std::pair<int, int> scene_steps(const Scene& scene) {
   return {read_volume_file_info(source.file, request).time_steps, 0};
 }
 
-std::string dims_text(const Volume& v) {
-  return std::to_string(v.dims.x) + "x" + std::to_string(v.dims.y) + "x" + std::to_string(v.dims.z) + " " +
-         to_string(v.type);
+std::string dims_text(glm::ivec3 dims, VoxelType type) {
+  return std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z) + " " + to_string(type);
+}
+
+std::string dims_text(const Volume& v) { return dims_text(v.dims, v.type); }
+
+// The headers of steps 1.. of a file volume, where each step has a file of its own (a "files" pattern
+// or a series); empty where one file holds every step (its one header was read with step 0, and step
+// 0's read checked the whole file's size).
+std::vector<VolumeFileInfo> later_step_headers(const VolumeSource& source, int steps) {
+  std::vector<VolumeFileInfo> headers;
+  if (!source.files.empty()) {
+    for (int t = 1; t < steps; ++t) {
+      VolumeSource step = source;
+      step.file = step_file(source, t);
+      step.time_step = 0;
+      headers.push_back(volume_file_info(step));
+    }
+    return headers;
+  }
+  VolumeSource first = source;
+  first.time_step = 0;
+  const VolumeFileInfo info = volume_file_info(first);
+  for (std::size_t t = 1; t < info.series.size(); ++t)
+    headers.push_back(read_volume_file_info(info.series[t], VolumeFileRequest{source.variable, 0, {}, {}}));
+  return headers;
 }
 
 }  // namespace
@@ -93,6 +119,22 @@ VolumeSequence::VolumeSequence(const Scene& scene) : scene_(scene) {
   // Float steps without a declared range would each map their own min and max to [0, 1], and the
   // same value would change colour from frame to frame: step 0's range maps them all.
   if (step0->type == VoxelType::float32) float_range_ = step0->value_range;
+  check_later_steps();
+}
+
+void VolumeSequence::check_later_steps() const {
+  const VolumeSource& source = scene_->volume;
+  if (steps_ < 2 || source.generator || source.time_step_given) return;
+  const std::vector<VolumeFileInfo> headers = later_step_headers(source, steps_);
+  for (std::size_t i = 0; i < headers.size(); ++i) {
+    const VolumeFileInfo& header = headers[i];
+    const int step = int(i) + 1;
+    if (header.dims != description_.dims || header.type != description_.type)
+      throw InputError(header.file.string() + ": time step " + std::to_string(step_number(step)) + " is " +
+                       dims_text(header.dims, header.type) + ", but the first step is " + dims_text(description_));
+    // A compressed step's length is known only by inflating it, which is reading it: checked then.
+    if (header.data.encoding == Encoding::raw) open_raw_data(header);
+  }
 }
 
 VolumeSequence::VolumeSequence(const Volume& volume) : borrowed_(&volume) {

@@ -23,10 +23,16 @@ std::string format_step_pattern(const std::string& pattern, int number);
 
 // The time steps VolumeSequence(scene) would have, from headers and file names only (no voxels read).
 int count_time_steps(const Scene& scene);
+// The scene step number of its first step (VolumeSequence::step_number(0)), from the scene alone: a
+// "files" pattern's first number (plus time_step when the scene picks one), else time_step or 0.
+int first_step_number(const Scene& scene);
 
 class VolumeSequence {
  public:
-  // The scene's volume: every step it has, or only volume.time_step when the scene names one.
+  // The scene's volume: every step it has, or only volume.time_step when the scene names one. Step 0
+  // is read; every later step's header is checked against it before any frame is rendered (dims,
+  // type, and an uncompressed file's size), so a bad step late in a sequence fails the run before its
+  // first frame. Throws InputError naming the step's file.
   explicit VolumeSequence(const Scene& scene);
   // One static volume, borrowed: it must outlive the sequence.
   explicit VolumeSequence(const Volume& volume);
@@ -45,6 +51,7 @@ class VolumeSequence {
 
  private:
   std::shared_ptr<const Volume> load_now(int step) const;
+  void check_later_steps() const;
 
   std::optional<Scene> scene_;                 // absent for a borrowed volume
   const Volume* borrowed_ = nullptr;
