@@ -9,6 +9,7 @@ add_executable(strata
   cluster_volume.cpp
   eye_views.cpp
   frame_plan.cpp
+  output_files.cpp
   view_outputs.cpp
   composite_command.cpp
   compare_command.cpp

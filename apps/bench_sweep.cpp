@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "commands.hpp"
+#include "output_files.hpp"
 #include "render_report.hpp"
 #include "vulkan/ray_caster.hpp"
 
@@ -92,15 +93,19 @@ int run_sweep(SweepOptions options) {
   for (const SweepAxis& axis : sweep_axes(options)) results.axes.push_back(axis.name);
   std::vector<SweepScene> scenes = resolve_scenes(options, results.skipped);
   for (const auto& [name, why] : results.skipped) std::cerr << "bench sweep: skipping " << name << ": " << why << "\n";
-  std::filesystem::create_directories(options.out);
+  // The four files appear together or not at all (output_files.hpp); checked before the long sweep.
+  const char* const files[] = {"results.csv", "results.json", "time_vs_error.svg", "summary.md"};
+  for (const char* file : files) OutputSet::check_target("--out", options.out / file);
   vk::Instance instance;
   vk::Device device(instance, 0);
   results.device = device.name();
   for (const SweepScene& s : scenes) results.scenes.push_back(sweep_scene(device, s, options, frames));
-  write_results_csv(results, options.out / "results.csv");
-  write_results_json(results, options.out / "results.json");
-  write_plot_svg(results, options.out / "time_vs_error.svg");
-  write_summary(results, options.out / "summary.md");
+  OutputSet outputs;
+  outputs.write(options.out / files[0], [&](const std::filesystem::path& f) { write_results_csv(results, f); });
+  outputs.write(options.out / files[1], [&](const std::filesystem::path& f) { write_results_json(results, f); });
+  outputs.write(options.out / files[2], [&](const std::filesystem::path& f) { write_plot_svg(results, f); });
+  outputs.write(options.out / files[3], [&](const std::filesystem::path& f) { write_summary(results, f); });
+  outputs.commit();
   if (!options.quiet)
     std::cout << "wrote results.csv, results.json, time_vs_error.svg and summary.md in " << options.out.string() << "\n";
   return validation_exit_code(instance);

@@ -97,6 +97,8 @@ Image cached_reference(const SweepScene& scene, const Volume& volume, const std:
 // other measurement is both faster and more accurate.
 std::vector<std::size_t> pareto_front(const std::vector<Measurement>& measurements);
 
+// Each writes `path` whole, every write checked (checked_file.hpp): throws std::system_error
+// "<path>: <reason>" when a write fails.
 void write_results_csv(const SweepResults& results, const std::filesystem::path& path);
 void write_results_json(const SweepResults& results, const std::filesystem::path& path);
 void write_summary(const SweepResults& results, const std::filesystem::path& path);

@@ -1,19 +1,19 @@
-// strata bench sweep: results.csv, results.json and summary.md.
+// strata bench sweep: results.csv, results.json and summary.md, each written whole with every write checked.
 #include <algorithm>
-#include <fstream>
 #include <numeric>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "bench_sweep.hpp"
+#include "checked_file.hpp"
 
 namespace strata::app::sweep {
 namespace {
 
-std::ofstream open_output(const std::filesystem::path& path) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path.string() + ": cannot write");
+// The files are built in memory and written whole through a CheckedFile (a full disk is an error).
+std::ostringstream text_output() {
+  std::ostringstream out;
   out.precision(6);
   return out;
 }
@@ -67,7 +67,7 @@ std::vector<std::size_t> pareto_front(const std::vector<Measurement>& measuremen
 }
 
 void write_results_csv(const SweepResults& results, const std::filesystem::path& path) {
-  std::ofstream out = open_output(path);
+  std::ostringstream out = text_output();
   out << "scene,width,height";
   for (const std::string& axis : results.axes) out << "," << axis;
   out << ",step_world,frame_ms,frame_ms_min,frame_ms_max,samples,rmse,max_abs,psnr_db,"
@@ -80,6 +80,7 @@ void write_results_csv(const SweepResults& results, const std::filesystem::path&
           << "," << m.samples << "," << m.linear.rmse << "," << m.linear.max_abs << "," << m.linear.psnr_db << ","
           << m.srgb8.rmse << "," << m.srgb8.max_abs << "," << m.srgb8.psnr_db << "\n";
     }
+  write_file(path, out.str());
 }
 
 void write_results_json(const SweepResults& results, const std::filesystem::path& path) {
@@ -93,11 +94,11 @@ void write_results_json(const SweepResults& results, const std::filesystem::path
     j["scenes"].push_back(scene);
   }
   for (const auto& [name, why] : results.skipped) j["skipped"].push_back({{"scene", name}, {"reason", why}});
-  open_output(path) << j.dump(2) << "\n";
+  write_file(path, j.dump(2) + "\n");
 }
 
 void write_summary(const SweepResults& results, const std::filesystem::path& path) {
-  std::ofstream out = open_output(path);
+  std::ostringstream out = text_output();
   out << "# strata bench sweep" << (results.quick ? " --quick" : "") << "\n\n"
       << "Device: " << results.device << "; frame time: median of " << results.frames
       << " frames; error: linear premultiplied RGBA against the converged CPU reference.\n\n";
@@ -111,6 +112,7 @@ void write_summary(const SweepResults& results, const std::filesystem::path& pat
     out << "\n";
   }
   for (const auto& [name, why] : results.skipped) out << "Skipped " << name << ": " << why << "\n";
+  write_file(path, out.str());
 }
 
 }  // namespace strata::app::sweep

@@ -2,10 +2,10 @@
 // scene's settings as dots and its Pareto front as a line in the scene's colour.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "bench_sweep.hpp"
+#include "checked_file.hpp"
 
 namespace strata::app::sweep {
 namespace {
@@ -80,9 +80,7 @@ void write_plot_svg(const SweepResults& results, const std::filesystem::path& pa
     scene_series(svg, results.scenes[i], x, y, kColours[i % std::size(kColours)], int(i));
   svg << "<text x='" << kWidth - kRight + 12 << "' y='" << kTop + 20 + 20 * results.scenes.size()
       << "' font-size='10'>line: Pareto front</text>\n</svg>\n";
-  std::ofstream out(path);
-  if (!out) throw InputError(path.string() + ": cannot write");
-  out << svg.str();
+  write_file(path, svg.str());
 }
 
 }  // namespace strata::app::sweep

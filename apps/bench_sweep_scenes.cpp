@@ -7,6 +7,7 @@
 
 #include "bench_sweep.hpp"
 #include "image_files.hpp"
+#include "output_files.hpp"
 #include "reference_renderer.hpp"
 
 namespace strata::app::sweep {
@@ -79,8 +80,10 @@ Image cached_reference(const SweepScene& s, const Volume& volume, const fs::path
   CameraRays rays = camera_rays(s.scene.camera, s.scene.width, s.scene.height);
   Image reference = render_reference(volume, s.scene.transfer_function, rays, s.scene.width, s.scene.height, settings);
   result.reference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  fs::create_directories(cached.parent_path());
-  write_exr(reference, cached, {{"strata_reference_step", std::to_string(settings.step)}, {"strata_scene", s.file.string()}});
+  // Renamed into place whole: a cut-off cache file would be read back by every later run.
+  write_output_file(cached, [&](const fs::path& file) {
+    write_exr(reference, file, {{"strata_reference_step", std::to_string(settings.step)}, {"strata_scene", s.file.string()}});
+  });
   return reference;
 }
 

@@ -20,7 +20,9 @@ int run_composite(const CompositeOptions& options) {
   std::vector<PartialFile> files;
   for (const std::string& input : options.inputs) files.push_back(read_partial_exr(input));
   Image image = composite_partial_files(files);
-  write_outputs(image, files.front().metadata.background, options.outputs);
+  OutputSet outputs;
+  write_outputs(outputs, image, files.front().metadata.background, options.outputs);
+  outputs.commit();
   if (!options.quiet)
     for (const std::string& out : options.outputs) std::cout << "wrote " << out << "\n";
   return 0;

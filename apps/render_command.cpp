@@ -1,5 +1,7 @@
 // strata render: one scene, on the GPU ray caster or the CPU reference, to EXR and PNG files.
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -7,6 +9,7 @@
 #include "commands.hpp"
 #include "error_estimate.hpp"
 #include "frame_plan.hpp"
+#include "output_files.hpp"
 #include "reference_renderer.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
@@ -155,10 +158,28 @@ void report_error_bounds(const Scene& scene, const Volume& volume, const vk::Ins
   report.step_error = estimate_render_step_error(*instance, scene, volume, rays, views.eyes.front());
 }
 
+// Every path the run will write, checked before the volume loads (so a bad --stats path does not wait
+// for the render); nothing is created.
+void check_run_outputs(const RenderOptions& options, const Scene& scene) {
+  check_output_paths(options.outputs, scene.stereo.mode);
+  if (!options.stats.empty()) OutputSet::check_target("--stats", options.stats);
+  if (!options.sort_last.partials_dir.empty())
+    OutputSet::check_target("--partials", std::filesystem::path(options.sort_last.partials_dir) / "brick_0000.exr");
+}
+
+void print_written(const RenderReport& report, const std::vector<std::string>& written) {
+  std::cout << summary_line(report) << "\n";
+  if (report.startup_ms > 0) std::cout << "start-up (upload, pipeline): " << int(report.startup_ms) << " ms\n";
+  if (written.size() > 4)
+    std::cout << "wrote " << written.size() << " files, " << written.front() << " .. " << written.back() << "\n";
+  else
+    for (const std::string& out : written) std::cout << "wrote " << out << "\n";
+}
+
 int run_render(const RenderOptions& options) {
   if (options.mpi) return run_cluster_render(cluster_request(options));
   Scene scene = prepared_scene(options);
-  check_output_paths(options.outputs, scene.stereo.mode);
+  check_run_outputs(options, scene);
   auto start = std::chrono::steady_clock::now();
   VolumeSequence sequence(scene);
   FramePlan plan = plan_frames(options.frames, sequence.steps(), options.outputs);
@@ -176,13 +197,17 @@ int run_render(const RenderOptions& options) {
   report.width = scene.width;
   report.height = scene.height;
 
-  // Frames that show their own time step are written as they are done, each under its step number.
-  std::vector<std::string> written;
-  FrameSink sink = [&](int, int step, const RenderedViews& frame_views) {
-    if (!plan.per_frame_outputs) return;
-    for (const std::string& out : write_views(frame_views, scene.stereo.mode, scene.render.background,
+  // Every file of the run goes into one set, renamed into place only when all of them are written:
+  // frames as they are done (each under its step number), partials, the last image, the stats.
+  OutputSet outputs;
+  std::vector<std::string> written;  // images, each once
+  auto write_images = [&](const RenderedViews& views, int step) {
+    for (const std::string& out : write_views(outputs, views, scene.stereo.mode, scene.render.background,
                                               frame_outputs(options.outputs, sequence.step_number(step))))
-      written.push_back(out);
+      if (std::find(written.begin(), written.end(), out) == written.end()) written.push_back(out);
+  };
+  FrameSink sink = [&](int, int step, const RenderedViews& frame_views) {
+    if (plan.per_frame_outputs) write_images(frame_views, step);
   };
   std::optional<vk::Instance> instance;
   RenderedViews views;
@@ -190,21 +215,16 @@ int run_render(const RenderOptions& options) {
     views = render_on_reference(scene, sequence, plan, sink, report, options);
   } else {
     instance.emplace();
-    views = render_sort_last(scene, sequence, *instance, sort_last_options(options, plan), sink, report);
+    SortLastOptions sort_last = sort_last_options(options, plan);
+    sort_last.outputs = &outputs;
+    views = render_sort_last(scene, sequence, *instance, sort_last, sink, report);
   }
   report_error_bounds(scene, *sequence.load(plan.steps.back()), instance ? &*instance : nullptr, views, options,
                       report);
-  if (!plan.per_frame_outputs)
-    written = write_views(views, scene.stereo.mode, scene.render.background, options.outputs);
-  if (!options.stats.empty()) write_stats_json(report, options.stats);
-  if (!options.quiet) {
-    std::cout << summary_line(report) << "\n";
-    if (report.startup_ms > 0) std::cout << "start-up (upload, pipeline): " << int(report.startup_ms) << " ms\n";
-    if (written.size() > 4)
-      std::cout << "wrote " << written.size() << " files, " << written.front() << " .. " << written.back() << "\n";
-    else
-      for (const std::string& out : written) std::cout << "wrote " << out << "\n";
-  }
+  if (!plan.per_frame_outputs) write_images(views, plan.steps.back());
+  if (!options.stats.empty()) write_stats_json(outputs, report, options.stats);
+  outputs.commit();
+  if (!options.quiet) print_written(report, written);
   return instance ? validation_exit_code(*instance) : 0;
 }
 

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "checked_file.hpp"
+#include "frame_plan.hpp"
 #include "image_files.hpp"
 #include "scene.hpp"
 
@@ -36,7 +37,7 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-void write_stats_json(const RenderReport& report, const std::filesystem::path& path) {
+std::string stats_json(const RenderReport& report) {
   std::vector<double> frame;
   for (const FrameRecord& f : report.frames) frame.push_back(f.frame_ms());
   uint64_t samples = report.frames.empty() ? 0 : report.frames.front().samples;
@@ -95,9 +96,18 @@ void write_stats_json(const RenderReport& report, const std::filesystem::path& p
                                 {"bytes_sent", r.bytes_sent}, {"bytes_read", r.bytes_read},
                                 {"voxels_held", r.voxels_held}});
   }
-  std::ofstream out(path);
-  if (!out) throw InputError(path.string() + ": cannot write the stats file");
-  out << stats.dump(2) << "\n";
+  return stats.dump(2) + "\n";
+}
+
+void write_stats_json(OutputSet& outputs, const RenderReport& report, const std::filesystem::path& path) {
+  const std::string text = stats_json(report);
+  outputs.write(path, [&](const std::filesystem::path& file) { write_file(file, text); });
+}
+
+void write_stats_json(const RenderReport& report, const std::filesystem::path& path) {
+  OutputSet outputs;
+  write_stats_json(outputs, report, path);
+  outputs.commit();
 }
 
 std::string summary_line(const RenderReport& report) {
@@ -118,20 +128,25 @@ void check_output_paths(const std::vector<std::string>& outputs) {
     std::string ext = extension_of(out);
     if (ext != ".exr" && ext != ".png")
       throw InputError("--out " + out + ": unknown image format '" + ext + "' (use .exr or .png)");
-    std::filesystem::path folder = std::filesystem::path(out).parent_path();
-    std::error_code error;
-    if (!folder.empty()) std::filesystem::create_directories(folder, error);
-    if (error) throw InputError("--out " + out + ": cannot create folder " + folder.string() + ": " + error.message());
+    is_frame_pattern(out);  // refuses a pattern in a folder part
+    OutputSet::check_target("--out", out);
   }
 }
 
+void write_outputs(OutputSet& set, const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs) {
+  for (const std::string& out : outputs)
+    set.write(out, [&](const std::filesystem::path& file) {
+      if (extension_of(out) == ".exr")
+        write_exr(image, file);
+      else
+        write_png(image, background, file);
+    });
+}
+
 void write_outputs(const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs) {
-  for (const std::string& out : outputs) {
-    if (extension_of(out) == ".exr")
-      write_exr(image, out);
-    else
-      write_png(image, background, out);
-  }
+  OutputSet set;
+  write_outputs(set, image, background, outputs);
+  set.commit();
 }
 
 Progress::Progress(std::string what, int total, bool quiet)

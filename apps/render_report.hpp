@@ -1,6 +1,6 @@
 #pragma once
 // What `strata render` reports: per-frame timings summarized (median, min, max), the --stats JSON,
-// progress on a terminal, and the image files.
+// progress on a terminal, and the image files (written through an OutputSet, output_files.hpp).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -10,6 +10,7 @@
 #include <glm/glm.hpp>
 
 #include "image.hpp"
+#include "output_files.hpp"
 #include "render_error.hpp"
 
 namespace strata::app {
@@ -66,11 +67,20 @@ struct RenderReport {
 };
 
 double median(std::vector<double> values);
-void write_stats_json(const RenderReport& report, const std::filesystem::path& path);
+std::string stats_json(const RenderReport& report);  // the --stats file's text
+// Into `outputs`, made visible at its commit. Throws InputError "<path>: <reason>" for a failed write.
+void write_stats_json(OutputSet& outputs, const RenderReport& report, const std::filesystem::path& path);
 std::string summary_line(const RenderReport& report);
 
-// Checks every --out path before any work is done: .exr or .png, and a folder that can be made.
+// Checks every --out path before any work is done, creating nothing: .exr or .png, a frame pattern
+// only in the file name (frame_plan.hpp), and a file that can be written (OutputSet::check_target).
 void check_output_paths(const std::vector<std::string>& outputs);
+// Each output by its extension, into `set`. Throws InputError "<path>: <reason>" for a failed write.
+void write_outputs(OutputSet& set, const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs);
+
+// The same, each call its own set, committed at once: for the cluster renderers until they keep one
+// OutputSet per run (then a failure after the first write leaves nothing either).
+void write_stats_json(const RenderReport& report, const std::filesystem::path& path);
 void write_outputs(const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs);
 
 // A one-line progress display on a terminal (stderr), silent otherwise or with --quiet.

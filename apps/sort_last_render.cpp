@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "composite.hpp"
 #include "eye_views.hpp"
@@ -19,11 +20,10 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void write_partials(const MultiDeviceRenderer& renderer, const std::vector<PartialImage>& partials,
+// Into the run's output set: the folder is made when the first file is written, and nothing stays if
+// the run fails later.
+void write_partials(OutputSet& outputs, const MultiDeviceRenderer& renderer, const std::vector<PartialImage>& partials,
                     const Scene& scene, const Volume& volume, const std::string& folder, const std::string& suffix) {
-  std::error_code error;
-  std::filesystem::create_directories(folder, error);
-  if (error) throw InputError("--partials " + folder + ": " + error.message());
   std::vector<KdPath> paths = kd_paths(renderer.partition(), volume);
   for (const PartialImage& partial : partials) {
     if (partial.rect.empty()) continue;
@@ -36,7 +36,8 @@ void write_partials(const MultiDeviceRenderer& renderer, const std::vector<Parti
     metadata.background = scene.render.background;
     char name[48];
     std::snprintf(name, sizeof(name), "brick_%04d%s.exr", partial.brick, suffix.c_str());
-    write_partial_exr(partial, metadata, std::filesystem::path(folder) / name);
+    outputs.write(std::filesystem::path(folder) / name,
+                  [&](const std::filesystem::path& file) { write_partial_exr(partial, metadata, file); });
   }
 }
 
@@ -66,6 +67,8 @@ void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, 
 
 RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,
                                const SortLastOptions& options, const FrameSink& sink, RenderReport& report) {
+  if (!options.partials_dir.empty() && options.outputs == nullptr)
+    throw std::logic_error("render_sort_last: --partials needs an output set");
   auto start = std::chrono::steady_clock::now();
   MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
   devices.residency = options.residency;
@@ -113,7 +116,7 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
       for (std::size_t eye = 0; eye < views.size(); ++eye) {
         Scene eye_scene = scene;
         eye_scene.camera = views[eye].camera;
-        write_partials(renderer, eye == 0 ? frame.partials : frame.second_eye_partials, eye_scene, volume,
+        write_partials(*options.outputs, renderer, eye == 0 ? frame.partials : frame.second_eye_partials, eye_scene, volume,
                        options.partials_dir, views[eye].suffix);
       }
     if (sink) sink(int(index), frame.step, images);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "image.hpp"
+#include "output_files.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
 #include "residency.hpp"
@@ -29,6 +30,7 @@ struct SortLastOptions {
   std::optional<std::uint64_t> device_memory;  // bytes per device
   CompositePath composite = CompositePath::cpu;
   std::string partials_dir;  // empty: no partial files
+  OutputSet* outputs = nullptr;  // where the partial files are written (needed with partials_dir)
   bool quiet = false;
 };
 

@@ -6,15 +6,21 @@
 
 #include <glm/glm.hpp>
 
+#include "output_files.hpp"
 #include "sort_last_render.hpp"
 #include "stereo.hpp"
 
 namespace strata::app {
 
-// check_output_paths, and for multiview: every output must be .exr.
+// check_output_paths for the files the mode writes (separate: x_left and x_right), and for
+// multiview: every output must be .exr. Creates nothing.
 void check_output_paths(const std::vector<std::string>& outputs, StereoMode mode);
 
-// `separate` turns x.exr into x_left.exr and x_right.exr. Returns the paths written.
+// `separate` turns x.exr into x_left.exr and x_right.exr. Writes into `set`; returns the paths
+// written. Throws InputError "<path>: <reason>" for a failed write.
+std::vector<std::string> write_views(OutputSet& set, const RenderedViews& views, StereoMode mode,
+                                     glm::dvec4 background, const std::vector<std::string>& outputs);
+// The same in a set of its own, committed at once (the cluster renderers, until they keep one set).
 std::vector<std::string> write_views(const RenderedViews& views, StereoMode mode, glm::dvec4 background,
                                      const std::vector<std::string>& outputs);
 

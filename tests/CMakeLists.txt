@@ -99,3 +99,12 @@ add_test(NAME real_data_devices COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/real_data_de
          ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(real_data_devices PROPERTIES FIXTURES_REQUIRED real_data ENVIRONMENT "STRATA_VALIDATION=1"
                      TIMEOUT 600)
+
+# Checked writes and the output set (apps/output_files.cpp) on /dev/full and in temporary folders, and
+# the command's outputs on full disks (a file size limit always; a small tmpfs where unshare works).
+add_executable(strata_output_file_tests test_output_files.cpp test_byte_size.cpp ${PROJECT_SOURCE_DIR}/apps/output_files.cpp)
+target_include_directories(strata_output_file_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(strata_output_file_tests PRIVATE strata_engine GTest::gtest_main)
+gtest_discover_tests(strata_output_file_tests DISCOVERY_TIMEOUT 60)
+add_test(NAME output_files_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_files_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(output_files_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
