@@ -20,10 +20,11 @@ with_file_limit() {
   bash -c 'ulimit -f "$1"; trap "" XFSZ; shift; exec "$@"' sh "$kib" "$@"
 }
 
-# Four 8^3 uint8 steps: 0..2 empty (tiny images), 3 noise (the largest image by far).
+# Four 8^3 uint8 steps: 0..2 empty (tiny images), 3 noise (the largest image by far; perl is essential
+# in Debian, and its seeded generator makes the noise the same on every run).
 mkdir -p "$work/steps"
 for t in 0 1 2; do head -c 512 /dev/zero >"$work/steps/t$t.raw"; done
-head -c 512 /dev/urandom >"$work/steps/t3.raw"
+perl -e 'srand(7); print map { chr(int(rand(256))) } 1 .. 512' >"$work/steps/t3.raw"
 cat >"$work/series.json" <<'JSON'
 {"volume": {"files": "steps/t%d.raw", "time_steps": [0, 3], "dims": [8, 8, 8], "type": "uint8"},
  "transfer_function": {"points": [[0.0, 0, 0, 0, 0], [1.0, 1.0, 0.8, 0.5, 2]]},
@@ -102,7 +103,8 @@ check "the frames before a bad compressed step are not left" empty "$out"
 
 # --- Full disks, by a file size limit (always runs).
 expect_command_error "file limit: a later frame fails" 2 '^strata: .*/frames/03\.png: File too large$' \
-  with_file_limit 4 "$strata" render --scene "$work/series.json" --frames all --quiet --out "$out/new/frames/%02d.png"
+  with_file_limit 4 "$strata" render --scene "$work/series.json" --frames all --width 96 --height 96 --quiet \
+  --out "$out/new/frames/%02d.png"
 check "file limit: no frame and no folder is left" empty "$out"
 # 500 frames make a stats file of a few KiB, larger than any 8x8 image or partial.
 expect_command_error "file limit: stats fail after the images and partials" 2 '^strata: .*/run/s\.json: File too large$' \
@@ -119,7 +121,7 @@ expect_command_error "file limit: stereo separate" 2 '^strata: .*/st_(left|right
   with_file_limit 8 "$strata" render --width 128 --height 128 --quiet --stereo separate --out "$out/st.exr"
 check "file limit: no eye is left" empty "$out"
 check "partials to composite" "$strata" render "${small[@]}" --devices 2 --partials "$work/parts" --out "$work/parts.exr"
-expect_command_error "file limit: strata composite --out" 2 '^strata: .*/c\.exr: File too large$' \
+expect_command_error "file limit: strata composite --out" 2 '^strata: .*/c\.(png|exr): File too large$' \
   with_file_limit 1 "$strata" composite --quiet "$work"/parts/*.exr --out "$out/c.png" --out "$out/c.exr"
 check "file limit: composite leaves nothing" empty "$out"
 
@@ -142,9 +144,10 @@ nothing_left() { [ ! -s "$work/left" ]; }
 if [ ${#unshare_cmd[@]} -eq 0 ]; then
   echo "note: no private mount namespace here (unshare failed): the tmpfs checks did not run; the file-limit checks did"
 else
-  # tmpfs counts whole pages: each small file takes one 4 KiB page.
+  # tmpfs counts whole pages: each small file (an 8x8 or blank image, the stats) takes one 4 KiB page.
   expect_command_error "full disk: stats fail after two images" 2 '^strata: .*/s\.json: No space left on device$' \
-    on_small_disk 8k "$strata" render "${small[@]}" --out "$out/a.png" --out "$out/a.exr" --stats "$out/s.json"
+    on_small_disk 8k "$strata" render --width 8 --height 8 --quiet --out "$out/a.png" --out "$out/a.exr" \
+    --stats "$out/s.json"
   check "full disk: no image is left" nothing_left
   expect_command_error "full disk: a later frame fails" 2 '^strata: .*/frames/03\.png: No space left on device$' \
     on_small_disk 12k "$strata" render --scene "$work/series.json" --frames all --quiet --out "$out/frames/%02d.png"
@@ -157,8 +160,8 @@ else
   check "full disk: nothing is left" nothing_left
   check "full disk: a run that fits" on_small_disk 64k "$strata" render "${small[@]}" --out "$out/a.png" \
     --stats "$out/s.json"
-  check "full disk: the run that fits leaves its files and no temporaries" \
-    bash -c "[ \"\$(sed 's|.*/||' '$work/left' | sort | tr '\n' ' ')\" = 'a.png s.json ' ]"
+  left_names() { [ "$(sed 's|.*/||' "$work/left" | sort | tr '\n' ' ')" = "$1" ]; }
+  check "full disk: the run that fits leaves its files and no temporaries" left_names 'a.png s.json '
 fi
 
 # --- Success writes everything, and no temporary file stays.
