@@ -124,6 +124,12 @@ check "partials to composite" "$strata" render "${small[@]}" --devices 2 --parti
 expect_command_error "file limit: strata composite --out" 2 '^strata: .*/c\.(png|exr): File too large$' \
   with_file_limit 1 "$strata" composite --quiet "$work"/parts/*.exr --out "$out/c.png" --out "$out/c.exr"
 check "file limit: composite leaves nothing" empty "$out"
+# bench sweep: results.csv fits, results.json (about 3.5 KiB) does not; the reference cache is kept.
+expect_command_error "file limit: bench sweep" 2 '^strata: .*/sweep/results\.json: File too large$' \
+  with_file_limit 3 "$strata" bench sweep --scenes "$(dirname "$0")/../scenes/default.json" --size 16 --steps 1 \
+  --ert 0 --frames 1 --quiet --out "$out/sweep"
+check "file limit: no sweep result is left" bash -c "[ ! -e '$out/sweep/results.csv' ] && [ -z \"\$(find '$out' -name '.*.tmp')\" ]"
+rm -rf "$out/sweep"
 
 # --- Full disks, by a small tmpfs (ENOSPC), where a private mount namespace can be made.
 unshare_cmd=()
