@@ -78,6 +78,16 @@ check "reports the 4 files that exist" bash -c "[ \"\$(grep -c '^wrote ' '$work/
 check "the residency line gives 1 KiB steps as 1 KiB" grep -q 'residency auto: cache (4 steps of 1 KiB on device 0' "$work/loop.err"
 rm -rf "$out"/*
 
+# --- MPI: only rank 0 writes, so only rank 0 makes the --out folder (each rank in its own folder here).
+export OMPI_MCA_btl=self,vader OMPI_MCA_btl_vader_single_copy_mechanism=none OMPI_MCA_plm_rsh_agent=false
+export OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_hwloc_base_binding_policy=none
+mkdir -p "$work/rank0" "$work/rank1"
+rank_args=(render --mpi "${small[@]}" --out out/a.png)
+check "MPI ranks in their own folders" timeout 120 mpirun --allow-run-as-root --oversubscribe \
+  -np 1 -wdir "$work/rank0" "$strata" "${rank_args[@]}" : -np 1 -wdir "$work/rank1" "$strata" "${rank_args[@]}"
+check "rank 0 writes the image" test -s "$work/rank0/out/a.png"
+check "rank 1 makes no --out folder" empty "$work/rank1"
+
 # --- Time series: every step's header is checked before the first frame.
 head -c 500 /dev/zero >"$work/steps/t2.raw"
 for mode in stream async cache; do
