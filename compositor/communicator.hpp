@@ -27,6 +27,14 @@ class Communicator {
     buffer = receive(from);
     return buffer;
   }
+
+  // Collectives, for ranks that agree on a status (apps/cluster_agreement.hpp) rather than exchange
+  // pixels. Every rank calls them at the same point, with no point-to-point message outstanding. The
+  // defaults go through rank 0 with send and receive (2(P - 1) messages); MpiCommunicator uses MPI's.
+  // The element-wise minimum over every rank's `values`, in place (all ranks pass the same length).
+  virtual void all_reduce_min(std::span<int> values);
+  // Rank 0's `message` on every rank (what the others pass is ignored).
+  virtual std::vector<std::byte> broadcast(std::vector<std::byte> message);
 };
 
 }  // namespace strata

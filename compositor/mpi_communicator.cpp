@@ -96,6 +96,22 @@ std::vector<std::byte> MpiCommunicator::spare_buffer() {
   return buffer;
 }
 
+void MpiCommunicator::all_reduce_min(std::span<int> values) {
+  if (values.size() > std::size_t(INT_MAX)) throw std::runtime_error("MpiCommunicator: too many values to reduce");
+  check(MPI_Allreduce(MPI_IN_PLACE, values.data(), int(values.size()), MPI_INT, MPI_MIN, handle_->comm),
+        "MPI_Allreduce");
+}
+
+std::vector<std::byte> MpiCommunicator::broadcast(std::vector<std::byte> message) {
+  unsigned long long bytes = message.size();
+  check(MPI_Bcast(&bytes, 1, MPI_UNSIGNED_LONG_LONG, 0, handle_->comm), "MPI_Bcast");
+  if (bytes > (unsigned long long)INT_MAX)
+    throw std::runtime_error("MpiCommunicator: a " + std::to_string(bytes) + "-byte broadcast exceeds 2^31 - 1");
+  message.resize(std::size_t(bytes));
+  check(MPI_Bcast(message.data(), int(bytes), MPI_BYTE, 0, handle_->comm), "MPI_Bcast");
+  return message;
+}
+
 void MpiCommunicator::barrier() { check(MPI_Barrier(handle_->comm), "MPI_Barrier"); }
 
 void MpiCommunicator::retire_finished_sends() {

@@ -34,6 +34,8 @@ class MpiCommunicator final : public Communicator {
   std::vector<std::byte> receive(int from) override;
   std::vector<std::byte> spare_buffer() override;
   std::span<const std::byte> receive_into(int from, std::vector<std::byte>& buffer) override;
+  void all_reduce_min(std::span<int> values) override;           // MPI_Allreduce
+  std::vector<std::byte> broadcast(std::vector<std::byte> message) override;  // MPI_Bcast
   // Every rank waits here until all have arrived (for timing frames alike on all ranks).
   void barrier();
 
