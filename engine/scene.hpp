@@ -90,6 +90,9 @@ Scene default_scene();
 
 // The file of step `step` (counted from 0) of a "files" pattern.
 std::filesystem::path step_file(const VolumeSource& source, int step);
+// The source that reads step source.time_step of a "files" pattern as one file (its only step);
+// any other source unchanged. What make_volume reads.
+VolumeSource single_file_source(const VolumeSource& source);
 
 // Generates or reads the scene's volume (of a time-varying volume, source.time_step). A file's header gives its spacing unless the scene gives one
 // (then Volume::warnings says so). Throws InputError for a missing, short or corrupt file, NaN or Inf

@@ -432,16 +432,19 @@ Scene load_scene_file(const std::filesystem::path& path) {
   return parse_scene(json, path);
 }
 
+VolumeSource single_file_source(const VolumeSource& source) {
+  if (source.files.empty()) return source;
+  VolumeSource step = source;
+  step.file = step_file(source, source.time_step);
+  step.files.clear();
+  step.time_step = 0;
+  return step;
+}
+
 Volume make_volume(const Scene& scene) {
   const VolumeSource& source = scene.volume;
   if (source.generator) return generate_volume(source, scene.spacing, source.time_step);
-  if (!source.files.empty()) {
-    VolumeSource step = source;
-    step.file = step_file(source, source.time_step);
-    step.time_step = 0;
-    return load_volume_file(step, scene.spacing, scene.spacing_from_scene);
-  }
-  return load_volume_file(source, scene.spacing, scene.spacing_from_scene);
+  return load_volume_file(single_file_source(source), scene.spacing, scene.spacing_from_scene);
 }
 
 }  // namespace strata
