@@ -7,6 +7,9 @@ add_executable(strata
   cluster_exchange.cpp
   cluster_time_render.cpp
   cluster_volume.cpp
+  cluster_agreement.cpp
+  cluster_settings.cpp
+  cluster_start.cpp
   eye_views.cpp
   frame_plan.cpp
   view_outputs.cpp

@@ -34,28 +34,6 @@ std::vector<PartialImage> own_partials(std::vector<PartialImage>& partials, cons
   return local;
 }
 
-// Every rank's medians to rank 0, as doubles; rank 0 returns all of them.
-std::vector<RankRecord> gather_rank_records(Communicator& communicator, const RankRecord& mine) {
-  constexpr std::size_t fields = 5;
-  if (communicator.rank() != 0) {
-    const double values[fields] = {mine.render_ms, mine.composite_ms, mine.bytes_sent, mine.bytes_read,
-                                   mine.voxels_held};
-    std::vector<std::byte> message(sizeof(values));
-    std::memcpy(message.data(), values, sizeof(values));
-    communicator.send(0, std::move(message));
-    return {};
-  }
-  std::vector<RankRecord> records{mine};
-  for (int r = 1; r < communicator.size(); ++r) {
-    std::vector<std::byte> message = communicator.receive(r);
-    double values[fields];
-    if (message.size() != sizeof(values)) throw std::runtime_error("rank records: a malformed message");
-    std::memcpy(values, message.data(), sizeof(values));
-    records.push_back({r, values[0], values[1], values[2], values[3], values[4]});
-  }
-  return records;
-}
-
 namespace {
 
 void put(std::vector<std::byte>& out, const void* data, std::size_t bytes) {
@@ -67,7 +45,7 @@ struct Reader {
   const std::vector<std::byte>& message;
   std::size_t at = 0;
   void get(void* data, std::size_t bytes) {
-    if (message.size() - at < bytes) throw std::runtime_error("frames message: truncated");
+    if (message.size() - at < bytes) throw std::runtime_error("message: truncated");
     std::memcpy(data, message.data() + at, bytes);
     at += bytes;
   }
@@ -76,9 +54,66 @@ struct Reader {
     get(&v, sizeof(v));
     return v;
   }
+  double number() {
+    double v;
+    get(&v, sizeof(v));
+    return v;
+  }
+  std::string text() {
+    const std::int32_t size = integer();
+    if (size < 0 || std::size_t(size) > message.size() - at) throw std::runtime_error("message: a bad string length");
+    std::string t(reinterpret_cast<const char*>(message.data() + at), std::size_t(size));
+    at += std::size_t(size);
+    return t;
+  }
 };
 
+void put_integer(std::vector<std::byte>& out, std::int32_t v) { put(out, &v, sizeof(v)); }
+void put_number(std::vector<std::byte>& out, double v) { put(out, &v, sizeof(v)); }
+void put_text(std::vector<std::byte>& out, const std::string& text) {
+  put_integer(out, std::int32_t(text.size()));
+  put(out, text.data(), text.size());
+}
+
+void add_share(RenderReport& report, const RankShare& share) {
+  report.ranks.push_back(share.record);
+  report.devices_lost += share.devices_lost;
+  for (const std::string& event : share.events)
+    report.events.push_back("rank " + std::to_string(share.record.rank) + ": " + event);
+}
+
 }  // namespace
+
+void gather_rank_shares(Communicator& communicator, const RankShare& mine, RenderReport& report) {
+  if (communicator.rank() != 0) {
+    std::vector<std::byte> message;
+    const RankRecord& r = mine.record;
+    for (double v : {r.render_ms, r.composite_ms, r.bytes_sent, r.bytes_read, r.voxels_held}) put_number(message, v);
+    put_integer(message, mine.devices_lost);
+    put_integer(message, std::int32_t(mine.events.size()));
+    for (const std::string& event : mine.events) put_text(message, event);
+    communicator.send(0, std::move(message));
+    return;
+  }
+  report.ranks.clear();
+  report.devices_lost = 0;
+  report.events.clear();
+  add_share(report, mine);
+  for (int from = 1; from < communicator.size(); ++from) {
+    const std::vector<std::byte> message = communicator.receive(from);
+    Reader in{message};
+    RankShare share;
+    share.record.rank = from;
+    for (double* v : {&share.record.render_ms, &share.record.composite_ms, &share.record.bytes_sent,
+                      &share.record.bytes_read, &share.record.voxels_held})
+      *v = in.number();
+    share.devices_lost = in.integer();
+    const std::int32_t events = in.integer();
+    for (std::int32_t i = 0; i < events; ++i) share.events.push_back(in.text());
+    if (in.at != message.size()) throw std::runtime_error("rank share: trailing bytes");
+    add_share(report, share);
+  }
+}
 
 std::vector<std::byte> encode_frames(const std::vector<FrameImages>& frames) {
   std::vector<std::byte> out;

@@ -2,6 +2,7 @@
 // What the ranks of a cluster render agree on and send each other besides the compositing itself:
 // the composite order (from the partition and camera alone, so no message is needed), each rank's own
 // partials, the per-rank records gathered on rank 0, and whole frames sent to rank 0 (time partition).
+#include <string>
 #include <vector>
 
 #include "communicator.hpp"
@@ -21,8 +22,16 @@ CompositeOrder composite_order(const MultiDeviceRenderer& renderer, const MultiD
                                const Volume& volume, const Scene& scene, const EyeView& view);
 // This rank's partials, moved out of a frame's (indexed by brick id).
 std::vector<PartialImage> own_partials(std::vector<PartialImage>& partials, const MultiDeviceOptions& options);
-// Every rank's medians to rank 0; rank 0 returns all of them (its own first), the others nothing.
-std::vector<RankRecord> gather_rank_records(Communicator& communicator, const RankRecord& mine);
+// What a rank adds to rank 0's --stats: its medians, the devices it lost and what happened to them.
+struct RankShare {
+  RankRecord record;
+  int devices_lost = 0;
+  std::vector<std::string> events;  // as its renderer said them
+};
+// Every rank's share to rank 0, which puts them in `report`: ranks (its own first), devices_lost
+// summed, and the events prefixed with their rank ("rank 1: device 0 lost ..."). Called by every
+// rank; the others' reports are left as they are.
+void gather_rank_shares(Communicator& communicator, const RankShare& mine, RenderReport& report);
 
 // A finished frame of a time partition: the frame's index in the plan, its step and its eyes.
 struct FrameImages {

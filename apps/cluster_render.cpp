@@ -5,7 +5,9 @@
 #include <iostream>
 #include <optional>
 
+#include "cluster_agreement.hpp"
 #include "cluster_exchange.hpp"
+#include "cluster_start.hpp"
 #include "cluster_time_render.hpp"
 #include "cluster_volume.hpp"
 #include "commands.hpp"
@@ -58,50 +60,49 @@ RenderReport start_report(const MultiDeviceRenderer& renderer, const Scene& scen
   return report;
 }
 
-int render_on_rank(const ClusterRenderRequest& request, MpiCommunicator& mpi) {
-  StrategyChoice choice;
-  try {
-    choice = parse_strategy_choice(request.composite, request.radix_k);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(std::string("--composite: ") + e.what());
-  }
-  Scene scene = request.prepare_scene();
-  check_output_paths(request.outputs, scene.stereo.mode);
-  if (count_time_steps(scene) > 1) return render_time_varying_on_rank(request, scene, mpi);
-  const int frames = int(plan_frames(request.frames, 1, request.outputs).steps.size());
+// A static volume: every frame is rendered in a step (whose agreement is also the barrier that
+// keeps a slower rank's render out of composite_ms), then composited; rank 0 writes at the end.
+int render_static(const ClusterRenderRequest& request, const ClusterStart& start, RankAgreement& agreement,
+                  MpiCommunicator& mpi) {
+  const Scene& scene = start.scene;
+  const MultiDeviceOptions& options = start.options;
+  const int frames = int(start.plan.steps.size());
   const bool talk = !request.quiet && mpi.rank() == 0;
-  MultiDeviceOptions options{request.devices, request.bricks_per_device, fault_from_environment(), mpi.rank(),
-                             mpi.size()};
-  auto start = std::chrono::steady_clock::now();
-  ClusterVolume input = load_cluster_volume(scene, options, mpi);
+  auto startup = std::chrono::steady_clock::now();
+  ClusterVolume input = load_cluster_volume(scene, options, agreement);
   const Volume& volume = input.volume;
   if (talk)
     for (const std::string& warning : input.warnings) std::cerr << "strata: warning: " << warning << "\n";
 
-  vk::Instance instance;
+  std::optional<vk::Instance> instance;
   std::optional<MultiDeviceRenderer> renderer;
-  if (input.partition)
-    renderer.emplace(instance, volume, scene.transfer_function, std::move(*input.partition), options);
-  else
-    renderer.emplace(instance, volume, scene.transfer_function, options);
-  RenderReport report = start_report(*renderer, scene, input, request.devices * mpi.size());
-  report.startup_ms = ms_since(start);
-
-  const std::vector<EyeView> views = eye_views(scene);
+  RenderReport report;
+  const std::vector<EyeView> views = agreement.step([&] { return eye_views(scene); });
   std::vector<CameraRays> rays;
   std::vector<CompositeOrder> orders;
-  for (const EyeView& view : views) {
-    rays.push_back(view.rays);
-    orders.push_back(composite_order(*renderer, options, volume, scene, view));
-  }
-  StrategySelector selector(choice);
+  agreement.step([&] {
+    instance.emplace();
+    if (input.partition)
+      renderer.emplace(*instance, volume, scene.transfer_function, std::move(*input.partition), options);
+    else
+      renderer.emplace(*instance, volume, scene.transfer_function, options);
+    report = start_report(*renderer, scene, input, request.devices * mpi.size());
+    for (const EyeView& view : views) {
+      rays.push_back(view.rays);
+      orders.push_back(composite_order(*renderer, options, volume, scene, view));
+    }
+  });
+  report.startup_ms = ms_since(startup);
+
+  StrategySelector selector(start.choice);
   CountingCommunicator counted(mpi);
   RankFrames mine;
+  std::vector<std::string> events;
   RenderedViews images;
   images.eyes.resize(views.size());
   for (int i = 0; i < frames; ++i) {
-    MultiDeviceFrame frame = renderer->render(rays, scene.width, scene.height, scene.render);
-    mpi.barrier();  // waiting for the slowest rank's render is not compositing time
+    MultiDeviceFrame frame =
+        agreement.step([&] { return renderer->render(rays, scene.width, scene.height, scene.render); });
     counted.reset();
     auto composite_start = std::chrono::steady_clock::now();
     for (std::size_t eye = 0; eye < views.size(); ++eye) {
@@ -114,38 +115,46 @@ int render_on_rank(const ClusterRenderRequest& request, MpiCommunicator& mpi) {
     mine.render_ms.push_back(frame.render_ms);
     mine.bytes.push_back(double(counted.bytes_sent()));
     report.frames.push_back({frame.render_ms, frame.readback_ms, mine.composite_ms.back(), frame.samples});
-    for (const std::string& event : frame.events)
+    for (const std::string& event : frame.events) {
+      events.push_back(event);
       if (!request.quiet) std::cerr << "strata: rank " << mpi.rank() << ": " << event << "\n";
+    }
     if (i == 0 && talk && !selector.decision().empty()) std::cerr << "strata: " << selector.decision() << "\n";
   }
   report.composite_strategy = to_string(*selector.kind());
-  report.ranks = gather_rank_records(mpi, summary_of(mpi.rank(), mine, input));
-  report.devices_lost = renderer->devices_lost();
   report.uploads = renderer->uploads();
-  if (mpi.rank() == 0) {
+  gather_rank_shares(mpi, {summary_of(mpi.rank(), mine, input), renderer->devices_lost(), events}, report);
+  agreement.step([&] {  // rank 0 writes; a failure there is every rank's exit code
+    if (mpi.rank() != 0) return;
     std::vector<std::string> written = write_views(images, scene.stereo.mode, scene.render.background, request.outputs);
     if (!request.stats.empty()) write_stats_json(report, request.stats);
     if (talk) {
       std::cout << summary_line(report) << " on " << mpi.size() << " ranks, " << report.composite_strategy << "\n";
       for (const std::string& out : written) std::cout << "wrote " << out << "\n";
     }
-  }
-  return validation_exit_code(instance);
+  });
+  return validation_exit_code(*instance);
 }
 
 }  // namespace
 
-int run_cluster_render(const ClusterRenderRequest& request) {
+int run_cluster_render(const ClusterRenderRequest& given) {
   MpiSession session(nullptr, nullptr);
   MpiCommunicator mpi;
+  // Rank 0 writes every output; the others never look at the paths, which their nodes may lack.
+  ClusterRenderRequest request = given;
+  if (mpi.rank() != 0) request.outputs.clear(), request.stats.clear();
+  RankAgreement agreement(mpi);
   try {
-    return render_on_rank(request, mpi);
-  } catch (const InputError& e) {
-    // Every rank reads the same input and fails the same way: one line, from rank 0.
-    if (mpi.rank() == 0) std::cerr << "strata: " << e.what() << "\n";
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    std::cerr << "strata: rank " << mpi.rank() << ": " << e.what() << "\n";
+    ClusterStart start = start_cluster_render(request, agreement);
+    if (start.time_steps > 1) return render_time_varying_on_rank(request, start, agreement, mpi);
+    return render_static(request, start, agreement, mpi);
+  } catch (const AgreedFailure& e) {
+    if (!e.line().empty()) std::cerr << "strata: " << e.line() << "\n";
+    return e.exit_code();
+  } catch (...) {
+    // Outside a step, in a collective: the other ranks cannot learn of it and would wait forever.
+    std::cerr << "strata: rank " << mpi.rank() << ": " << failure_of(std::current_exception()).message << "\n";
     MpiSession::abort(kExitFailure);
   }
 }

@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <iostream>
+#include <optional>
 
 #include "cluster_exchange.hpp"
+#include "cluster_settings.hpp"
 #include "commands.hpp"
 #include "composite.hpp"
 #include "counting_communicator.hpp"
@@ -24,6 +26,7 @@ struct TimeRun {
   const ClusterRenderRequest& request;
   const Scene& scene;
   MpiCommunicator& mpi;
+  RankAgreement& agreement;
   const VolumeSequence& sequence;
   const FramePlan& plan;
   MultiDeviceOptions options;
@@ -31,6 +34,7 @@ struct TimeRun {
   std::vector<CameraRays> rays;
   RenderReport report;
   std::vector<double> render_ms, composite_ms, bytes;
+  std::vector<std::string> events;
   RenderedViews last;  // without frame patterns, rank 0 writes the last frame only
   std::size_t written = 0;
 
@@ -42,20 +46,33 @@ struct TimeRun {
                      .size();
     if (frame.frame + 1 == int(plan.steps.size()) || !plan.per_frame_outputs) last = std::move(v);
   }
+  void record(const MultiDeviceFrame& frame, double composite) {
+    render_ms.push_back(frame.render_ms);
+    report.frames.push_back({frame.render_ms, frame.readback_ms, composite, frame.samples, frame.upload_wait_ms,
+                             double(frame.uploaded_bytes), frame.step});
+    for (const std::string& event : frame.events) {
+      events.push_back(event);
+      if (!request.quiet) std::cerr << "strata: rank " << mpi.rank() << ": " << event << "\n";
+    }
+  }
 };
 
-// --partition bricks: each step composited across ranks like a static volume.
+// --partition bricks: each step composited across ranks like a static volume. Rank 0's writes are
+// deferred to the next frame's step, so the others do not wait for them.
 void play_bricks(TimeRun& run, MultiDeviceRenderer& renderer, StrategySelector& selector) {
-  std::vector<CompositeOrder> orders;
-  for (const EyeView& view : run.views)
-    orders.push_back(composite_order(renderer, run.options, run.sequence.description(), run.scene, view));
+  std::vector<CompositeOrder> orders = run.agreement.step([&] {
+    std::vector<CompositeOrder> all;
+    for (const EyeView& view : run.views)
+      all.push_back(composite_order(renderer, run.options, run.sequence.description(), run.scene, view));
+    return all;
+  });
   CountingCommunicator counted(run.mpi);
   // Reused step after step: a fresh image would fault its pages in again.
   FrameImages images{0, 0, std::vector<Image>(run.views.size())};
   for (std::size_t i = 0; i < run.plan.steps.size(); ++i) {
-    MultiDeviceFrame frame = renderer.render_step(run.plan.steps[i], run.rays, run.scene.width, run.scene.height,
-                                                  run.scene.render);
-    run.mpi.barrier();  // waiting for the slowest rank's render is not compositing time
+    MultiDeviceFrame frame = run.agreement.step([&] {
+      return renderer.render_step(run.plan.steps[i], run.rays, run.scene.width, run.scene.height, run.scene.render);
+    });
     counted.reset();
     auto start = std::chrono::steady_clock::now();
     images.frame = int(i);
@@ -66,17 +83,16 @@ void play_bricks(TimeRun& run, MultiDeviceRenderer& renderer, StrategySelector& 
                          run.scene.height, images.eyes[eye]);
     }
     run.composite_ms.push_back(ms_since(start));
-    run.render_ms.push_back(frame.render_ms);
     run.bytes.push_back(double(counted.bytes_sent()));
-    run.report.frames.push_back({frame.render_ms, frame.readback_ms, run.composite_ms.back(), frame.samples,
-                                 frame.upload_wait_ms, double(frame.uploaded_bytes), frame.step});
-    if (run.mpi.rank() == 0) run.write(images);
+    run.record(frame, run.composite_ms.back());
+    if (run.mpi.rank() == 0) run.agreement.defer([&] { run.write(images); });
   }
 }
 
 // --partition time: round j renders the j-th own frame of every device of every rank; each rank sends
 // its frames of the round to rank 0 in one message. The frame lists follow from the plan and the step
-// ranges alone, so every rank knows how many rounds there are.
+// ranges alone, so every rank knows how many rounds there are. A round's render is a step: a bad
+// time step in one rank's range stops every rank before any waits for that rank's frames.
 void play_time(TimeRun& run, MultiDeviceRenderer& renderer) {
   const int steps = run.sequence.steps(), ranks = run.mpi.size(), devices = run.options.devices;
   auto owner = [&](int step) {  // rank * devices + device, by the renderer's own division
@@ -98,47 +114,65 @@ void play_time(TimeRun& run, MultiDeviceRenderer& renderer) {
       if (j < list.size()) batch.push_back(list[j]), steps_of_batch.push_back(run.plan.steps[std::size_t(list[j])]);
     }
     std::vector<FrameImages> mine;
-    renderer.render_steps(steps_of_batch, run.rays, run.scene.width, run.scene.height, run.scene.render,
-                          [&](std::size_t k, MultiDeviceFrame&& frame) {
-                            FrameImages images{batch[k], frame.step, {}};
-                            for (auto* partials : {&frame.partials, &frame.second_eye_partials}) {
-                              if (partials->empty()) continue;
-                              std::vector<const PartialImage*> one{&partials->front()};
-                              images.eyes.push_back(composite_front_to_back(one, run.scene.width, run.scene.height));
-                            }
-                            run.render_ms.push_back(frame.render_ms);
-                            run.report.frames.push_back({frame.render_ms, frame.readback_ms, 0.0, frame.samples,
-                                                         frame.upload_wait_ms, double(frame.uploaded_bytes),
-                                                         frame.step});
-                            mine.push_back(std::move(images));
-                          });
+    run.agreement.step([&] {
+      renderer.render_steps(steps_of_batch, run.rays, run.scene.width, run.scene.height, run.scene.render,
+                            [&](std::size_t k, MultiDeviceFrame&& frame) {
+                              FrameImages images{batch[k], frame.step, {}};
+                              for (auto* partials : {&frame.partials, &frame.second_eye_partials}) {
+                                if (partials->empty()) continue;
+                                std::vector<const PartialImage*> one{&partials->front()};
+                                images.eyes.push_back(
+                                    composite_front_to_back(one, run.scene.width, run.scene.height));
+                              }
+                              run.record(frame, 0.0);
+                              mine.push_back(std::move(images));
+                            });
+    });
     if (run.mpi.rank() != 0) {
       std::vector<std::byte> message = encode_frames(mine);
       run.bytes.push_back(double(message.size()));
       run.mpi.send(0, std::move(message));
       continue;
     }
-    for (const FrameImages& f : mine) run.write(f);
-    for (int r = 1; r < ranks; ++r)
-      for (const FrameImages& f : decode_frames(run.mpi.receive(r))) run.write(f);
+    std::vector<std::vector<std::byte>> theirs;
+    for (int r = 1; r < ranks; ++r) theirs.push_back(run.mpi.receive(r));
+    run.agreement.defer([&] {
+      for (const FrameImages& f : mine) run.write(f);
+      for (const std::vector<std::byte>& message : theirs)
+        for (const FrameImages& f : decode_frames(message)) run.write(f);
+    });
   }
 }
 
 }  // namespace
 
-int render_time_varying_on_rank(const ClusterRenderRequest& request, const Scene& scene, MpiCommunicator& mpi) {
-  auto start = std::chrono::steady_clock::now();
-  VolumeSequence sequence(scene);
-  FramePlan plan = plan_frames(request.frames, sequence.steps(), request.outputs);
-  MultiDeviceOptions options{request.devices, request.bricks_per_device, fault_from_environment(), mpi.rank(),
-                             mpi.size()};
+int render_time_varying_on_rank(const ClusterRenderRequest& request, const ClusterStart& start,
+                                RankAgreement& agreement, MpiCommunicator& mpi) {
+  const Scene& scene = start.scene;
+  auto startup = std::chrono::steady_clock::now();
+  std::optional<VolumeSequence> sequence;
+  Settings shape = agreement.step([&] {
+    sequence.emplace(scene);
+    Settings s;
+    add_volume_settings(s, sequence->description());
+    return s;
+  });
+  agree_on_settings(agreement, shape);
+  const FramePlan& plan = start.plan;
+  MultiDeviceOptions options = start.options;
   options.residency = request.residency;
   options.prefetch = request.prefetch;
   options.partition = request.partition;
   options.device_memory = request.device_memory;
-  vk::Instance instance;
-  MultiDeviceRenderer renderer(instance, sequence, scene.transfer_function, options);
-  TimeRun run{request, scene, mpi, sequence, plan, options, eye_views(scene), {}, {}, {}, {}, {}, {}, 0};
+  std::optional<vk::Instance> instance;
+  std::optional<MultiDeviceRenderer> built;
+  std::vector<EyeView> views = agreement.step([&] {
+    instance.emplace();
+    built.emplace(*instance, *sequence, scene.transfer_function, options);
+    return eye_views(scene);
+  });
+  MultiDeviceRenderer& renderer = *built;
+  TimeRun run{request, scene, mpi, agreement, *sequence, plan, options, std::move(views), {}, {}, {}, {}, {}, {}, {}, 0};
   for (const EyeView& view : run.views) run.rays.push_back(view.rays);
   RenderReport& report = run.report;
   report.renderer = "gpu";
@@ -148,39 +182,38 @@ int render_time_varying_on_rank(const ClusterRenderRequest& request, const Scene
   report.height = scene.height;
   report.step = scene.render.step;
   report.bricks = int(renderer.partition().bricks().size());
-  report.time_steps = sequence.steps();
+  report.time_steps = sequence->steps();
   report.residency = to_string(renderer.residency().mode);
   report.slots_per_brick = renderer.residency().slots;
   report.partition = to_string(options.partition);
   report.transfer_queues = renderer.transfer_queue_descriptions();
-  report.startup_ms = ms_since(start);
-  Progress progress("time step", int(plan.steps.size()), request.quiet || mpi.rank() != 0);
+  report.startup_ms = ms_since(startup);
 
   if (options.partition == Partition::time) {
     play_time(run, renderer);
     report.composite_strategy = "gather on rank 0";
   } else {
-    StrategyChoice choice = parse_strategy_choice(request.composite, request.radix_k);
-    StrategySelector selector(choice);
+    StrategySelector selector(start.choice);
     play_bricks(run, renderer, selector);
     report.composite_strategy = to_string(*selector.kind());
   }
+  agreement.step([] {});  // the last frame's writes on rank 0, before the others take part in more
   RankRecord mine{mpi.rank(), median(run.render_ms), median(run.composite_ms), median(run.bytes), 0.0,
-                  double(sequence.description().voxel_count())};
-  report.ranks = gather_rank_records(mpi, mine);
+                  double(sequence->description().voxel_count())};
   report.uploads = renderer.uploads();
-  report.devices_lost = renderer.devices_lost();
-  report.volume_voxels = double(sequence.description().voxel_count());
-  if (mpi.rank() == 0) {
+  report.volume_voxels = double(sequence->description().voxel_count());
+  gather_rank_shares(mpi, {mine, renderer.devices_lost(), run.events}, report);
+  agreement.step([&] {
+    if (mpi.rank() != 0) return;
     if (!plan.per_frame_outputs)
       run.written = write_views(run.last, scene.stereo.mode, scene.render.background, request.outputs).size();
     if (!request.stats.empty()) write_stats_json(report, request.stats);
     if (!request.quiet)
       std::cout << summary_line(report) << " on " << mpi.size() << " ranks, " << report.composite_strategy << ", "
-                << plan.steps.size() << " frames of " << sequence.steps() << " time steps, " << run.written
+                << plan.steps.size() << " frames of " << sequence->steps() << " time steps, " << run.written
                 << " files written\n";
-  }
-  return validation_exit_code(instance);
+  });
+  return validation_exit_code(*instance);
 }
 
 }  // namespace strata::app

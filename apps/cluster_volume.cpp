@@ -1,6 +1,7 @@
 #include "cluster_volume.hpp"
 
 #include "all_gather.hpp"
+#include "cluster_settings.hpp"
 #include "coarse_cost_grid.hpp"
 #include "ray_cast_setup.hpp"
 #include "volume_files/region_reader.hpp"
@@ -8,26 +9,6 @@
 
 namespace strata::app {
 namespace {
-
-// Runs `work` on this rank and tells every rank whether any rank failed; the first failure (by rank)
-// is rethrown everywhere as the same InputError. Returns every rank's payload.
-template <class Work>
-std::vector<std::vector<std::byte>> agreed(Communicator& communicator, Work&& work) {
-  GatheredShare share;
-  try {
-    share.payload = work();
-  } catch (const InputError& e) {
-    share.error = e.what();
-  }
-  std::vector<std::vector<std::byte>> all = all_gather(communicator, encode_share(share));
-  std::vector<std::vector<std::byte>> payloads;
-  for (const std::vector<std::byte>& message : all) {
-    GatheredShare decoded = decode_share(message);
-    if (!decoded.error.empty()) throw InputError(decoded.error);
-    payloads.push_back(std::move(decoded.payload));
-  }
-  return payloads;
-}
 
 // The bricks this rank renders form one kd subtree, so their boxes plus ghosts fit one box; only
 // bricks that can show anything are uploaded, so only theirs are read.
@@ -47,55 +28,89 @@ std::pair<glm::ivec3, glm::ivec3> rank_box(const BrickPartition& partition, cons
   return {lo, hi};
 }
 
+// The whole volume's dims, voxel type and spacing, no voxels.
+Volume volume_shape(const Scene& scene, const VolumeFileInfo& info) {
+  Volume shape;
+  shape.dims = info.dims;
+  shape.type = info.type;
+  shape.spacing = info.spacing;
+  apply_scene_spacing(shape, info, scene.spacing, scene.spacing_from_scene);
+  return shape;
+}
+
+// The coarse pass (a slab each, then every rank's rows to every rank), the partition, and this rank's
+// box. Each step's failure on any rank stops all of them.
 ClusterVolume read_by_offset(const Scene& scene, const VolumeFileInfo& info, const MultiDeviceOptions& options,
-                             Communicator& communicator) {
+                             RankAgreement& agreement) {
   ClusterVolume out;
   out.volume_bytes = info.step_bytes();
   const int cell_size = kCoarseCellSize;
-  auto [first_row, last_row] = coarse_rows_of(options.rank, options.ranks, coarse_cells(info.dims.z, cell_size));
-  std::vector<CoarseRows> shares;
-  for (const std::vector<std::byte>& payload : agreed(communicator, [&] {
-         return encode_coarse_rows(scan_coarse_rows(info, cell_size, first_row, last_row, out.bytes_read));
-       }))
-    shares.push_back(decode_coarse_rows(payload));
-  const FileCoarseGrid coarse = assemble_coarse_grid(info, scene.volume.range, cell_size, shares);
-
-  Volume shape;  // the whole volume's dims and spacing, no voxels
-  shape.dims = info.dims;
-  shape.spacing = info.spacing;
-  apply_scene_spacing(shape, info, scene.spacing, scene.spacing_from_scene);
-  out.partition = BrickPartition::build(coarse.grid, shape.spacing, scene.transfer_function,
-                                        options.ranks * options.devices * options.bricks_per_device,
-                                        options.devices * options.bricks_per_device);
-  auto [lo, hi] = rank_box(*out.partition, shape, options);
-  agreed(communicator, [&] {
-    out.volume = read_volume_box(info, lo, hi, coarse.value_range, out.bytes_read);
-    return std::vector<std::byte>{};
+  std::vector<std::byte> mine = agreement.step([&] {
+    auto [first_row, last_row] = coarse_rows_of(options.rank, options.ranks, coarse_cells(info.dims.z, cell_size));
+    return encode_coarse_rows(scan_coarse_rows(info, cell_size, first_row, last_row, out.bytes_read));
   });
-  out.volume.spacing = shape.spacing;
-  out.warnings = info.warnings;
-  out.warnings.insert(out.warnings.end(), shape.warnings.begin(), shape.warnings.end());
+  const std::vector<std::vector<std::byte>> all = all_gather(agreement.communicator(), std::move(mine));
+  agreement.step([&] {
+    std::vector<CoarseRows> shares;
+    for (const std::vector<std::byte>& payload : all) shares.push_back(decode_coarse_rows(payload));
+    const FileCoarseGrid coarse = assemble_coarse_grid(info, scene.volume.range, cell_size, shares);
+    const Volume shape = volume_shape(scene, info);
+    out.partition = BrickPartition::build(coarse.grid, shape.spacing, scene.transfer_function,
+                                          options.ranks * options.devices * options.bricks_per_device,
+                                          options.devices * options.bricks_per_device);
+    auto [lo, hi] = rank_box(*out.partition, shape, options);
+    out.volume = read_volume_box(info, lo, hi, coarse.value_range, out.bytes_read);
+    out.volume.spacing = shape.spacing;
+    out.warnings = info.warnings;
+    out.warnings.insert(out.warnings.end(), shape.warnings.begin(), shape.warnings.end());
+  });
+  return out;
+}
+
+// A volume made whole on this rank: generated, or a file that cannot be read by offset.
+ClusterVolume whole_volume(const Scene& scene, const std::optional<VolumeFileInfo>& info) {
+  ClusterVolume out;
+  out.volume = make_volume(scene);
+  out.volume_bytes = out.volume.data.size();
+  if (!info) return out;
+  out.volume_bytes = out.bytes_read = info->step_bytes();
+  out.warnings = out.volume.warnings;
+  out.warnings.push_back(info->file.string() + ": " + to_string(info->data.encoding) +
+                         " data cannot be read by offset, so every rank reads the whole file");
   return out;
 }
 
 }  // namespace
 
-ClusterVolume load_cluster_volume(const Scene& scene, const MultiDeviceOptions& options, Communicator& communicator) {
-  if (scene.volume.generator) {
-    ClusterVolume out;
-    out.volume = make_volume(scene);
-    out.volume_bytes = out.volume.data.size();
-    return out;
-  }
-  const VolumeFileInfo info = volume_file_info(scene.volume);
-  if (readable_by_offset(info)) return read_by_offset(scene, info, options, communicator);
-  ClusterVolume out;
-  out.volume = make_volume(scene);
-  out.volume_bytes = out.bytes_read = info.step_bytes();
-  out.warnings = out.volume.warnings;
-  out.warnings.push_back(info.file.string() + ": " + to_string(info.data.encoding) +
-                         " data cannot be read by offset, so every rank reads the whole file");
-  return out;
+ClusterVolume load_cluster_volume(const Scene& scene, const MultiDeviceOptions& options, RankAgreement& agreement) {
+  // The header, or the whole volume where it is not read by offset; then every rank checks that it
+  // reads the same shape the same way, since the coarse pass's messages follow from both.
+  struct Start {
+    std::optional<VolumeFileInfo> info;
+    std::optional<ClusterVolume> whole;
+    Settings settings;
+  };
+  Start start = agreement.step([&] {
+    Start s;
+    if (!scene.volume.generator) s.info = volume_file_info(single_file_source(scene.volume));
+    const bool by_offset = s.info && readable_by_offset(*s.info);
+    s.settings.add("volume read by offset", by_offset);
+    if (s.info) {
+      s.settings.add("volume file format", to_string(s.info->format));
+      s.settings.add("volume file encoding", to_string(s.info->data.encoding));
+      s.settings.add("volume file voxel type", to_string(s.info->stored_type));
+    }
+    if (by_offset) {
+      add_volume_settings(s.settings, volume_shape(scene, *s.info));
+    } else {
+      s.whole = whole_volume(scene, s.info);
+      add_volume_settings(s.settings, s.whole->volume);
+    }
+    return s;
+  });
+  agree_on_settings(agreement, start.settings);
+  if (start.whole) return std::move(*start.whole);
+  return read_by_offset(scene, *start.info, options, agreement);
 }
 
 }  // namespace strata::app

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "brick_partition.hpp"
-#include "communicator.hpp"
+#include "cluster_agreement.hpp"
 #include "multi_device_renderer.hpp"
 #include "scene.hpp"
 #include "volume.hpp"
@@ -24,8 +24,9 @@ struct ClusterVolume {
   std::vector<std::string> warnings;        // the same on every rank: print once
 };
 
-// Called by every rank; the same InputError on every rank when any rank's part of the file is bad,
-// so that no rank waits for one that gave up.
-ClusterVolume load_cluster_volume(const Scene& scene, const MultiDeviceOptions& options, Communicator& communicator);
+// Called by every rank, in steps of `agreement`: AgreedFailure on every rank when any rank cannot
+// read its part (or reads a volume of another shape, or another way), so that no rank waits for
+// one that gave up. A "files" scene of one step reads that step's file.
+ClusterVolume load_cluster_volume(const Scene& scene, const MultiDeviceOptions& options, RankAgreement& agreement);
 
 }  // namespace strata::app

@@ -75,6 +75,13 @@ add_dependencies(strata_accuracy_command_tests strata)
 gtest_discover_tests(strata_accuracy_command_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 60)
 
+# How cluster ranks stop together and name the setting they disagree on, on in-process ranks (CPU).
+add_executable(strata_cluster_tests test_cluster_agreement.cpp ${PROJECT_SOURCE_DIR}/apps/cluster_agreement.cpp
+               ${PROJECT_SOURCE_DIR}/apps/cluster_settings.cpp)
+target_include_directories(strata_cluster_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(strata_cluster_tests PRIVATE strata_compositor strata_engine CLI11::CLI11 GTest::gtest_main)
+gtest_discover_tests(strata_cluster_tests DISCOVERY_TIMEOUT 60)
+
 # Time-varying volumes end to end: patterns of files, the blobs generator, residency modes, bad input.
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
@@ -82,6 +89,10 @@ set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATIO
 # The cluster renderer under mpirun on this machine: every rank count and strategy against one device.
 add_test(NAME mpi_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(mpi_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 900)
+# The cluster renderer when some ranks fail or disagree: every rank stops, each run time-bounded.
+add_test(NAME mpi_failure_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_failure_tests.sh $<TARGET_FILE:strata>
+         ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(mpi_failure_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
 
 # The viewer: its host-side parts (CPU), and `strata view` end to end under Xvfb with validation on
 # (viewer_tests.sh; it fails when xvfb-run is missing). png_diff compares its 8-bit screenshots.

@@ -114,27 +114,19 @@ TEST(RegionReader, ANonFiniteVoxelFailsOnlyItsSlabNamingItsPosition) {
   }
 }
 
-TEST(RegionReader, AllGatherGivesEveryRankEveryShareAndFailuresReachAll) {
+TEST(RegionReader, AllGatherGivesEveryRankEveryShare) {
   InProcessHub hub(4);
-  std::vector<std::vector<GatheredShare>> got(4);
+  std::vector<std::vector<std::vector<std::byte>>> got(4);
   std::vector<std::jthread> threads;
   for (int r = 0; r < 4; ++r)
     threads.emplace_back([&, r] {
-      GatheredShare mine;
-      if (r == 2) mine.error = "bad voxel";
-      else mine.payload = std::vector<std::byte>(std::size_t(r), std::byte(r));
-      for (const auto& message : all_gather(hub.rank(r), encode_share(mine))) got[std::size_t(r)].push_back(decode_share(message));
+      got[std::size_t(r)] = all_gather(hub.rank(r), std::vector<std::byte>(std::size_t(r), std::byte(r)));
     });
   threads.clear();
   for (int r = 0; r < 4; ++r) {
     ASSERT_EQ(got[std::size_t(r)].size(), 4u);
-    for (int from = 0; from < 4; ++from) {
-      const GatheredShare& share = got[std::size_t(r)][std::size_t(from)];
-      EXPECT_EQ(share.error, from == 2 ? "bad voxel" : "");
-      if (from != 2) {
-        EXPECT_EQ(share.payload, std::vector<std::byte>(std::size_t(from), std::byte(from)));
-      }
-    }
+    for (int from = 0; from < 4; ++from)
+      EXPECT_EQ(got[std::size_t(r)][std::size_t(from)], std::vector<std::byte>(std::size_t(from), std::byte(from)));
   }
 }
 

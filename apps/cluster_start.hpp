@@ -1,0 +1,25 @@
+#pragma once
+// The first steps of every rank of a cluster render: the scene prepared from the request, the flags
+// checked, and both compared with rank 0's (cluster_settings.hpp), so that everything after starts
+// from the same scene and settings on every rank. Rank 0 alone checks the outputs: it writes them.
+#include "cluster_agreement.hpp"
+#include "cluster_render.hpp"
+#include "frame_plan.hpp"
+#include "multi_device_renderer.hpp"
+#include "scene.hpp"
+#include "strategy_selector.hpp"
+
+namespace strata::app {
+
+struct ClusterStart {
+  Scene scene;
+  StrategyChoice choice;
+  int time_steps = 1;          // count_time_steps: more than 1 plays the sequence
+  FramePlan plan;              // from rank 0's outputs on rank 0; the others have none
+  MultiDeviceOptions options;  // devices, bricks, fault, rank and ranks
+};
+
+// Called by every rank; throws AgreedFailure on every rank when any rank's input is bad or differs.
+ClusterStart start_cluster_render(const ClusterRenderRequest& request, RankAgreement& agreement);
+
+}  // namespace strata::app
