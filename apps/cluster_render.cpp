@@ -1,7 +1,6 @@
 #include "cluster_render.hpp"
 
 #include <chrono>
-#include <cstring>
 #include <iostream>
 #include <optional>
 
@@ -13,15 +12,11 @@
 #include "commands.hpp"
 #include "counting_communicator.hpp"
 #include "eye_views.hpp"
-#include "frame_plan.hpp"
 #include "mpi_communicator.hpp"
 #include "multi_device_renderer.hpp"
 #include "render_report.hpp"
-#include "screen_footprint.hpp"
 #include "strategy_selector.hpp"
 #include "view_outputs.hpp"
-#include "visibility_order.hpp"
-#include "volume_sequence.hpp"
 #include "vulkan/instance.hpp"
 
 namespace strata::app {
@@ -77,20 +72,21 @@ int render_static(const ClusterRenderRequest& request, const ClusterStart& start
   std::optional<vk::Instance> instance;
   std::optional<MultiDeviceRenderer> renderer;
   RenderReport report;
-  const std::vector<EyeView> views = agreement.step([&] { return eye_views(scene); });
   std::vector<CameraRays> rays;
   std::vector<CompositeOrder> orders;
-  agreement.step([&] {
+  const std::vector<EyeView> views = agreement.step([&] {
     instance.emplace();
     if (input.partition)
       renderer.emplace(*instance, volume, scene.transfer_function, std::move(*input.partition), options);
     else
       renderer.emplace(*instance, volume, scene.transfer_function, options);
     report = start_report(*renderer, scene, input, request.devices * mpi.size());
-    for (const EyeView& view : views) {
+    std::vector<EyeView> eyes = eye_views(scene);
+    for (const EyeView& view : eyes) {
       rays.push_back(view.rays);
       orders.push_back(composite_order(*renderer, options, volume, scene, view));
     }
+    return eyes;
   });
   report.startup_ms = ms_since(startup);
 

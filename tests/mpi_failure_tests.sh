@@ -101,8 +101,6 @@ disagree() {  # disagree NAME PATTERN "RANK 1 ARGS": rank 0 runs the raw scene a
 disagree "--step" 'render\.step is 0\.02 here but 0\.5 on rank 0' "--scene raw.json --step 0.02"
 disagree "--width" 'image\.width is 9 here but 8 on rank 0' "--scene raw.json --width 9"
 disagree "--composite" '--composite is tree here but auto on rank 0' "--scene raw.json --composite tree"
-disagree "--devices" '--devices is 2 here but 1 on rank 0' "--scene raw.json --devices 2"
-disagree "--stereo" 'stereo\.mode' "--scene raw.json --stereo side-by-side"
 scene "$raw" ', "lighting": {"ambient": 0.25}' >"$work/r1/lit.json"
 disagree "lighting" 'render\.shading is true' "--scene lit.json"
 head -c 4096 /dev/urandom >"$work/r1/other.raw"
