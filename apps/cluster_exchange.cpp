@@ -18,10 +18,14 @@ CompositeOrder composite_order(const MultiDeviceRenderer& renderer, const MultiD
   CompositeOrder order;
   order.front_to_back_bricks = visibility_order(partition, volume, view.camera);
   const int per_rank = rank_bricks(options, 0).second;
+  // The partition's emptiness is the same on every rank, but final only for a static volume whose
+  // settings read no further than the trilinear cell; otherwise a brick's owner alone knows, so it
+  // takes part (with an empty partial if it has nothing).
+  const bool emptiness_known = renderer.steps() == 1 && options.reach.values <= 1;
   for (const Brick& brick : partition.bricks()) {
     order.brick_rank.push_back(brick.id / per_rank);
     auto [lo, hi] = partition.world_bounds(brick.id, volume);
-    order.brick_active.push_back(!brick.empty &&
+    order.brick_active.push_back(!(emptiness_known && brick.empty) &&
                                  !screen_footprint(view.rays, scene.width, scene.height, lo, hi).empty());
   }
   return order;

@@ -12,11 +12,14 @@
 #include "commands.hpp"
 #include "counting_communicator.hpp"
 #include "eye_views.hpp"
+#include "frame_plan.hpp"
+#include "output_files.hpp"
 #include "mpi_communicator.hpp"
 #include "multi_device_renderer.hpp"
 #include "render_report.hpp"
 #include "strategy_selector.hpp"
 #include "view_outputs.hpp"
+#include "volume_sequence.hpp"
 #include "vulkan/instance.hpp"
 
 namespace strata::app {
@@ -49,7 +52,7 @@ RenderReport start_report(const MultiDeviceRenderer& renderer, const Scene& scen
   report.height = scene.height;
   report.step = scene.render.step;
   report.bricks = int(renderer.partition().bricks().size());
-  for (const Brick& brick : renderer.partition().bricks()) report.empty_bricks += brick.empty;
+  report.empty_bricks = renderer.empty_bricks();
   report.volume_bytes = double(input.volume_bytes);
   report.volume_voxels = double(input.volume.voxel_count());
   return report;
@@ -60,12 +63,13 @@ RenderReport start_report(const MultiDeviceRenderer& renderer, const Scene& scen
 int render_static(const ClusterRenderRequest& request, const ClusterStart& start, RankAgreement& agreement,
                   MpiCommunicator& mpi) {
   const Scene& scene = start.scene;
-  const MultiDeviceOptions& options = start.options;
+  MultiDeviceOptions options = start.options;
   const int frames = int(start.plan.steps.size());
   const bool talk = !request.quiet && mpi.rank() == 0;
   auto startup = std::chrono::steady_clock::now();
   ClusterVolume input = load_cluster_volume(scene, options, agreement);
   const Volume& volume = input.volume;
+  options.reach = input.reach;
   if (talk)
     for (const std::string& warning : input.warnings) std::cerr << "strata: warning: " << warning << "\n";
 
@@ -120,10 +124,13 @@ int render_static(const ClusterRenderRequest& request, const ClusterStart& start
   report.composite_strategy = to_string(*selector.kind());
   report.uploads = renderer->uploads();
   gather_rank_shares(mpi, {summary_of(mpi.rank(), mine, input), renderer->devices_lost(), events}, report);
-  agreement.step([&] {  // rank 0 writes; a failure there is every rank's exit code
+  agreement.step([&] {  // rank 0 writes, all or nothing; a failure there is every rank's exit code
     if (mpi.rank() != 0) return;
-    std::vector<std::string> written = write_views(images, scene.stereo.mode, scene.render.background, request.outputs);
-    if (!request.stats.empty()) write_stats_json(report, request.stats);
+    OutputSet outputs;
+    std::vector<std::string> written = write_views(outputs, images, scene.stereo.mode, scene.render.background,
+                                                   frame_outputs(request.outputs, first_step_number(scene)));
+    if (!request.stats.empty()) write_stats_json(outputs, report, request.stats);
+    outputs.commit();
     if (talk) {
       std::cout << summary_line(report) << " on " << mpi.size() << " ranks, " << report.composite_strategy << "\n";
       for (const std::string& out : written) std::cout << "wrote " << out << "\n";

@@ -1,6 +1,7 @@
 #include "cluster_start.hpp"
 
 #include "cluster_settings.hpp"
+#include "output_files.hpp"
 #include "view_outputs.hpp"
 #include "volume_sequence.hpp"
 
@@ -32,7 +33,8 @@ ClusterStart start_cluster_render(const ClusterRenderRequest& request, RankAgree
       throw InputError(std::string("--composite: ") + e.what());
     }
     s.scene = request.prepare_scene();
-    check_output_paths(request.outputs, s.scene.stereo.mode);
+    check_output_paths(request.outputs, s.scene.stereo.mode);  // rank 0 only: the others have none
+    if (!request.stats.empty()) OutputSet::check_target("--stats", request.stats);
     s.time_steps = count_time_steps(s.scene);
     s.plan = plan_frames(request.frames, s.time_steps, request.outputs);
     s.options = MultiDeviceOptions{request.devices, request.bricks_per_device, fault_from_environment(),

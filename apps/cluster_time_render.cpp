@@ -10,6 +10,7 @@
 #include "composite.hpp"
 #include "counting_communicator.hpp"
 #include "frame_plan.hpp"
+#include "output_files.hpp"
 #include "strategy_selector.hpp"
 #include "view_outputs.hpp"
 #include "volume_sequence.hpp"
@@ -36,14 +37,13 @@ struct TimeRun {
   std::vector<double> render_ms, composite_ms, bytes;
   std::vector<std::string> events;
   RenderedViews last;  // without frame patterns, rank 0 writes the last frame only
-  std::size_t written = 0;
+  OutputSet outputs;   // rank 0's files, renamed together once the last is written
 
   void write(const FrameImages& frame) {
     RenderedViews v{frame.eyes};
     if (plan.per_frame_outputs)
-      written += write_views(v, scene.stereo.mode, scene.render.background,
-                             frame_outputs(request.outputs, sequence.step_number(frame.step)))
-                     .size();
+      write_views(outputs, v, scene.stereo.mode, scene.render.background,
+                  frame_outputs(request.outputs, sequence.step_number(frame.step)));
     if (frame.frame + 1 == int(plan.steps.size()) || !plan.per_frame_outputs) last = std::move(v);
   }
   void record(const MultiDeviceFrame& frame, double composite) {
@@ -164,6 +164,7 @@ int render_time_varying_on_rank(const ClusterRenderRequest& request, const Clust
   options.prefetch = request.prefetch;
   options.partition = request.partition;
   options.device_memory = request.device_memory;
+  options.reach = sample_reach(scene.render, sequence->description().spacing);
   std::optional<vk::Instance> instance;
   std::optional<MultiDeviceRenderer> built;
   std::vector<EyeView> views = agreement.step([&] {
@@ -172,7 +173,7 @@ int render_time_varying_on_rank(const ClusterRenderRequest& request, const Clust
     return eye_views(scene);
   });
   MultiDeviceRenderer& renderer = *built;
-  TimeRun run{request, scene, mpi, agreement, *sequence, plan, options, std::move(views), {}, {}, {}, {}, {}, {}, {}, 0};
+  TimeRun run{request, scene, mpi, agreement, *sequence, plan, options, std::move(views), {}, {}, {}, {}, {}, {}, {}, {}};
   for (const EyeView& view : run.views) run.rays.push_back(view.rays);
   RenderReport& report = run.report;
   report.renderer = "gpu";
@@ -206,12 +207,14 @@ int render_time_varying_on_rank(const ClusterRenderRequest& request, const Clust
   agreement.step([&] {
     if (mpi.rank() != 0) return;
     if (!plan.per_frame_outputs)
-      run.written = write_views(run.last, scene.stereo.mode, scene.render.background, request.outputs).size();
-    if (!request.stats.empty()) write_stats_json(report, request.stats);
+      write_views(run.outputs, run.last, scene.stereo.mode, scene.render.background,
+                  frame_outputs(request.outputs, sequence->step_number(plan.steps.back())));
+    if (!request.stats.empty()) write_stats_json(run.outputs, report, request.stats);
+    run.outputs.commit();
     if (!request.quiet)
       std::cout << summary_line(report) << " on " << mpi.size() << " ranks, " << report.composite_strategy << ", "
-                << plan.steps.size() << " frames of " << sequence->steps() << " time steps, " << run.written
-                << " files written\n";
+                << plan.steps.size() << " frames of " << sequence->steps() << " time steps, "
+                << run.outputs.targets().size() << " files written\n";
   });
   return validation_exit_code(*instance);
 }

@@ -12,13 +12,15 @@ namespace {
 
 // The bricks this rank renders form one kd subtree, so their boxes plus ghosts fit one box; only
 // bricks that can show anything are uploaded, so only theirs are read.
+// The partition judges emptiness for the trilinear cell past a face; settings that read further
+// (sample_reach) read every brick, and the renderer judges them again.
 std::pair<glm::ivec3, glm::ivec3> rank_box(const BrickPartition& partition, const Volume& shape,
-                                           const MultiDeviceOptions& options) {
+                                           const MultiDeviceOptions& options, SampleReach reach) {
   auto [first, last] = rank_bricks(options, options.rank);
   glm::ivec3 lo(INT32_MAX), hi(INT32_MIN);
   for (int id = first; id < last; ++id) {
-    if (partition.bricks()[std::size_t(id)].empty) continue;
-    auto [blo, bhi] = partition.with_ghosts(id, shape, kGhostLayers);  // the ghost layers brick_region gives a device
+    if (reach.values <= 1 && partition.bricks()[std::size_t(id)].empty) continue;
+    auto [blo, bhi] = partition.with_ghosts(id, shape, reach.ghosts);  // the ghost layers brick_region gives a device
     lo = glm::min(lo, blo), hi = glm::max(hi, bhi);
   }
   if (lo.x > hi.x) {  // nothing to render: a Volume holds at least one voxel
@@ -46,6 +48,7 @@ ClusterVolume read_by_offset(const Scene& scene, const VolumeFileInfo& info, con
   out.volume_bytes = info.step_bytes();
   const int cell_size = kCoarseCellSize;
   std::vector<std::byte> mine = agreement.step([&] {
+    check_brick_count(info.dims, options.ranks, options.devices, options.bricks_per_device);
     auto [first_row, last_row] = coarse_rows_of(options.rank, options.ranks, coarse_cells(info.dims.z, cell_size));
     return encode_coarse_rows(scan_coarse_rows(info, cell_size, first_row, last_row, out.bytes_read));
   });
@@ -58,7 +61,8 @@ ClusterVolume read_by_offset(const Scene& scene, const VolumeFileInfo& info, con
     out.partition = BrickPartition::build(coarse.grid, shape.spacing, scene.transfer_function,
                                           options.ranks * options.devices * options.bricks_per_device,
                                           options.devices * options.bricks_per_device);
-    auto [lo, hi] = rank_box(*out.partition, shape, options);
+    out.reach = sample_reach(scene.render, shape.spacing);
+    auto [lo, hi] = rank_box(*out.partition, shape, options, out.reach);
     out.volume = read_volume_box(info, lo, hi, coarse.value_range, out.bytes_read);
     out.volume.spacing = shape.spacing;
     out.warnings = info.warnings;
@@ -72,6 +76,7 @@ ClusterVolume whole_volume(const Scene& scene, const std::optional<VolumeFileInf
   ClusterVolume out;
   out.volume = make_volume(scene);
   out.volume_bytes = out.volume.data.size();
+  out.reach = sample_reach(scene.render, out.volume.spacing);
   if (!info) return out;
   out.volume_bytes = out.bytes_read = info->step_bytes();
   out.warnings = out.volume.warnings;

@@ -22,6 +22,8 @@ struct ClusterVolume {
   std::uint64_t bytes_read = 0;             // voxel bytes this rank took from the file (decompressed)
   std::uint64_t volume_bytes = 0;           // one whole time step of the file, stored
   std::vector<std::string> warnings;        // the same on every rank: print once
+  SampleReach reach;                        // of the scene's settings at the volume's spacing: the
+                                            // ghost layers read, and MultiDeviceOptions::reach
 };
 
 // Called by every rank, in steps of `agreement`: AgreedFailure on every rank when any rank cannot

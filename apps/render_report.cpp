@@ -104,12 +104,6 @@ void write_stats_json(OutputSet& outputs, const RenderReport& report, const std:
   outputs.write(path, [&](const std::filesystem::path& file) { write_file(file, text); });
 }
 
-void write_stats_json(const RenderReport& report, const std::filesystem::path& path) {
-  OutputSet outputs;
-  write_stats_json(outputs, report, path);
-  outputs.commit();
-}
-
 std::string summary_line(const RenderReport& report) {
   std::vector<double> frame;
   for (const FrameRecord& f : report.frames) frame.push_back(f.frame_ms());
@@ -141,12 +135,6 @@ void write_outputs(OutputSet& set, const Image& image, glm::dvec4 background, co
       else
         write_png(image, background, file);
     });
-}
-
-void write_outputs(const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs) {
-  OutputSet set;
-  write_outputs(set, image, background, outputs);
-  set.commit();
 }
 
 Progress::Progress(std::string what, int total, bool quiet)

@@ -78,11 +78,6 @@ void check_output_paths(const std::vector<std::string>& outputs);
 // Each output by its extension, into `set`. Throws InputError "<path>: <reason>" for a failed write.
 void write_outputs(OutputSet& set, const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs);
 
-// The same, each call its own set, committed at once: for the cluster renderers until they keep one
-// OutputSet per run (then a failure after the first write leaves nothing either).
-void write_stats_json(const RenderReport& report, const std::filesystem::path& path);
-void write_outputs(const Image& image, glm::dvec4 background, const std::vector<std::string>& outputs);
-
 // A one-line progress display on a terminal (stderr), silent otherwise or with --quiet.
 class Progress {
  public:

@@ -59,12 +59,4 @@ std::vector<std::string> write_views(OutputSet& set, const RenderedViews& views,
   return written;
 }
 
-std::vector<std::string> write_views(const RenderedViews& views, StereoMode mode, glm::dvec4 background,
-                                     const std::vector<std::string>& outputs) {
-  OutputSet set;
-  std::vector<std::string> written = write_views(set, views, mode, background, outputs);
-  set.commit();
-  return written;
-}
-
 }  // namespace strata::app

@@ -20,8 +20,5 @@ void check_output_paths(const std::vector<std::string>& outputs, StereoMode mode
 // written. Throws InputError "<path>: <reason>" for a failed write.
 std::vector<std::string> write_views(OutputSet& set, const RenderedViews& views, StereoMode mode,
                                      glm::dvec4 background, const std::vector<std::string>& outputs);
-// The same in a set of its own, committed at once (the cluster renderers, until they keep one set).
-std::vector<std::string> write_views(const RenderedViews& views, StereoMode mode, glm::dvec4 background,
-                                     const std::vector<std::string>& outputs);
 
 }  // namespace strata::app

@@ -189,6 +189,28 @@ timevarying TimePartition 3 --partition time --residency async --prefetch 1
 timevarying TimePartitionTwoDevicesPerRank 2 --partition time --devices 2
 timevarying BrickPartition 2 --composite binary-swap
 timevarying StereoTimePartition 2 --partition time --stereo side-by-side
+# ABrickEmptyAtTheFirstStepOnly: the partition is built on step 0, where a sparse transfer function
+# leaves bricks empty that later steps fill; the ranks must still composite them (regression: rank 0
+# failed with "brick 0 has pixels but is marked inactive").
+sed 's/\[0.2, 0.2, 0.4, 1.0, 0.0\]/[0.85, 0.2, 0.4, 1.0, 0.0]/' "$work/blobs.json" >"$work/sparse_blobs.json"
+check "sparse time-varying, one process" "$strata" render --scene "$work/sparse_blobs.json" --frames all --quiet \
+  --out "$work/sparse1/%d.exr"
+check "ABrickEmptyAtTheFirstStepOnly: 2 ranks" "${mpi[@]}" -np 2 "$strata" render --mpi \
+  --scene "$work/sparse_blobs.json" --frames all --quiet --devices 2 --bricks-per-device 4 --out "$work/sparse2/%d.exr"
+for t in 0 1 2 3 4; do
+  check "ABrickEmptyAtTheFirstStepOnly: step $t equals one process" "$strata" compare "$work/sparse1/$t.exr" \
+    "$work/sparse2/$t.exr" --tolerance 1e-5
+done
+# WiderFiltersAcrossRanks: cubic and shaded, and pre-integrated at 3-voxel steps, read further past
+# each brick than two ghost layers; the ranks read and hold that much.
+for args in "--filter cubic --shading on" "--preintegration on --step 3"; do
+  tag=$(echo "$args" | tr -dc 'a-z0-9')
+  check "one process, $args" "$strata" render --scene "$work/nrrd.json" --quiet $args --out "$work/w1_$tag.exr"
+  check "WiderFiltersAcrossRanks: $args, 3 ranks" "${mpi[@]}" -np 3 "$strata" render --mpi --scene "$work/nrrd.json" \
+    --quiet $args --devices 2 --out "$work/w3_$tag.exr"
+  check "WiderFiltersAcrossRanks: $args equals one process" "$strata" compare "$work/w1_$tag.exr" "$work/w3_$tag.exr" \
+    --tolerance 1e-5
+done
 check "time partition stats say how frames travel" grep -q '"composite_strategy": "gather on rank 0"' \
   "$work/TimePartition2.json"
 check "time partition stats name the partition" grep -q '"partition": "time"' "$work/TimePartition2.json"
