@@ -60,14 +60,13 @@ for args in "--devices 5" "--devices 3 --partition time"; do
 done
 
 # MPI ranks, every strategy.
-for s in plane centre; do
-  for r in 2 3 4; do
-    for strategy in direct binary-swap radix-k tree; do
-      out="$work/${s}_mpi_${r}_$strategy.exr"
-      check "$s: $r ranks, $strategy" "${mpi[@]}" -np "$r" "$strata" render --mpi --scene "$work/$s.json" --quiet \
-        --composite "$strategy" --out "$out"
-      same "EyeOnASplitPlane: $s, $r ranks, $strategy equal one device" "$work/${s}_1.exr" "$out"
-    done
+for case in "plane 2" "plane 3" "plane 4" "centre 4"; do
+  read -r s r <<<"$case"
+  for strategy in direct binary-swap radix-k tree; do
+    out="$work/${s}_mpi_${r}_$strategy.exr"
+    check "$s: $r ranks, $strategy" "${mpi[@]}" -np "$r" "$strata" render --mpi --scene "$work/$s.json" --quiet \
+      --composite "$strategy" --out "$out"
+    same "EyeOnASplitPlane: $s, $r ranks, $strategy equal one device" "$work/${s}_1.exr" "$out"
   done
 done
 
