@@ -1,12 +1,12 @@
 // strata bench sweep: which scenes run, at what size, and their converged references (cached).
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 
 #include "bench_sweep.hpp"
 #include "image_files.hpp"
+#include "input_file.hpp"
 #include "output_files.hpp"
 #include "reference_renderer.hpp"
 
@@ -34,12 +34,7 @@ void resize(Scene& scene, const SweepOptions& options) {
   scene.width = width;
 }
 
-std::string file_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+std::string file_text(const fs::path& path) { return read_input_file(path, path.string(), "scene file"); }
 
 // Same scene file and image size: same reference. Changing the reference renderer itself means
 // deleting out/cache (docs/accuracy.md).

@@ -1,5 +1,9 @@
 // strata: render, inspect devices, benchmark. Only this folder prints and chooses exit codes.
 #include <iostream>
+#include <new>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "scene.hpp"
@@ -39,6 +43,15 @@ int main(int argc, char** argv) {
   } catch (const strata::vk::VulkanError& e) {
     std::cerr << "strata: Vulkan: " << e.what() << "\n";
     return kExitFailure;
+  } catch (const std::bad_alloc&) {
+    // Volumes are checked against host memory before they are read (host_memory.hpp); what is left is
+    // the output side: images, partials and buffers for the size and brick count asked for.
+    std::cerr << "strata: out of host memory: an allocation failed (a smaller image, or fewer devices or "
+                 "bricks, needs less)\n";
+    return kExitBadInput;
+  } catch (const std::length_error& e) {
+    std::cerr << "strata: out of host memory: a size beyond what can be allocated (" << e.what() << ")\n";
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "strata: " << e.what() << "\n";
     return kExitFailure;

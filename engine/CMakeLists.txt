@@ -11,12 +11,15 @@ add_library(strata_engine STATIC
   coarse_cost_grid.cpp
   default_scene.cpp
   exr_output.cpp
+  host_memory.cpp
   image_files.cpp
+  input_file.cpp
   ray_cast_setup.cpp
   reference_renderer.cpp
   screen_footprint.cpp
   stereo.cpp
   stereo_images.cpp
+  strict_json.cpp
   multi_device_renderer.cpp
   raw_volume_file.cpp
   residency.cpp

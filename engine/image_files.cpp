@@ -19,6 +19,7 @@
 
 #include "checked_file.hpp"
 #include "exr_output.hpp"
+#include "input_file.hpp"
 #include "scene.hpp"
 
 namespace strata {
@@ -40,13 +41,9 @@ std::string path_message(const std::filesystem::path& path, const std::string& w
   return path.string() + ": " + one_line(what);
 }
 
-// Checked before the libraries see the file, so a missing file gets a plain message.
-void require_regular_file(const std::filesystem::path& path) {
-  std::error_code error;
-  const auto status = std::filesystem::status(path, error);
-  if (!std::filesystem::exists(status)) throw InputError(path_message(path, "no such file"));
-  if (!std::filesystem::is_regular_file(status)) throw InputError(path_message(path, "not a regular file"));
-}
+// Checked before the libraries see the file, so a missing file gets a plain message and a FIFO does
+// not block.
+void require_regular_file(const std::filesystem::path& path) { require_input_file(path, path.string(), "image"); }
 
 void require_valid_image(const Image& image, const std::filesystem::path& path) {
   if (image.width <= 0 || image.height <= 0)

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "number_text.hpp"
 #include "scene.hpp"
 #include "volume_files/volume_file.hpp"
 
@@ -30,7 +31,7 @@ void check_range(const std::string& name, VoxelType type, const std::optional<gl
     throw InputError(name + ": a value range applies only to float32 data, not " + to_string(type));
   }
   if (!std::isfinite(range->x) || !std::isfinite(range->y) || !(range->y > range->x)) {
-    throw InputError(name + ": value range [" + std::to_string(range->x) + ", " + std::to_string(range->y) +
+    throw InputError(name + ": value range [" + number_text(range->x) + ", " + number_text(range->y) +
                      "] must be finite with hi > lo");
   }
 }

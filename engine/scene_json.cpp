@@ -2,15 +2,16 @@
 // rather than a silently ignored setting.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <initializer_list>
-#include <sstream>
 #include <string>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "input_file.hpp"
+#include "number_text.hpp"
 #include "scene.hpp"
+#include "strict_json.hpp"
 #include "volume_files/volume_file.hpp"
 #include "volume_generators.hpp"
 #include "volume_sequence.hpp"
@@ -26,13 +27,6 @@ std::string join(const std::string& path, std::string_view key) {
 }
 
 std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
-
-// A range bound as a person writes it: 0, not 0.0.
-std::string bound(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
 
 bool contains(std::initializer_list<std::string_view> keys, const std::string& key) {
   return std::find(keys.begin(), keys.end(), key) != keys.end();
@@ -75,7 +69,7 @@ class Reader {
   double in_range(const json& j, const std::string& path, double lo, double hi, bool open_hi = false) const {
     double x = number(j, path);
     bool ok = x >= lo && (open_hi ? x < hi : x <= hi);
-    if (!ok) fail(path, "must be in [" + bound(lo) + ", " + bound(hi) + (open_hi ? ")" : "]") +
+    if (!ok) fail(path, "must be in [" + number_text(lo) + ", " + number_text(hi) + (open_hi ? ")" : "]") +
                             ", got " + j.dump());
     return x;
   }
@@ -420,16 +414,8 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
 }
 
 Scene load_scene_file(const std::filesystem::path& path) {
-  std::error_code error;
-  std::ifstream in(path);
-  if (!in || std::filesystem::is_directory(path, error)) throw InputError(path.string() + ": cannot open scene file");
-  nlohmann::json json;
-  try {
-    json = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for e.g. 1e400
-    throw InputError(path.string() + ": invalid JSON: " + e.what());
-  }
-  return parse_scene(json, path);
+  const std::string name = path.string();
+  return parse_scene(parse_strict_json(read_input_file(path, name, "scene file"), name), path);
 }
 
 VolumeSource single_file_source(const VolumeSource& source) {
@@ -441,10 +427,27 @@ VolumeSource single_file_source(const VolumeSource& source) {
   return step;
 }
 
-Volume make_volume(const Scene& scene) {
+namespace {
+
+Volume make_volume_unchecked(const Scene& scene) {
   const VolumeSource& source = scene.volume;
   if (source.generator) return generate_volume(source, scene.spacing, source.time_step);
   return load_volume_file(single_file_source(source), scene.spacing, scene.spacing_from_scene);
+}
+
+}  // namespace
+
+Volume make_volume(const Scene& scene) {
+  // Sizes are checked against host memory before anything large is allocated; an allocation that
+  // fails all the same (memory other processes took meanwhile) is still the volume's, and said so.
+  try {
+    return make_volume_unchecked(scene);
+  } catch (const std::bad_alloc&) {
+  } catch (const std::length_error&) {
+  }
+  const VolumeSource& source = scene.volume;
+  std::string name = source.generator ? std::string("volume.dims") : single_file_source(source).file.string();
+  throw InputError(name + ": the volume does not fit in host memory (an allocation failed)");
 }
 
 }  // namespace strata

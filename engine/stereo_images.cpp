@@ -11,6 +11,7 @@
 #include <ImfStandardAttributes.h>
 
 #include "exr_output.hpp"
+#include "input_file.hpp"
 #include "scene.hpp"
 
 namespace strata {
@@ -85,6 +86,7 @@ void write_multiview_exr(const Image& left, const Image& right, const std::files
 }
 
 std::pair<Image, Image> read_multiview_exr(const std::filesystem::path& path) {
+  require_input_file(path, path.string(), "image");
   try {
     Imf::InputFile file(path.c_str());
     const Imf::Header& header = file.header();

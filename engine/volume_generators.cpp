@@ -7,6 +7,8 @@
 #include <thread>
 #include <vector>
 
+#include "host_memory.hpp"
+
 namespace strata {
 
 namespace {
@@ -71,6 +73,7 @@ void check_size(const VolumeSource& source) {
     throw InputError("generated volume: dims " + dims + " of " + to_string(source.type) + " need " +
                      std::to_string(bytes) + " bytes, more than the 16 GiB limit");
   }
+  require_host_memory(bytes, "volume.dims", dims + " voxels of " + to_string(source.type));
 }
 
 Volume empty_volume(const VolumeSource& source, glm::dvec3 spacing) {

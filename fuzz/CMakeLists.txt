@@ -7,7 +7,10 @@ endif()
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 file(GLOB reader_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/volume_files/*.cpp)
-add_library(strata_fuzz_readers STATIC ${reader_sources} ${PROJECT_SOURCE_DIR}/engine/volume.cpp)
+# What the readers use from engine/ beside them: opening inputs, strict JSON (sidecars), host memory.
+set(reader_support_sources volume.cpp input_file.cpp strict_json.cpp host_memory.cpp)
+list(TRANSFORM reader_support_sources PREPEND ${PROJECT_SOURCE_DIR}/engine/)
+add_library(strata_fuzz_readers STATIC ${reader_sources} ${reader_support_sources})
 # scene.hpp reaches shaders/rays.h through camera.hpp; only the header is needed.
 target_include_directories(strata_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/engine ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(strata_fuzz_readers PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB netCDF::netcdf strata_nifti)

@@ -200,7 +200,7 @@ TEST(SceneFile, MissingFile) {
     load_scene_file(path);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path.string() + ": cannot open scene file");
+    EXPECT_EQ(std::string(e.what()), path.string() + ": cannot open scene file: no such file");
   }
   EXPECT_THROW(load_scene_file(dir.path()), InputError);
 }

@@ -687,10 +687,10 @@ TEST(BadInput, CorruptGzipAndZlib) {
 TEST(BadInput, MissingFilesAndDetachedData) {
   TempDir dir;
   fs::path nhdr = write_file(dir / "m.nhdr", nrrd_header("type: uint8\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: gone.raw\n"));
-  EXPECT_EQ(load_error(nhdr), nhdr.string() + ": data file " + (dir / "gone.raw").string() + ": cannot open volume file");
+  EXPECT_EQ(load_error(nhdr), nhdr.string() + ": data file " + (dir / "gone.raw").string() + ": cannot open volume file: no such file");
   fs::path mhd = write_file(dir / "m.mhd", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = gone.raw\n");
   EXPECT_CONTAINS(load_error(mhd), "m.mhd: data file " + (dir / "gone.raw").string() + ": cannot open volume file");
-  EXPECT_EQ(load_error(dir / "none.nii.gz"), (dir / "none.nii.gz").string() + ": cannot open volume file");
+  EXPECT_EQ(load_error(dir / "none.nii.gz"), (dir / "none.nii.gz").string() + ": cannot open volume file: no such file");
   EXPECT_CONTAINS(error_of([&] { make_volume(scene_for(dir.path(), R"({"file": "nowhere.nrrd"})")); }),
                   "nowhere.nrrd: cannot open volume file");
 }

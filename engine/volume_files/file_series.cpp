@@ -53,13 +53,14 @@ bool natural_less(const std::string& a, const std::string& b) {
   return a.size() - i < b.size() - j;
 }
 
-// In a folder, the files that are volumes: a known extension, or raw data with a sidecar. Sidecars
-// themselves and detached data files (a .nhdr's .raw) are not steps.
+// In a folder, the entries that are steps: a known extension, or raw data with a sidecar. Sidecars
+// themselves and detached data files (a .nhdr's .raw) are not steps. A step that is not a regular
+// file (a FIFO named t3.nrrd) is still a step, and its reader refuses it: skipping it would quietly
+// renumber the steps after it.
 bool is_volume_file(const std::filesystem::path& file) {
   std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) return false;
   if (format_from_name(file)) return true;
-  return std::filesystem::is_regular_file(sidecar_of(file), error);
+  return std::filesystem::exists(sidecar_of(file), error) && !std::filesystem::is_directory(file, error);
 }
 
 }  // namespace

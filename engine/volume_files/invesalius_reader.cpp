@@ -108,6 +108,7 @@ class PlistParser {
       if (t == "/dict") return object;
       if (t != "key") fail("expected <key> in a dict, got <" + t + ">");
       std::string key = text_until("</key>");
+      if (object.contains(key)) fail("key \"" + key + "\" appears twice in one dict");
       object[key] = element(depth + 1);
     }
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "input_file.hpp"
 #include "reader_support.hpp"
 #include "scene.hpp"
 
@@ -144,9 +145,7 @@ void set_location(VolumeFileInfo& info, const std::string& name, const Fields& f
     return;
   }
   if (info.data.encoding != Encoding::raw) throw InputError(name + ": HeaderSize -1 needs uncompressed data");
-  std::error_code error;
-  std::uint64_t size = std::filesystem::file_size(info.data.file, error);
-  if (error) throw InputError(name + ": data file " + info.data.file.string() + ": cannot open volume file");
+  std::uint64_t size = input_file_size(info.data.file, name + ": data file " + info.data.file.string(), "volume file");
   if (size < total)
     throw InputError(name + ": data file " + info.data.file.string() + ": size " + std::to_string(size) +
                      " bytes, less than the " + std::to_string(total) + " bytes of data the header describes");

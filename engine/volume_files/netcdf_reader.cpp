@@ -7,9 +7,13 @@
 
 #include <netcdf.h>
 
+#include "host_memory.hpp"
+#include "input_file.hpp"
 #include "netcdf_classic_header.hpp"
 #include "reader_support.hpp"
 #include "scene.hpp"
+#include "voxel_decode.hpp"
+#include "voxel_stream.hpp"
 
 namespace strata {
 
@@ -40,10 +44,8 @@ constexpr std::size_t max_checked_header = std::size_t(1) << 20;
 // The signatures nc_open accepts: classic "CDF" 1, 2 or 5, and HDF5 (netCDF-4). A classic header is
 // walked first (ClassicHeader); it is returned when the walk reached its end.
 std::optional<ClassicHeader> check_file(const std::filesystem::path& file, const std::string& name) {
-  std::error_code error;
-  std::ifstream in(file, std::ios::binary);
-  if (!in || !std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
-  std::uint64_t size = std::filesystem::file_size(file, error);
+  std::uint64_t size = input_file_size(file, name, "volume file");
+  std::ifstream in = open_input_file(file, name, "volume file");
   std::string bytes(std::size_t(std::min<std::uint64_t>(size, max_checked_header)), '\0');
   in.read(bytes.data(), std::streamsize(bytes.size()));
   bytes.resize(std::size_t(in.gcount()));
@@ -276,6 +278,7 @@ std::vector<std::byte> read_netcdf_step(const VolumeFileInfo& info) {
   std::vector<std::size_t> start, count;
   if (grid.timed) start.push_back(std::size_t(info.file_step)), count.push_back(1);
   for (int dim : grid.spatial) start.push_back(0), count.push_back(std::size_t(dim_length(nc, dim)));
+  require_host_memory(decode_peak_bytes(info, info.dims), info.file.string(), shape_text(info.dims, info.stored_type));
   std::vector<std::byte> data(std::size_t(info.step_bytes()));
   nc.check(nc_get_vara(nc.id(), var, start.data(), count.data(), data.data()), "cannot read " + info.variable);
   return data;

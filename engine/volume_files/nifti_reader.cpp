@@ -8,6 +8,7 @@
 
 #include <nifti2_io.h>
 
+#include "input_file.hpp"
 #include "reader_support.hpp"
 #include "scene.hpp"
 #include "voxel_stream.hpp"
@@ -35,9 +36,7 @@ std::vector<std::byte> header_bytes(const std::filesystem::path& file, const std
     InflateReader reader(file, 0, Encoding::gzip, name);
     got = reader.read(bytes.data(), bytes.size());
   } else {
-    std::ifstream in(file, std::ios::binary);
-    std::error_code error;
-    if (!in || !std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
+    std::ifstream in = open_input_file(file, name, "volume file");
     in.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(bytes.size()));
     got = std::size_t(in.gcount());
   }

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "input_file.hpp"
 #include "reader_support.hpp"
 #include "scene.hpp"
 #include "voxel_stream.hpp"
@@ -197,9 +198,7 @@ void set_data_offset(VolumeFileInfo& info, const std::string& name, const Fields
     return;
   }
   if (info.data.encoding != Encoding::raw) throw InputError(name + ": byte skip -1 needs raw encoding");
-  std::error_code error;
-  std::uint64_t size = std::filesystem::file_size(info.data.file, error);
-  if (error) throw InputError(data_file_phrase(info) + ": cannot open volume file");
+  std::uint64_t size = input_file_size(info.data.file, data_file_phrase(info), "volume file");
   if (size < info.data.stream_start + total)
     throw InputError(data_file_phrase(info) + ": size " + std::to_string(size) + " bytes, less than the " +
                      std::to_string(total) + " bytes of data the header describes");

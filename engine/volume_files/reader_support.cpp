@@ -5,8 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 
+#include "input_file.hpp"
 #include "scene.hpp"
 #include "voxel_stream.hpp"
 
@@ -15,11 +15,8 @@ namespace strata {
 namespace {
 
 std::string read_prefix(const std::filesystem::path& file, const std::string& name, std::size_t limit) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
-  std::ifstream in(file, std::ios::binary);
-  std::uint64_t size = std::filesystem::file_size(file, error);
-  if (!in || error) throw InputError(name + ": cannot open volume file");
+  std::uint64_t size = input_file_size(file, name, "volume file");
+  std::ifstream in = open_input_file(file, name, "volume file");
   std::string text(std::size_t(std::min<std::uint64_t>(size, limit)), '\0');
   in.read(text.data(), std::streamsize(text.size()));
   text.resize(std::size_t(in.gcount()));
@@ -103,12 +100,6 @@ std::optional<double> parse_number(std::string_view text) {
   return value;
 }
 
-std::string number_text(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
-
 void set_dims(VolumeFileInfo& info, const std::string& name, const std::vector<std::int64_t>& sizes) {
   if (sizes.empty() || sizes.size() > 4) throw InputError(name + ": " + std::to_string(sizes.size()) + " axes, expected 1 to 4");
   for (std::int64_t s : sizes)
@@ -156,24 +147,32 @@ std::uint64_t offset_after_lines(const VolumeFileInfo& info, std::uint64_t lines
     for (std::size_t i = 0; i < n && seen < lines; ++i, ++offset)
       if (bytes[i] == std::byte('\n')) ++seen;
   };
+  // Skipped lines are text before the data (a header of its own): they are looked for in the first
+  // max_header_bytes only, so that a line skip over a gzip bomb without line ends inflates no more.
   std::vector<std::byte> buffer(1 << 16);
-  if (d.encoding == Encoding::raw) {
-    std::ifstream in(d.file, std::ios::binary);
-    if (!in) throw InputError(name + ": cannot open volume file");
-    in.seekg(std::streamoff(d.stream_start));
-    while (seen < lines) {
-      in.read(reinterpret_cast<char*>(buffer.data()), std::streamsize(buffer.size()));
-      if (in.gcount() <= 0) break;
-      count(buffer.data(), std::size_t(in.gcount()));
-    }
-  } else {
-    InflateReader reader(d.file, d.stream_start, d.encoding, name);
-    while (seen < lines) {
-      std::size_t got = reader.read(buffer.data(), buffer.size());
+  std::uint64_t scanned = 0;
+  auto scan = [&](auto&& read) {
+    while (seen < lines && scanned < max_header_bytes) {
+      std::size_t got = read(buffer.data(), std::size_t(std::min<std::uint64_t>(buffer.size(), max_header_bytes - scanned)));
       if (got == 0) break;
       count(buffer.data(), got);
+      scanned += got;
     }
+  };
+  if (d.encoding == Encoding::raw) {
+    std::ifstream in = open_input_file(d.file, name, "volume file");
+    in.seekg(std::streamoff(d.stream_start));
+    scan([&](std::byte* out, std::size_t n) {
+      in.read(reinterpret_cast<char*>(out), std::streamsize(n));
+      return std::size_t(std::max<std::streamsize>(in.gcount(), 0));
+    });
+  } else {
+    InflateReader reader(d.file, d.stream_start, d.encoding, name);
+    scan([&](std::byte* out, std::size_t n) { return reader.read(out, n); });
   }
+  if (seen < lines && scanned >= max_header_bytes)
+    throw InputError(name + ": line skip " + std::to_string(lines) + ": fewer line ends in the first " +
+                     std::to_string(max_header_bytes) + " bytes of the data");
   if (seen < lines) throw InputError(name + ": line skip " + std::to_string(lines) + " goes past the end of the data");
   return offset;
 }

@@ -11,6 +11,7 @@
 
 #include <glm/glm.hpp>
 
+#include "number_text.hpp"
 #include "volume_file.hpp"
 
 namespace strata {
@@ -34,8 +35,6 @@ std::vector<std::string_view> split_words(std::string_view text);
 // Whole-token numbers (no trailing characters, no overflow), or nothing.
 std::optional<std::int64_t> parse_integer(std::string_view text);
 std::optional<double> parse_number(std::string_view text);
-// A number as a person writes it (6 significant digits, no trailing zeros): 0.5, 1e+34.
-std::string number_text(double x);
 
 // dims from 1 to 4 sizes (x, y, z, time), each in [1, 65536], one step at most 16 GiB. Sets
 // info.dims and info.time_steps; info.stored_type must be set. Throws InputError naming `name`.
@@ -47,7 +46,8 @@ void set_stored_type(VolumeFileInfo& info, const std::string& name, StoredType t
 // `what` names the header's own type word in the message: "type int32 is not supported ...".
 [[noreturn]] void unsupported_type(const std::string& name, const std::string& what);
 
-// Bytes before the data after skipping `lines` newlines of the (decompressed) stream at `data`.
+// Bytes before the data after skipping `lines` newlines of the (decompressed) stream at `data`. The
+// lines must end within the stream's first max_header_bytes, or it is an InputError.
 std::uint64_t offset_after_lines(const VolumeFileInfo& info, std::uint64_t lines);
 
 // A detached data file named in a header, relative to the header's folder.

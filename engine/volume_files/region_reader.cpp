@@ -4,6 +4,7 @@
 #include <fstream>
 #include <memory>
 
+#include "host_memory.hpp"
 #include "scene.hpp"
 #include "voxel_decode.hpp"
 #include "voxel_stream.hpp"
@@ -62,6 +63,8 @@ Volume read_volume_box(const VolumeFileInfo& info, glm::ivec3 lo, glm::ivec3 hi,
                        std::uint64_t& bytes_read) {
   VolumeFileInfo box = info;  // the box as decode_voxels sees it: already in native order and unflipped
   box.dims = hi - lo;
+  require_host_memory(decode_peak_bytes(info, box.dims), info.file.string(),
+                      "a box of " + shape_text(box.dims, info.stored_type));
   box.flipped = glm::bvec3(false);
   box.data.byte_order = native_order();
   Volume volume = decode_voxels(box, read_box_bytes(info, lo, hi, bytes_read), value_range);

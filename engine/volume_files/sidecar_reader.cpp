@@ -1,13 +1,14 @@
 #include "sidecar_reader.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
+#include "input_file.hpp"
 #include "reader_support.hpp"
 #include "scene.hpp"
+#include "strict_json.hpp"
 
 namespace strata {
 
@@ -17,14 +18,8 @@ using nlohmann::json;
 
 class Sidecar {
  public:
-  Sidecar(const std::filesystem::path& path) : name_(path.string()) {
-    std::ifstream in(path);
-    if (!in) fail("", "cannot open sidecar file");
-    try {
-      json_ = json::parse(in);
-    } catch (const json::exception& e) {
-      fail("", std::string("invalid JSON: ") + e.what());
-    }
+  Sidecar(const std::filesystem::path& path)
+      : name_(path.string()), json_(parse_strict_json(read_input_file(path, name_, "sidecar file"), name_)) {
     if (!json_.is_object()) fail("", "expected a JSON object");
     for (const auto& item : json_.items())
       if (!allowed(item.key())) fail(item.key(), "unknown key");

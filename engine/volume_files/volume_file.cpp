@@ -2,11 +2,11 @@
 
 #include <bit>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <sstream>
 
 #include "file_series.hpp"
+#include "input_file.hpp"
 #include "invesalius_reader.hpp"
 #include "metaimage_reader.hpp"
 #include "netcdf_reader.hpp"
@@ -33,7 +33,7 @@ bool file_exists(const std::filesystem::path& file) {
 
 // Formats that say what they are in their first bytes; a file with an unknown extension is looked at.
 std::optional<FileFormat> format_from_magic(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in = open_input_file(file, file.string(), "volume file");
   char bytes[348] = {};
   in.read(bytes, sizeof bytes);
   std::size_t got = std::size_t(in.gcount());
@@ -70,7 +70,7 @@ VolumeFileInfo read_header(const std::filesystem::path& file, FileFormat format,
 }
 
 VolumeFileInfo read_single_info(const std::filesystem::path& file, const VolumeFileRequest& request) {
-  if (!file_exists(file)) throw InputError(file.string() + ": cannot open volume file");
+  require_input_file(file, file.string(), "volume file");
   if (request.dims) {
     if (file_exists(sidecar_of(file)))
       throw InputError(file.string() + ": both the scene (\"dims\") and the sidecar " + sidecar_of(file).string() +

@@ -108,6 +108,12 @@ void decode_floats(Volume& volume, const VolumeFileInfo& info, std::vector<std::
 
 }  // namespace
 
+std::uint64_t decode_peak_bytes(const VolumeFileInfo& info, glm::ivec3 dims) {
+  std::uint64_t voxels = volume_bytes(dims, VoxelType::uint8);
+  std::uint64_t copy = info.stored_type == StoredType::float64 ? voxels * voxel_size(VoxelType::float32) : 0;
+  return voxels * stored_size(info.stored_type) + copy;
+}
+
 void to_native_order(std::vector<std::byte>& data, std::size_t size, ByteOrder order) {
   if (size == 1 || order == native_order()) return;
   for (std::size_t i = 0; i + size <= data.size(); i += size) std::reverse(data.begin() + i, data.begin() + i + size);

@@ -19,6 +19,10 @@ namespace strata {
 // info.file for a NaN or Inf voxel that is not the fill value, or a float64 beyond float32's range.
 Volume decode_voxels(const VolumeFileInfo& info, std::vector<std::byte> bytes, std::optional<glm::dvec2> range);
 
+// The host bytes reading and decoding a box of `dims` voxels of `info` holds at its peak: the stored
+// bytes, and the float32 copy of float64 data (the other types are decoded in place).
+std::uint64_t decode_peak_bytes(const VolumeFileInfo& info, glm::ivec3 dims);
+
 // The steps of decode_voxels that a reader of part of a file (region_reader.hpp) repeats on its box.
 void to_native_order(std::vector<std::byte>& data, std::size_t size, ByteOrder order);
 // Reverses the order of elements of `size` bytes along each flipped axis of a dims box, in place.

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <climits>
 
+#include "input_file.hpp"
+#include "host_memory.hpp"
 #include "scene.hpp"
+#include "voxel_decode.hpp"
 
 namespace strata {
 
@@ -14,18 +17,12 @@ constexpr std::size_t input_chunk = 1 << 16;
 // rest reserved, so a small corrupt file claiming gigabytes fails before it allocates them.
 constexpr std::size_t growth_chunk = std::size_t(64) << 20;
 
-std::ifstream open_regular(const std::filesystem::path& file, const std::string& name) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(file, error)) throw InputError(name + ": cannot open volume file");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(name + ": cannot open volume file");
-  return in;
-}
-
-// "a 352-byte header and 12 time steps of dims 2x2x2 of uint16", the layout a size is checked against.
+// "a 352-byte header and 12 time steps of dims 2x2x2 of uint16", the layout a size is checked against:
+// the file's for raw data, the decompressed stream's for gzip and zlib (a text header before the
+// stream is not in it).
 std::string layout_phrase(const VolumeFileInfo& info) {
   std::uint64_t first_step = info.data.offset - std::uint64_t(info.file_step) * info.time_step_bytes;
-  std::uint64_t header = info.data.stream_start + first_step;
+  std::uint64_t header = (info.data.encoding == Encoding::raw ? info.data.stream_start : 0) + first_step;
   std::string text = header > 0 ? "a " + std::to_string(header) + "-byte header and " : "";
   int steps = info.series.empty() ? info.time_steps : 1;
   if (steps > 1) text += std::to_string(steps) + " time steps of ";
@@ -66,17 +63,21 @@ std::vector<std::byte> read_growing(Source&& read, std::uint64_t bytes) {
 
 std::ifstream open_checked_raw(const VolumeFileInfo& info, std::uint64_t bytes) {
   const std::string name = data_file_phrase(info);
-  std::ifstream in = open_regular(info.data.file, name);
-  std::error_code error;
-  std::uint64_t size = std::filesystem::file_size(info.data.file, error);
-  if (error) throw InputError(name + ": cannot read volume file: " + error.message());
+  std::uint64_t size = input_file_size(info.data.file, name, "volume file");
+  std::ifstream in = open_input_file(info.data.file, name, "volume file");
   check_raw_size(info, size, bytes);
   return in;
+}
+
+// After what the file holds was checked against its header, so that a short file is called short.
+void require_decode_memory(const VolumeFileInfo& info) {
+  require_host_memory(decode_peak_bytes(info, info.dims), info.file.string(), shape_text(info.dims, info.stored_type));
 }
 
 std::vector<std::byte> read_raw_bytes(const VolumeFileInfo& info, std::uint64_t bytes) {
   const std::string name = data_file_phrase(info);
   std::ifstream in = open_checked_raw(info, bytes);
+  require_decode_memory(info);
   in.seekg(std::streamoff(info.data.file_offset()));
   std::vector<std::byte> data = read_growing(
       [&](std::byte* out, std::size_t n) {
@@ -93,19 +94,41 @@ std::string ended_phrase(const InflateReader& reader) {
                             : "decompressed size";
 }
 
-// Where the format says the data ends the stream, nothing may follow the last step.
+// Where the format says the data ends the stream, nothing may follow the last step. One byte more
+// tells: inflating the rest to count it would let a small file (a gzip bomb) make gigabytes of work.
 void check_stream_end(const VolumeFileInfo& info, InflateReader& reader) {
   const DataLocation& d = info.data;
   if (!d.stream_bytes || reader.position() != *d.stream_bytes) return;
-  reader.skip(UINT64_MAX);
-  if (reader.position() != *d.stream_bytes || reader.truncated())
-    throw InputError(size_error(info, ended_phrase(reader), reader.position(), *d.stream_bytes));
+  std::byte extra{};
+  if (reader.read(&extra, 1) == 1)
+    throw InputError(data_file_phrase(info) + ": decompressed data goes on past the " + std::to_string(*d.stream_bytes) +
+                     " bytes that " + layout_phrase(info) + " need");
+  if (reader.truncated()) throw InputError(size_error(info, ended_phrase(reader), reader.position(), *d.stream_bytes));
+}
+
+// Deflate (gzip, zlib) expands its input at most 1032-fold: a 258-byte match coded in 2 bits. A header
+// that declares more data than its compressed bytes can hold is refused before anything is inflated
+// or allocated.
+constexpr std::uint64_t max_deflate_ratio = 1032;
+
+void check_compressed_size(const VolumeFileInfo& info, std::uint64_t need) {
+  const DataLocation& d = info.data;
+  const std::string name = data_file_phrase(info);
+  std::uint64_t size = input_file_size(d.file, name, "volume file");
+  std::uint64_t compressed = size > d.stream_start ? size - d.stream_start : 0;
+  std::uint64_t most = compressed > UINT64_MAX / max_deflate_ratio ? UINT64_MAX : compressed * max_deflate_ratio;
+  if (need <= most) return;
+  throw InputError(name + ": " + layout_phrase(info) + " need " + std::to_string(need) + " bytes, but " +
+                   std::to_string(compressed) + " bytes of " + to_string(d.encoding) + " data hold at most " +
+                   std::to_string(most) + " (deflate expands at most 1032-fold)");
 }
 
 std::vector<std::byte> read_inflated_bytes(const VolumeFileInfo& info, std::uint64_t bytes) {
   const DataLocation& d = info.data;
-  InflateReader reader(d.file, d.stream_start, d.encoding, data_file_phrase(info));
   std::uint64_t need = d.offset + bytes;
+  check_compressed_size(info, need);
+  require_decode_memory(info);
+  InflateReader reader(d.file, d.stream_start, d.encoding, data_file_phrase(info));
   if (reader.skip(d.offset) == d.offset) {
     std::vector<std::byte> data =
         read_growing([&](std::byte* out, std::size_t n) { return reader.read(out, n); }, bytes);
@@ -120,7 +143,7 @@ std::vector<std::byte> read_inflated_bytes(const VolumeFileInfo& info, std::uint
 }  // namespace
 
 InflateReader::InflateReader(const std::filesystem::path& file, std::uint64_t start, Encoding encoding, std::string name)
-    : in_(open_regular(file, name)), input_(input_chunk), encoding_(encoding), name_(std::move(name)) {
+    : in_(open_input_file(file, name, "volume file")), input_(input_chunk), encoding_(encoding), name_(std::move(name)) {
   in_.seekg(std::streamoff(start));
   unsigned char magic[2] = {0, 0};
   in_.read(reinterpret_cast<char*>(magic), 2);
