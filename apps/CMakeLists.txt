@@ -1,5 +1,6 @@
 add_executable(strata
   main.cpp
+  number_flags.cpp
   render_command.cpp
   render_report.cpp
   sort_last_render.cpp

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "number_flags.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
 #include "vulkan/ray_caster.hpp"
@@ -86,7 +87,8 @@ Command add_bench_command(CLI::App& app) {
       "sampling-loop", "Ray caster sample rate against the bare 3D-texture sampling loop on the same rays");
   sampling->add_option("--scene", options->scene, "Scene file; default: the built-in scene")->check(CLI::ExistingFile);
   sampling->add_option("--ert-transmittance", options->ert_transmittance,
-                       "Override the scene's early termination (0: off, the same samples as the loop)");
+                       "Override the scene's early termination (0: off, the same samples as the loop)")
+      ->check(finite_in(0.0, 1.0, true));
   sampling->add_option("--frames", options->frames, "Timed frames of each program")->check(CLI::Range(1, 1000));
   Command composite = add_bench_composite(*sub);
   Command ranks = add_bench_composite_ranks(*sub);

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "commands.hpp"
+#include "number_flags.hpp"
 #include "output_files.hpp"
 #include "render_report.hpp"
 #include "vulkan/ray_caster.hpp"
@@ -166,10 +167,10 @@ Command add_bench_sweep(CLI::App& bench) {
       ->check(CLI::Range(1, 16384));
   sub->add_option("--steps", options->steps, "Steps in voxels, comma-separated")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   sub->add_option("--ert", options->ert, "Early-termination transmittances, comma-separated (0: off)")
       ->delimiter(',')
-      ->check(CLI::Range(0.0, 0.999999));
+      ->check(finite_in(0.0, 1.0, true));
   for (auto [flag, values, what] : {std::tuple{"--skipping", &options->skipping, "Empty-space skipping"},
                                     std::tuple{"--shading", &options->shading, "Gradient shading"},
                                     std::tuple{"--preintegration", &options->preintegration, "Pre-integration"},

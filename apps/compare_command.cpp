@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "number_flags.hpp"
 #include "image_files.hpp"
 #include "scene.hpp"
 
@@ -41,7 +42,8 @@ Command add_compare_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("compare", "Difference of two EXR images (max abs, RMSE, PSNR)");
   sub->add_option("a", options->a, "First EXR")->required()->check(CLI::ExistingFile);
   sub->add_option("b", options->b, "Second EXR")->required()->check(CLI::ExistingFile);
-  sub->add_option("--tolerance", options->tolerance, "Exit with 1 when max abs exceeds this");
+  sub->add_option("--tolerance", options->tolerance, "Exit with 1 when max abs exceeds this")
+      ->check(finite_non_negative());
   return {sub, [options] { return run_compare(*options); }};
 }
 

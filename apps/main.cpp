@@ -18,6 +18,24 @@ int validation_exit_code(const vk::Instance& instance) {
   return kExitValidation;
 }
 
+namespace {
+
+// CLI11 says "A subcommand is required" for `strata frobnicate` (and `strata bench frobnicate`): name
+// the word it did not know, and the commands it could have been. Empty when that was not the error.
+std::string unknown_command_message(const CLI::App& app) {
+  const CLI::App* at = &app;
+  while (!at->get_subcommands().empty()) at = at->get_subcommands().front();
+  std::vector<std::string> extra = at->remaining();
+  if (at->get_require_subcommand_min() == 0 || extra.empty() || extra.front().starts_with("-")) return {};
+  std::string known;
+  for (const CLI::App* sub : at->get_subcommands([](const CLI::App*) { return true; }))
+    known += (known.empty() ? "" : ", ") + sub->get_name();
+  std::string command = at == &app ? "strata" : "strata " + at->get_name();
+  return "'" + extra.front() + "' is not a command of " + command + "; the commands are " + known;
+}
+
+}  // namespace
+
 }  // namespace strata::app
 
 int main(int argc, char** argv) {
@@ -31,7 +49,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::cerr << "strata: " << e.what() << " (see strata --help)\n";
+    std::string unknown = unknown_command_message(app);
+    std::cerr << "strata: " << (unknown.empty() ? std::string(e.what()) : unknown) << " (see strata --help)\n";
     return kExitBadInput;
   }
   try {

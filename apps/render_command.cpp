@@ -9,7 +9,9 @@
 #include "commands.hpp"
 #include "error_estimate.hpp"
 #include "frame_plan.hpp"
+#include "number_flags.hpp"
 #include "output_files.hpp"
+#include "preflight.hpp"
 #include "reference_renderer.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
@@ -66,6 +68,18 @@ Scene prepared_scene(const RenderOptions& options) {
   if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
     throw InputError("--stereo: stereo needs a perspective camera");
   return scene;
+}
+
+// How messages name the prepared scene's settings: by the flag that overrode one, else the scene's key.
+SettingNames setting_names(const RenderOptions& options) {
+  SettingNames names(options.scene);
+  if (options.width) names.set_by_flag("image.width", "--width");
+  if (options.height) names.set_by_flag("image.height", "--height");
+  if (options.step) names.set_by_flag("render.step", "--step");
+  if (options.ert_transmittance) names.set_by_flag("render.ert_transmittance", "--ert-transmittance");
+  if (options.eye_separation) names.set_by_flag("stereo.eye_separation", "--eye-separation");
+  if (options.convergence) names.set_by_flag("stereo.convergence", "--convergence");
+  return names;
 }
 
 double ms_since(std::chrono::steady_clock::time_point start) {
@@ -139,7 +153,11 @@ ClusterRenderRequest cluster_request(const RenderOptions& options) {
   request.prefetch = sort_last.prefetch;
   request.partition = sort_last.partition;
   request.device_memory = sort_last.device_memory;
-  request.prepare_scene = [&options] { return prepared_scene(options); };
+  request.prepare_scene = [&options] {
+    Scene scene = prepared_scene(options);
+    preflight_scene(scene, setting_names(options), nullptr, {});  // the devices are each rank's to judge
+    return scene;
+  };
   return request;
 }
 
@@ -180,6 +198,10 @@ int run_render(const RenderOptions& options) {
   if (options.mpi) return run_cluster_render(cluster_request(options));
   Scene scene = prepared_scene(options);
   check_run_outputs(options, scene);
+  std::optional<vk::Instance> instance;
+  if (!options.reference) instance.emplace();
+  preflight_scene(scene, setting_names(options), instance ? &*instance : nullptr,
+                  multi_device_options(sort_last_options(options, FramePlan{})));
   auto start = std::chrono::steady_clock::now();
   VolumeSequence sequence(scene);
   FramePlan plan = plan_frames(options.frames, sequence.steps(), options.outputs);
@@ -209,12 +231,10 @@ int run_render(const RenderOptions& options) {
   FrameSink sink = [&](int, int step, const RenderedViews& frame_views) {
     if (plan.per_frame_outputs) write_images(frame_views, step);
   };
-  std::optional<vk::Instance> instance;
   RenderedViews views;
   if (options.reference) {
     views = render_on_reference(scene, sequence, plan, sink, report, options);
   } else {
-    instance.emplace();
     SortLastOptions sort_last = sort_last_options(options, plan);
     sort_last.outputs = &outputs;
     views = render_sort_last(scene, sequence, *instance, sort_last, sink, report);
@@ -239,10 +259,10 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--width", options->width, "Image width in pixels")->check(CLI::Range(1, 16384));
   sub->add_option("--height", options->height, "Image height in pixels")->check(CLI::Range(1, 16384));
   sub->add_option("--step", options->step, "Distance between samples along a ray, world units")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   sub->add_option("--ert-transmittance", options->ert_transmittance,
                   "Stop a ray once its transmittance is below this (0: never)")
-      ->check(CLI::Range(0.0, 0.999999));
+      ->check(finite_in(0.0, 1.0, true));
   sub->add_option("--skipping", options->skipping, "Empty-space skipping, lossless (default: the scene's, on)")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--preintegration", options->preintegration,
@@ -286,10 +306,10 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"mono", "separate", "side-by-side", "top-bottom", "anaglyph", "multiview"}));
   sub->add_option("--eye-separation", options->eye_separation,
                   "Distance between the eyes, world units (default: convergence / 30)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   sub->add_option("--convergence", options->convergence,
                   "Distance to the zero-parallax plane (default: eye to target)")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   sub->add_flag("--reference", options->reference, "Render with the CPU double-precision reference (ground truth)");
   sub->add_flag("--error-estimate", options->error_estimate,
                 "Estimate the step-size error for --stats: a centred tile rendered again at half the step")

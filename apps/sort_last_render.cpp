@@ -70,16 +70,21 @@ void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, 
 
 }  // namespace
 
-RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,
-                               const SortLastOptions& options, const FrameSink& sink, RenderReport& report) {
-  if (!options.partials_dir.empty() && options.outputs == nullptr)
-    throw std::logic_error("render_sort_last: --partials needs an output set");
-  auto start = std::chrono::steady_clock::now();
+MultiDeviceOptions multi_device_options(const SortLastOptions& options) {
   MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
   devices.residency = options.residency;
   devices.prefetch = options.prefetch;
   devices.partition = options.partition;
   devices.device_memory = options.device_memory;
+  return devices;
+}
+
+RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,
+                               const SortLastOptions& options, const FrameSink& sink, RenderReport& report) {
+  if (!options.partials_dir.empty() && options.outputs == nullptr)
+    throw std::logic_error("render_sort_last: --partials needs an output set");
+  auto start = std::chrono::steady_clock::now();
+  MultiDeviceOptions devices = multi_device_options(options);
   devices.reach = sample_reach(scene.render, sequence.description().spacing);
   MultiDeviceRenderer renderer(instance, sequence, scene.transfer_function, devices);
   report.startup_ms = ms_since(start);

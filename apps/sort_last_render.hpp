@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "image.hpp"
+#include "multi_device_renderer.hpp"
 #include "output_files.hpp"
 #include "render_report.hpp"
 #include "scene.hpp"
@@ -42,6 +43,9 @@ struct RenderedViews {
 // Called with each frame's views as it is done (with --partition time, frames of different devices
 // interleave), from one thread at a time.
 using FrameSink = std::function<void(int frame, int step, const RenderedViews& views)>;
+
+// The renderer's options for `options` (STRATA_FAULT read from the environment).
+MultiDeviceOptions multi_device_options(const SortLastOptions& options);
 
 // Renders options.frame_steps of `sequence`; returns the last frame's views.
 RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,

@@ -4,15 +4,19 @@ add_library(strata_engine STATIC
   brick_emptiness.cpp
   brick_partition.cpp
   macro_cells.cpp
+  preflight.cpp
   preintegration.cpp
   byte_size.cpp
   camera.cpp
   checked_file.cpp
   coarse_cost_grid.cpp
+  declared_volume.cpp
   default_scene.cpp
+  device_fit.cpp
   exr_output.cpp
   host_memory.cpp
   image_files.cpp
+  host_memory.cpp
   input_file.cpp
   ray_cast_setup.cpp
   reference_renderer.cpp
@@ -23,6 +27,7 @@ add_library(strata_engine STATIC
   multi_device_renderer.cpp
   raw_volume_file.cpp
   residency.cpp
+  scene_checks.cpp
   scene_json.cpp
   transfer_function.cpp
   volume.cpp

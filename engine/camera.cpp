@@ -1,19 +1,43 @@
 #include "camera.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 namespace strata {
 
-CameraRays camera_rays(const Camera& camera, int width, int height) {
+namespace {
+
+// v / |v|, rescaled first where squaring v's components would overflow or underflow (1e300, 1e-300)
+// and give an infinite or zero length. Zero stays zero.
+glm::dvec3 unit(glm::dvec3 v) {
+  double scale = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+  if (scale == 0.0) return glm::dvec3(0.0);
+  return glm::normalize(scale > 1e-150 && scale < 1e150 ? v : v / scale);
+}
+
+// Below this sine of the angle between up and the view direction, the image's right vector is
+// numerical noise.
+constexpr double kMinUpSine = 1e-9;
+
+}  // namespace
+
+std::string camera_problem(const Camera& camera) {
   glm::dvec3 view = camera.target - camera.eye;
-  if (glm::length(view) == 0.0) throw std::invalid_argument("camera: eye and target are the same point");
-  glm::dvec3 forward = glm::normalize(view);
-  glm::dvec3 side = glm::cross(forward, camera.up);
-  if (glm::length(side) < 1e-12 * glm::length(camera.up))
-    throw std::invalid_argument("camera: up is parallel to the view direction");
-  glm::dvec3 right = glm::normalize(side);
+  if (view == glm::dvec3(0.0)) return "camera: eye and target are the same point";
+  if (camera.up == glm::dvec3(0.0)) return "camera.up: must not be the zero vector";
+  if (glm::length(glm::cross(unit(view), unit(camera.up))) < kMinUpSine) return "camera: up is parallel to the view direction";
+  if (camera.projection == Projection::perspective && !(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0))
+    return "camera.fov_y_deg: must be in (0, 180)";
+  if (camera.projection == Projection::orthographic && !(camera.ortho_height > 0.0)) return "camera.height: must be > 0";
+  return {};
+}
+
+CameraRays camera_rays(const Camera& camera, int width, int height) {
+  if (std::string problem = camera_problem(camera); !problem.empty()) throw std::invalid_argument(problem);
+  glm::dvec3 forward = unit(camera.target - camera.eye);
+  glm::dvec3 right = unit(glm::cross(forward, unit(camera.up)));
   glm::dvec3 up = glm::cross(right, forward);
   double aspect = double(width) / double(height);
 
@@ -21,13 +45,10 @@ CameraRays camera_rays(const Camera& camera, int width, int height) {
   rays.origin = camera.eye;
   rays.direction = forward;
   if (camera.projection == Projection::perspective) {
-    if (!(camera.fov_y_deg > 0.0 && camera.fov_y_deg < 180.0))
-      throw std::invalid_argument("camera: fov_y_deg must be in (0, 180)");
     double half_height = std::tan(0.5 * camera.fov_y_deg * std::numbers::pi / 180.0);
     rays.direction_du = right * (half_height * aspect);
     rays.direction_dv = up * half_height;
   } else {
-    if (!(camera.ortho_height > 0.0)) throw std::invalid_argument("camera: height must be > 0");
     rays.origin_du = right * (0.5 * camera.ortho_height * aspect);
     rays.origin_dv = up * (0.5 * camera.ortho_height);
   }

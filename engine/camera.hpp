@@ -1,5 +1,7 @@
 #pragma once
 // Cameras and the per-pixel rays they make, in world units.
+#include <string>
+
 #include <glm/glm.hpp>
 
 #include "rays.h"
@@ -24,8 +26,12 @@ struct CameraRays {
   glm::dvec3 direction, direction_du, direction_dv;
 };
 
-// Throws std::invalid_argument when eye == target, up is parallel to the view direction, or the
-// field of view or height is not positive.
+// What makes `camera` unusable, or empty: eye == target, a zero up, up (nearly) parallel to the view
+// direction, a field of view outside (0, 180) degrees or a height that is not > 0. The text starts with
+// the scene key: "camera.up: must not be the zero vector", "camera: up is parallel ...".
+std::string camera_problem(const Camera& camera);
+
+// Throws std::invalid_argument with camera_problem's text for a camera it objects to.
 CameraRays camera_rays(const Camera& camera, int width, int height);
 
 struct Ray {

@@ -1,5 +1,6 @@
 #include "ray_cast_setup.hpp"
 
+#include "number_text.hpp"
 #include "preintegration.hpp"
 
 #include <algorithm>
@@ -35,19 +36,20 @@ double smallest_sample_step(const Volume& volume) {
   return glm::length(volume.extent()) / (double(STRATA_MAX_SAMPLES_PER_RAY) - 2.0);
 }
 
-void check_lattice_range(const Volume& volume, const CameraRays& rays, double step) {
-  double farthest = farthest_reach(volume, rays);
-  if (!(step > 0.0) || step < smallest_lattice_step(farthest))
-    throw InputError("render.step: " + std::to_string(step) + " is too small for this view: rays reach " +
-                     std::to_string(farthest) + " world units, more than 2^24 steps");
-  double chord = glm::length(volume.extent()) / step + 2.0;
-  if (step < smallest_sample_step(volume))
-    throw InputError("render.step: " + std::to_string(step) + " is too small for this volume: a ray through it would " +
-                     "take " + std::to_string(std::llround(chord)) + " samples, more than the ray caster's " +
-                     std::to_string(STRATA_MAX_SAMPLES_PER_RAY));
-}
-
 }  // namespace
+
+std::string lattice_range_problem(const Volume& volume, const CameraRays& rays, double step) {
+  if (!std::isfinite(step) || !(step > 0.0)) return number_text(step) + " is not a finite number > 0";
+  double farthest = farthest_reach(volume, rays);
+  if (step < smallest_lattice_step(farthest))
+    return number_text(step) + " is too small for this view: rays reach " + number_text(farthest) +
+           " world units from the eye, more than 2^24 = 16777216 steps (" + number_text(farthest / step) + ")";
+  if (step < smallest_sample_step(volume))
+    return number_text(step) + " is too small for this volume: a ray through it would take " +
+           number_text(glm::length(volume.extent()) / step + 2.0) + " samples, more than the ray caster's " +
+           std::to_string(STRATA_MAX_SAMPLES_PER_RAY);
+  return {};
+}
 
 double smallest_step(const Volume& volume, const CameraRays& rays) {
   return std::max(smallest_lattice_step(farthest_reach(volume, rays)), smallest_sample_step(volume));
@@ -95,7 +97,9 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
                                            std::span<const Rect> footprints, const RenderSettings& settings) {
   if (eyes.empty() || eyes.size() > 2 || footprints.size() != eyes.size())
     throw std::invalid_argument("make_ray_cast_params: one or two eyes, each with a footprint");
-  for (const CameraRays& rays : eyes) check_lattice_range(volume, rays, settings.step);
+  for (const CameraRays& rays : eyes)
+    if (std::string problem = lattice_range_problem(volume, rays, settings.step); !problem.empty())
+      throw InputError("render.step: " + problem);
   auto [brick_lo, brick_hi] = world_box(volume, region.voxels_lo, region.voxels_hi);
   auto [resident_lo, resident_hi] = world_box(volume, region.resident_lo, region.resident_hi);
   // A brick face on the volume's boundary is open: the samples clamped onto the boundary are the

@@ -2,6 +2,7 @@
 // What the ray caster's shader is given for one view of one brick: rays, lattice, the brick's boxes,
 // value mapping and limits. The CPU reference takes the same numbers so that both walk one lattice.
 #include <span>
+#include <string>
 
 #include "camera.hpp"
 #include "partial_image.hpp"
@@ -50,9 +51,13 @@ BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int
 // The brick's world box: its voxels' cells.
 std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi);
 
+// What is wrong with `step` for rays from `rays` through `volume`'s box, or empty: lattice indices
+// are floats in the shader (k = t / step is exact below 2^24), and a ray takes at most
+// STRATA_MAX_SAMPLES_PER_RAY samples. The text starts with the step: "1e-09 is too small for ...".
+std::string lattice_range_problem(const Volume& volume, const CameraRays& rays, double step);
+
 // The rays, lattice and mapping the shader needs for `region`, rendering the pixels of `footprint`.
-// Throws InputError when the step is so small that lattice indices (floats in the shader) would
-// exceed 2^24 somewhere in the box.
+// Throws InputError "render.step: ..." when lattice_range_problem finds one.
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region, const CameraRays& rays,
                                            int width, int height, Rect footprint, const RenderSettings& settings);
 // Both eyes of a stereo pair (or one eye) in one dispatch: eyes and footprints have 1 or 2 entries.

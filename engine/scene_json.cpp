@@ -292,13 +292,9 @@ Projection parse_projection(const Reader& r, const json& j) {
   r.fail("camera.projection", "unknown projection \"" + name + "\", expected perspective or orthographic");
 }
 
+// The camera as camera_rays will see it; its message starts with the key.
 void check_camera_geometry(const Reader& r, const Camera& camera) {
-  glm::dvec3 forward = camera.target - camera.eye;
-  if (glm::length(forward) == 0.0) r.fail("camera", "eye and target are the same point");
-  if (glm::length(camera.up) == 0.0) r.fail("camera.up", "must not be the zero vector");
-  // A near-parallel up leaves the image's right vector undefined, as camera_rays would reject.
-  double sine = glm::length(glm::cross(glm::normalize(forward), glm::normalize(camera.up)));
-  if (sine < 1e-9) r.fail("camera", "up is parallel to the view direction");
+  if (std::string problem = camera_problem(camera); !problem.empty()) r.fail("", problem);
 }
 
 Camera parse_camera(const Reader& r, const json& j) {

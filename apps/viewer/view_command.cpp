@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "image_files.hpp"
+#include "preflight.hpp"
 #include "scene.hpp"
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_loop.hpp"
@@ -55,6 +56,7 @@ void report(const viewer::FrameTimer& timer, const viewer::Presenter& presenter,
 // Everything that lives between the instance and the window: the surface, the presenting device,
 // the renderer and the loop. Returns once the loop is done; the screenshot is written before.
 void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& scene, const ViewOptions& options) {
+  preflight_scene(scene, SettingNames(options.scene), &instance, {options.devices, options.bricks_per_device});
   VolumeSequence sequence(scene);
   vk::Surface surface = window.create_surface(instance);
   vk::Device device(instance, 0, {VK_KHR_SWAPCHAIN_EXTENSION_NAME});

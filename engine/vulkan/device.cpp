@@ -181,13 +181,16 @@ void Device::wait(SyncPoint point) const {
   STRATA_VK(vkWaitSemaphores(device_, &wait, UINT64_MAX));
 }
 
-VkDeviceSize Device::device_local_bytes() const {
+VkDeviceSize device_local_bytes(VkPhysicalDevice physical) {
+  VkPhysicalDeviceMemoryProperties memory{};
+  vkGetPhysicalDeviceMemoryProperties(physical, &memory);
   VkDeviceSize largest = 0;
-  for (uint32_t i = 0; i < memory_.memoryHeapCount; ++i)
-    if (memory_.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT)
-      largest = std::max(largest, memory_.memoryHeaps[i].size);
+  for (uint32_t i = 0; i < memory.memoryHeapCount; ++i)
+    if (memory.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) largest = std::max(largest, memory.memoryHeaps[i].size);
   return largest;
 }
+
+VkDeviceSize Device::device_local_bytes() const { return vk::device_local_bytes(physical_); }
 
 uint32_t Device::memory_type(uint32_t type_bits, VkMemoryPropertyFlags required) const {
   for (uint32_t i = 0; i < memory_.memoryTypeCount; ++i)

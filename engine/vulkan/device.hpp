@@ -44,6 +44,9 @@ class CommandBuffer {
   VkCommandBuffer buffer_ = VK_NULL_HANDLE;
 };
 
+// The size of a physical device's largest device-local heap, in bytes: the default volume budget.
+VkDeviceSize device_local_bytes(VkPhysicalDevice physical);
+
 class Device {
  public:
   // `extensions`: device extensions beyond Strata's own (VK_KHR_swapchain for a viewer that presents).
