@@ -52,6 +52,7 @@ gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120
 add_executable(strata_volume_file_tests
   vulkan_test_support.cpp
   test_volume_files.cpp
+  test_hostile_inputs.cpp
   test_real_datasets.cpp
 )
 target_link_libraries(strata_volume_file_tests PRIVATE strata_engine ZLIB::ZLIB netCDF::netcdf strata_nifti
@@ -98,6 +99,11 @@ gtest_discover_tests(strata_cluster_tests DISCOVERY_TIMEOUT 60)
 # Time-varying volumes end to end: patterns of files, the blobs generator, residency modes, bad input.
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
+
+# Hostile input end to end: non-files, gzip bombs, declared sizes, unrepresentable numbers, strict JSON
+# and flags; every command under a time bound, so that a regression fails instead of hanging.
+add_test(NAME input_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/input_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(input_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
 
 # The cluster renderer under mpirun on this machine: every rank count and strategy against one device.
 add_test(NAME mpi_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_tests.sh $<TARGET_FILE:strata>)
