@@ -19,9 +19,7 @@ DeclaredVolume declared_volume(const Scene& scene) {
     declared.generated = true;
     return declared;
   }
-  VolumeSource step = source;
-  if (!source.files.empty()) step.file = step_file(source, source.time_step), step.time_step = 0;
-  VolumeFileInfo info = volume_file_info(step);
+  VolumeFileInfo info = volume_file_info(single_file_source(source));
   Volume volume = declared.description();
   volume.spacing = info.spacing;
   apply_scene_spacing(volume, info, scene.spacing, scene.spacing_from_scene);  // the one rule of which wins

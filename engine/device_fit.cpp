@@ -13,11 +13,11 @@ namespace strata {
 
 namespace {
 
-// The fewest bricks along an axis of n voxels that keep each brick, with its ghost layers on inner
+// The fewest bricks along an axis of n voxels that keep each brick, with `ghost` layers on inner
 // faces, within `limit` texels: p bricks hold n + 2 * ghost * (p - 1) texels along it.
-std::uint64_t bricks_along(int n, std::uint32_t limit) {
+std::uint64_t bricks_along(int n, std::uint32_t limit, int ghost) {
   if (std::uint64_t(n) <= limit) return 1;
-  const std::uint64_t ghosts = 2 * kGhostLayers;
+  const std::uint64_t ghosts = 2 * std::uint64_t(std::max(ghost, 0));
   if (limit <= ghosts) return std::numeric_limits<std::uint32_t>::max();
   return (std::uint64_t(n) - ghosts + (limit - ghosts) - 1) / (limit - ghosts);
 }
@@ -39,8 +39,9 @@ void check_image_limit(const vk::Instance& instance, const DeclaredVolume& volum
     vkGetPhysicalDeviceProperties(physical[std::size_t(i) % physical.size()].handle, &properties);
     limit = std::min(limit, properties.limits.maxImageDimension3D);
   }
-  glm::u64vec3 need(bricks_along(volume.dims.x, limit), bricks_along(volume.dims.y, limit),
-                    bricks_along(volume.dims.z, limit));
+  const int ghost = options.reach.ghosts;
+  glm::u64vec3 need(bricks_along(volume.dims.x, limit, ghost), bricks_along(volume.dims.y, limit, ghost),
+                    bricks_along(volume.dims.z, limit, ghost));
   std::uint64_t total = need.x * need.y * need.z;
   std::uint64_t have = options.partition == Partition::time
                            ? 1

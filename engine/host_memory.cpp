@@ -1,12 +1,12 @@
 #include "host_memory.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <fstream>
 
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include "byte_size.hpp"
 #include "scene.hpp"
 
 namespace strata {
@@ -47,19 +47,8 @@ std::uint64_t host_memory_available() {
 void require_host_memory(std::uint64_t bytes, const std::string& name, const std::string& what) {
   std::uint64_t available = host_memory_available();
   if (bytes <= available) return;
-  throw InputError(name + ": " + what + " need " + bytes_text(bytes) + " of host memory, more than the " +
-                   bytes_text(available) + " available (the least of physical memory, ulimit -v and ulimit -d)");
-}
-
-std::string bytes_text(std::uint64_t bytes) {
-  static const char* const units[] = {"KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-  if (bytes < 1024) return std::to_string(bytes) + " bytes";
-  double value = double(bytes);
-  int unit = -1;
-  while (value >= 1024.0 && unit < 5) value /= 1024.0, ++unit;
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g %s", value, units[unit]);
-  return text;
+  throw InputError(name + ": " + what + " need " + byte_size_text(bytes) + " of host memory, more than the " +
+                   byte_size_text(available) + " available (the least of physical memory, ulimit -v and ulimit -d)");
 }
 
 }  // namespace strata

@@ -18,7 +18,4 @@ std::uint64_t host_memory_available();
 // (...)" when `bytes` exceed host_memory_available().
 void require_host_memory(std::uint64_t bytes, const std::string& name, const std::string& what);
 
-// A size as a person reads it: "16 GiB", "1.5 MiB", "512 bytes".
-std::string bytes_text(std::uint64_t bytes);
-
 }  // namespace strata

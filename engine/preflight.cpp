@@ -2,6 +2,7 @@
 
 #include "device_fit.hpp"
 #include "host_memory.hpp"
+#include "ray_cast_setup.hpp"
 #include "volume_files/voxel_stream.hpp"
 
 namespace strata {
@@ -10,7 +11,11 @@ DeclaredVolume preflight_scene(const Scene& scene, const SettingNames& names, co
                                const MultiDeviceOptions& devices) {
   DeclaredVolume declared = declared_volume(scene);
   check_scene_numbers(scene, declared, names);
-  if (instance) check_volume_fits_devices(*instance, declared, devices, names);
+  if (instance) {
+    MultiDeviceOptions layout = devices;
+    layout.reach = sample_reach(scene.render, declared.spacing);  // the ghost layers the renderer will keep
+    check_volume_fits_devices(*instance, declared, layout, names);
+  }
   if (declared.generated)
     require_host_memory(declared.step_bytes(), names("volume.dims"),
                         dims_text(declared.dims) + " voxels of " + to_string(declared.type));

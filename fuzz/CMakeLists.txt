@@ -7,8 +7,9 @@ endif()
 
 set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 file(GLOB reader_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/volume_files/*.cpp)
-# What the readers use from engine/ beside them: opening inputs, strict JSON (sidecars), host memory.
-set(reader_support_sources volume.cpp input_file.cpp strict_json.cpp host_memory.cpp)
+# What the readers use from engine/ beside them: opening inputs, strict JSON (sidecars), host memory
+# and the sizes its messages print.
+set(reader_support_sources volume.cpp input_file.cpp strict_json.cpp host_memory.cpp byte_size.cpp)
 list(TRANSFORM reader_support_sources PREPEND ${PROJECT_SOURCE_DIR}/engine/)
 add_library(strata_fuzz_readers STATIC ${reader_sources} ${reader_support_sources})
 # scene.hpp reaches shaders/rays.h through camera.hpp; only the header is needed.

@@ -160,13 +160,10 @@ TEST(DeclaredSize, CompressedDataTooSmallForTheHeaderIsRefusedWithoutInflating) 
   EXPECT_CONTAINS(read_error(mha), "claims.mha: dims 4096x4096x1024 of uint8 need 17179869184 bytes, but 2 bytes of zlib");
 }
 
-TEST(HostMemory, SizesAreSaidInUnitsAndAnImpossibleOneIsRefused) {
-  EXPECT_EQ(bytes_text(512), "512 bytes");
-  EXPECT_EQ(bytes_text(std::uint64_t(3) << 29), "1.5 GiB");
-  EXPECT_EQ(bytes_text(std::uint64_t(16) << 30), "16 GiB");
+TEST(HostMemory, AnImpossibleSizeIsRefusedInUnits) {
   EXPECT_GT(host_memory_available(), std::uint64_t(1) << 20);
-  EXPECT_CONTAINS(error_of([] { require_host_memory(std::uint64_t(1) << 62, "v.nrrd", "dims 1x1x1 of uint8"); }),
-                  "v.nrrd: dims 1x1x1 of uint8 need 4 EiB of host memory, more than the ");
+  EXPECT_CONTAINS(error_of([] { require_host_memory(std::uint64_t(1) << 50, "v.nrrd", "dims 1x1x1 of uint8"); }),
+                  "v.nrrd: dims 1x1x1 of uint8 need 1024 TiB of host memory, more than the ");
   EXPECT_NO_THROW(require_host_memory(1024, "v.nrrd", "dims 1x1x1 of uint8"));
 }
 
