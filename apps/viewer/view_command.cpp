@@ -6,6 +6,8 @@
 
 #include "commands.hpp"
 #include "image_files.hpp"
+#include "number_flags.hpp"
+#include "output_files.hpp"
 #include "preflight.hpp"
 #include "scene.hpp"
 #include "viewer/display_pixels.hpp"
@@ -45,6 +47,17 @@ Scene prepared_scene(const ViewOptions& options) {
   return scene;
 }
 
+// Which flag set a checked value, so that a message names it rather than the scene key.
+SettingNames setting_names(const ViewOptions& options) {
+  SettingNames names(options.scene);
+  if (options.width) names.set_by_flag("image.width", "--width");
+  if (options.height) names.set_by_flag("image.height", "--height");
+  if (options.step) names.set_by_flag("render.step", "--step");
+  if (options.eye_separation) names.set_by_flag("stereo.eye_separation", "--eye-separation");
+  if (options.convergence) names.set_by_flag("stereo.convergence", "--convergence");
+  return names;
+}
+
 void report(const viewer::FrameTimer& timer, const viewer::Presenter& presenter, const ViewOptions& options) {
   if (options.quiet || options.frames == 0) return;
   const VkExtent2D extent = presenter.extent();
@@ -56,7 +69,7 @@ void report(const viewer::FrameTimer& timer, const viewer::Presenter& presenter,
 // Everything that lives between the instance and the window: the surface, the presenting device,
 // the renderer and the loop. Returns once the loop is done; the screenshot is written before.
 void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& scene, const ViewOptions& options) {
-  preflight_scene(scene, SettingNames(options.scene), &instance, {options.devices, options.bricks_per_device});
+  preflight_scene(scene, setting_names(options), &instance, {options.devices, options.bricks_per_device});
   VolumeSequence sequence(scene);
   vk::Surface surface = window.create_surface(instance);
   vk::Device device(instance, 0, {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
@@ -69,8 +82,8 @@ void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& 
   report(timer, presenter, options);
   if (options.screenshot.empty()) return;
   const viewer::Screenshot& shot = presenter.screenshot();
-  write_png(viewer::decode_display_pixels(shot.pixels.data(), shot.order, shot.width, shot.height),
-            glm::dvec4(0.0), options.screenshot);
+  const Image image = viewer::decode_display_pixels(shot.pixels.data(), shot.order, shot.width, shot.height);
+  write_output_file(options.screenshot, [&](const std::filesystem::path& file) { write_png(image, glm::dvec4(0.0), file); });
   if (!options.quiet) std::cout << "wrote " << options.screenshot << "\n";
 }
 
@@ -78,6 +91,7 @@ int run_view(const ViewOptions& options) {
   Scene scene = prepared_scene(options);
   if (!options.screenshot.empty() && std::filesystem::path(options.screenshot).extension() != ".png")
     throw InputError("--screenshot " + options.screenshot + ": the screenshot is a PNG; use a .png name");
+  if (!options.screenshot.empty()) OutputSet::check_target("--screenshot", options.screenshot);
   viewer::Window window(scene.width, scene.height, "strata view");
   vk::Instance instance({.extensions = viewer::Window::required_instance_extensions()});
   view_in(window, instance, scene, options);
@@ -94,7 +108,7 @@ Command add_view_command(CLI::App& app) {
   sub->add_option("--width", options->width, "Window width in pixels")->check(CLI::Range(1, 16384));
   sub->add_option("--height", options->height, "Window height in pixels")->check(CLI::Range(1, 16384));
   sub->add_option("--step", options->step, "Distance between samples along a ray, world units")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   sub->add_option("--devices", options->devices, "Logical devices, as for strata render")->check(CLI::Range(1, 64));
   sub->add_option("--bricks-per-device", options->bricks_per_device, "Bricks of the kd-tree per device")
       ->check(CLI::Range(1, 512));
@@ -104,9 +118,9 @@ Command add_view_command(CLI::App& app) {
   sub->add_option("--stereo", options->stereo, "Start in this stereo mode (the S key cycles them)")
       ->check(CLI::IsMember({"mono", "side-by-side", "anaglyph"}));
   sub->add_option("--eye-separation", options->eye_separation, "Distance between the eyes, world units")
-      ->check(CLI::NonNegativeNumber);
+      ->check(finite_non_negative());
   sub->add_option("--convergence", options->convergence, "Distance to the zero-parallax plane")
-      ->check(CLI::PositiveNumber);
+      ->check(finite_positive());
   sub->add_flag("--orbit", options->orbit, "With --frames: turn the camera 2 degrees a frame (the benchmark)");
   sub->add_flag("--play", options->play, "Start playing a time-varying scene (one time step a frame; space pauses)");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
