@@ -15,9 +15,25 @@ expect_error() {
   expect_command_error "$name" 2 "$pattern" timeout "$seconds" "$strata" "$@"
 }
 # expect_limited_error NAME SECONDS KIB PATTERN ARGS...: the same under ulimit -v KIB (an address-space limit).
+# AddressSanitizer reserves terabytes of shadow address space at start, so a sanitizer build cannot run
+# under ulimit -v or -d at all; there ASan's own cap on one allocation stands in for the limit (an
+# attempt to allocate more aborts, exit 134), which still proves the refusal comes before the allocation.
+if ldd "$strata" 2>/dev/null | grep -q libasan; then sanitized=1; else sanitized=0; fi
 expect_limited_error() {
   local name="$1" seconds="$2" kib="$3" pattern="$4"; shift 4
-  expect_command_error "$name" 2 "$pattern" timeout "$seconds" bash -c "ulimit -v $kib; exec \"\$0\" \"\$@\"" "$strata" "$@"
+  if [ "$sanitized" = 1 ]; then
+    expect_command_error "$name" 2 "$pattern" timeout "$seconds" \
+      env ASAN_OPTIONS="${ASAN_OPTIONS:-}:max_allocation_size_mb=$((kib / 1024)):allocator_may_return_null=0" \
+      "$strata" "$@"
+  else
+    expect_command_error "$name" 2 "$pattern" timeout "$seconds" bash -c "ulimit -v $kib; exec \"\$0\" \"\$@\"" "$strata" "$@"
+  fi
+}
+# expect_rlimit_error: the same, for a check whose subject is the address-space limit itself (the message
+# reports it); it needs ulimit, so only the regular build of the same CI run can host it.
+expect_rlimit_error() {
+  if [ "$sanitized" = 1 ]; then echo "not under AddressSanitizer (needs ulimit -v): $1"; return; fi
+  expect_limited_error "$@"
 }
 small=(--width 8 --height 8 --quiet --out "$work/out.png")
 scene() {  # scene NAME JSON: writes $work/NAME.json
@@ -95,7 +111,7 @@ expect_limited_error "a 1 MB gzip file declaring 16 GiB is refused without alloc
   render --reference --scene "$work/claims.json" "${small[@]}"
 { nrrd_gzip_head "1024 1024 1024"; bomb; } >"$work/gig.nrrd"
 scene gig '{"volume": {"file": "gig.nrrd"}}'
-expect_limited_error "a plausible 1 GiB gzip volume over the host memory limit is refused before it is read" 10 1000000 \
+expect_rlimit_error "a plausible 1 GiB gzip volume over the host memory limit is refused before it is read" 10 1000000 \
   'gig\.nrrd: dims 1024x1024x1024 of uint8 need 1 GiB of host memory, more than the .* available' \
   render --reference --scene "$work/gig.json" "${small[@]}"
 { printf 'NRRD0004\ntype: uint8\ndimension: 3\nsizes: 2048 2048 4096\nencoding: raw\n\n'; head -c 1000000 /dev/zero; } \
@@ -105,9 +121,13 @@ expect_limited_error "a 1 MB raw file declaring 16 GiB is refused by its size wi
   4000000 'short\.nrrd: size 1000.* bytes, but a .*-byte header and dims 2048x2048x4096 of uint8 need' \
   render --reference --scene "$work/short.json" "${small[@]}"
 scene huge-generator '{"volume": {"generator": "marschner-lobb", "dims": [2048, 2048, 2048]}}'
-expect_limited_error "a generated volume over the host memory limit is refused before it is filled" 10 4000000 \
+expect_rlimit_error "a generated volume over the host memory limit is refused before it is filled" 10 4000000 \
   'huge-generator\.json: volume\.dims: 2048x2048x2048 voxels of uint8 need 8 GiB of host memory, more than' \
   render --reference --scene "$work/huge-generator.json" "${small[@]}"
+scene huger-generator '{"volume": {"generator": "marschner-lobb", "dims": [8192, 8192, 8192]}}'
+expect_limited_error "a generated volume over the 16 GiB volume limit is refused before it is filled" 10 4000000 \
+  'huger-generator\.json: volume\.dims: 8192x8192x8192 voxels of uint8 need 549755813888 bytes, more than the 16 GiB limit' \
+  render --reference --scene "$work/huger-generator.json" "${small[@]}"
 scene wide '{"volume": {"generator": "constant", "dims": [65536, 65536, 4]}}'
 expect_error "a generated volume beyond the 3D image limit is refused before it is filled" 20 \
   'wide\.json: volume\.dims: 65536x65536x4 voxels need bricks of at most [0-9]+ voxels a side .*, but the render has 1 ' \
