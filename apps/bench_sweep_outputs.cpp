@@ -1,7 +1,7 @@
 // strata bench sweep: results.csv, results.json and summary.md.
 #include <algorithm>
+#include <cmath>
 #include <fstream>
-#include <numeric>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -54,8 +54,10 @@ std::string setting_text(const SweepResults& results, const SceneResult& scene, 
 }  // namespace
 
 std::vector<std::size_t> pareto_front(const std::vector<Measurement>& measurements) {
-  std::vector<std::size_t> order(measurements.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
+  // A render whose error is not a number (a NaN image) is on no front, and NaN would break the sort.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < measurements.size(); ++i)
+    if (std::isfinite(measurements[i].linear.rmse)) order.push_back(i);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     const Measurement &x = measurements[a], &y = measurements[b];
     return x.frame_ms != y.frame_ms ? x.frame_ms < y.frame_ms : x.linear.rmse < y.linear.rmse;

@@ -16,9 +16,13 @@ const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff
 // Whole decades around the data, so every tick is a power of ten.
 struct LogAxis {
   double lo = 0, hi = 1;  // log10
+  // Values that are not finite (the error of a NaN image) are not plotted; without any, the axis keeps
+  // its one decade (fitting none made it 1e300 wide, and drawing its ticks never ended).
   void fit(const std::vector<double>& values) {
     double a = 1e300, b = -1e300;
-    for (double v : values) a = std::min(a, std::log10(std::max(v, 1e-12))), b = std::max(b, std::log10(std::max(v, 1e-12)));
+    for (double v : values)
+      if (std::isfinite(v)) a = std::min(a, std::log10(std::max(v, 1e-12))), b = std::max(b, std::log10(std::max(v, 1e-12)));
+    if (a > b) return;
     lo = std::floor(a);
     hi = std::max(lo + 1, std::ceil(b));
   }
@@ -53,9 +57,10 @@ void axes(std::ostream& svg, const LogAxis& x, const LogAxis& y) {
 void scene_series(std::ostream& svg, const SceneResult& s, const LogAxis& x, const LogAxis& y, const char* colour,
                   int index) {
   for (const Measurement& m : s.measurements)
-    svg << "<circle cx='" << x_of(x, m.linear.rmse) << "' cy='" << y_of(y, m.frame_ms) << "' r='3.5' fill='"
-        << colour << "'><title>" << s.name << ": step " << m.step / s.voxel << " voxel, ERT " << m.ert << ", "
-        << m.frame_ms << " ms, RMSE " << m.linear.rmse << "</title></circle>\n";
+    if (std::isfinite(m.linear.rmse))
+      svg << "<circle cx='" << x_of(x, m.linear.rmse) << "' cy='" << y_of(y, m.frame_ms) << "' r='3.5' fill='"
+          << colour << "'><title>" << s.name << ": step " << m.step / s.voxel << " voxel, ERT " << m.ert << ", "
+          << m.frame_ms << " ms, RMSE " << m.linear.rmse << "</title></circle>\n";
   svg << "<polyline fill='none' stroke='" << colour << "' stroke-width='1.5' points='";
   for (std::size_t i : pareto_front(s.measurements))
     svg << x_of(x, s.measurements[i].linear.rmse) << "," << y_of(y, s.measurements[i].frame_ms) << " ";

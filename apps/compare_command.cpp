@@ -1,10 +1,14 @@
 // strata compare: the difference between two EXR images (max abs, RMSE, PSNR on linear RGBA), for
-// scripts and tests; exits 1 when a tolerance is given and exceeded.
+// scripts and tests. Exits 1 when a pixel of either image is NaN or Inf (always: no tolerance passes
+// such an image), when --tolerance is exceeded, or when --min-difference is not reached.
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <optional>
+#include <string>
 
 #include "commands.hpp"
+#include "image_difference.hpp"
 #include "image_files.hpp"
 #include "scene.hpp"
 
@@ -13,25 +17,46 @@ namespace {
 
 struct CompareOptions {
   std::string a, b;
-  std::optional<double> tolerance;
+  std::optional<double> tolerance;       // max abs must be at most this
+  std::optional<double> min_difference;  // max abs must be at least this: a test that images differ
 };
 
+std::string number(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
+// A bound on max abs: a finite number >= 0 (NaN would pass or fail every pair alike).
+void check_bound(const std::optional<double>& bound, const char* flag) {
+  if (bound && !(std::isfinite(*bound) && *bound >= 0.0))
+    throw InputError(std::string(flag) + ": must be a finite number >= 0, got " + number(*bound));
+}
+
+// Says on stderr which image holds NaN or Inf, how much and where first; true if it does.
+bool report_non_finite(const Image& image, const std::string& path) {
+  NonFinitePixels bad = non_finite_pixels(image);
+  if (bad.count == 0) return false;
+  std::cerr << "strata compare: " << path << ": " << bad.count << " of " << image.pixels.size()
+            << " pixels are NaN or Inf (first at x " << bad.x << ", y " << bad.y << ")\n";
+  return true;
+}
+
 int run_compare(const CompareOptions& options) {
+  check_bound(options.tolerance, "--tolerance");
+  check_bound(options.min_difference, "--min-difference");
   Image a = read_exr(options.a).image, b = read_exr(options.b).image;
   if (a.width != b.width || a.height != b.height)
     throw InputError(options.b + ": " + std::to_string(b.width) + "x" + std::to_string(b.height) + ", but " +
                      options.a + " is " + std::to_string(a.width) + "x" + std::to_string(a.height));
-  double max_abs = 0.0, sum = 0.0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i)
-    for (int c = 0; c < 4; ++c) {
-      double e = double(a.pixels[i][c]) - double(b.pixels[i][c]);
-      max_abs = std::max(max_abs, std::abs(e));
-      sum += e * e;
-    }
-  double rmse = std::sqrt(sum / (4.0 * double(std::max<std::size_t>(1, a.pixels.size()))));
-  double psnr = rmse > 0 ? 20.0 * std::log10(1.0 / rmse) : INFINITY;
-  std::cout << "max_abs " << max_abs << " rmse " << rmse << " psnr_db " << psnr << "\n";
-  return options.tolerance && max_abs > *options.tolerance ? kExitFailure : 0;
+  ImageDifference d = image_difference(a, b);
+  std::cout << "max_abs " << d.max_abs << " rmse " << d.rmse << " psnr_db " << d.psnr_db() << "\n";
+  bool non_finite = report_non_finite(a, options.a);
+  non_finite = report_non_finite(b, options.b) || non_finite;
+  if (non_finite) return kExitFailure;
+  if (options.tolerance && !d.within(*options.tolerance)) return kExitFailure;
+  if (options.min_difference && !(d.max_abs >= *options.min_difference)) return kExitFailure;
+  return 0;
 }
 
 }  // namespace
@@ -42,6 +67,8 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("a", options->a, "First EXR")->required()->check(CLI::ExistingFile);
   sub->add_option("b", options->b, "Second EXR")->required()->check(CLI::ExistingFile);
   sub->add_option("--tolerance", options->tolerance, "Exit with 1 when max abs exceeds this");
+  sub->add_option("--min-difference", options->min_difference,
+                  "Exit with 1 unless max abs is at least this (to check that two images differ)");
   return {sub, [options] { return run_compare(*options); }};
 }
 

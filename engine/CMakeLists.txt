@@ -8,6 +8,7 @@ add_library(strata_engine STATIC
   camera.cpp
   coarse_cost_grid.cpp
   default_scene.cpp
+  image_difference.cpp
   image_files.cpp
   ray_cast_setup.cpp
   reference_renderer.cpp

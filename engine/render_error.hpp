@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "image.hpp"
+#include "image_difference.hpp"
 #include "partial_image.hpp"
 #include "transfer_function.hpp"
 
@@ -52,15 +53,12 @@ inline StepErrorEstimate estimate_step_error(const Image& full, const PartialIma
                                              int order = kStepErrorOrder) {
   const double factor = 1.0 / (1.0 - std::pow(2.0, -order));
   StepErrorEstimate estimate{half_step.rect};
-  double sum = 0.0;
+  DifferenceSum sum;  // a NaN in either render makes the estimate NaN, not 0
   for (int y = half_step.rect.y; y < half_step.rect.y + half_step.rect.height; ++y)
     for (int x = half_step.rect.x; x < half_step.rect.x + half_step.rect.width; ++x)
-      for (int c = 0; c < 4; ++c) {
-        double e = factor * (double(full.at(x, y)[c]) - double(half_step.at(x, y)[c]));
-        estimate.max_abs = std::max(estimate.max_abs, std::abs(e));
-        sum += e * e;
-      }
-  estimate.rmse = std::sqrt(sum / std::max(1.0, 4.0 * double(half_step.rect.area())));
+      for (int c = 0; c < 4; ++c) sum.add(factor * (double(full.at(x, y)[c]) - double(half_step.at(x, y)[c])));
+  estimate.rmse = sum.rmse();
+  estimate.max_abs = sum.max_abs();
   return estimate;
 }
 

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <string>
 
+#include "image_difference.hpp"
 #include "image_files.hpp"
 #include "scene.hpp"
 
@@ -26,6 +27,8 @@ int byte_of(const glm::vec4& pixel, int channel) {
 }
 
 int max_difference(const strata::Image& a, const Crop& crop, const strata::Image& b) {
+  // Bytes decode to finite values; this keeps the rule of every comparison should that ever change.
+  if (strata::non_finite_pixels(a).count > 0 || strata::non_finite_pixels(b).count > 0) return 256;
   if (crop.x + b.width > a.width || crop.y + b.height > a.height)
     throw std::invalid_argument("the region of the first image is outside it or not the second's size");
   int worst = 0;

@@ -18,7 +18,7 @@ class AnalyticBox : public testing::VulkanTest {
     CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
     Image image = caster.render(rays, scene.width, scene.height, scene.render);
     glm::dvec4 tf = scene.transfer_function.evaluate(0.5);
-    double worst = 0.0;
+    DifferenceSum worst;
     int covered = 0;
     for (int y = 0; y < scene.height; ++y)
       for (int x = 0; x < scene.width; ++x) {
@@ -27,10 +27,10 @@ class AnalyticBox : public testing::VulkanTest {
         covered += length > 0.0;
         double alpha = -std::expm1(-tf.w * length);
         glm::dvec4 expected(glm::dvec3(tf) * alpha, alpha);
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(double(image.at(x, y)[c]) - expected[c]));
+        for (int c = 0; c < 4; ++c) worst.add(double(image.at(x, y)[c]), expected[c]);
       }
     EXPECT_GT(covered, scene.width * scene.height / 10) << "the view should see the box";
-    return worst;
+    return worst.max_abs();
   }
 };
 

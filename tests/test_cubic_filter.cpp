@@ -129,7 +129,7 @@ TEST_F(CubicFilter, BricksEqualOneDeviceAndSkippingStaysBitIdentical) {
   RenderSettings no_skipping = scene.render;
   no_skipping.skipping = false;
   Image unskipped = caster.render(rays, scene.width, scene.height, no_skipping);
-  EXPECT_EQ(std::memcmp(single.pixels.data(), unskipped.pixels.data(), single.pixels.size() * sizeof(glm::vec4)), 0);
+  EXPECT_TRUE(bit_identical(single, unskipped));
   MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {4, 1, {}});
   MultiDeviceFrame frame = renderer.render(rays, scene.width, scene.height, scene.render);
   std::vector<const PartialImage*> ordered;

@@ -1,6 +1,7 @@
 // Direct-send compositing over InProcessHub ranks on threads, and the partial-image wire format.
 #include <gtest/gtest.h>
 
+#include "image_difference.hpp"
 #include "random_partials.hpp"
 
 #include <cstring>
@@ -35,7 +36,7 @@ void expect_bitwise_equal(const Image& a, const Image& b) {
   ASSERT_EQ(a.width, b.width);
   ASSERT_EQ(a.height, b.height);
   ASSERT_EQ(a.pixels.size(), b.pixels.size());
-  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)), 0);
+  EXPECT_TRUE(bit_identical(a, b));
 }
 
 struct Scenario {

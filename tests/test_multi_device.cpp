@@ -98,15 +98,12 @@ TEST_F(MultiDevice, AnalyticBoxHoldsWithFourDevices) {
   for (double step : {0.01, 0.3, 5.0}) {
     scene.render.step = step;
     Image image = composited(renderer, scene, volume);
-    double worst = 0.0;
-    for (int y = 0; y < scene.height; ++y)
-      for (int x = 0; x < scene.width; ++x) {
-        Ray ray = pixel_ray(rays, x, y, scene.width, scene.height);
-        double alpha = -std::expm1(-tf.w * testing::chord_length(ray.origin, ray.direction, volume.box_lo(),
-                                                                  volume.box_hi()));
-        glm::dvec4 expected(glm::dvec3(tf) * alpha, alpha);
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(double(image.at(x, y)[c]) - expected[c]));
-      }
+    double worst = testing::max_abs_error(image, [&](int x, int y) {
+      Ray ray = pixel_ray(rays, x, y, scene.width, scene.height);
+      double alpha = -std::expm1(-tf.w * testing::chord_length(ray.origin, ray.direction, volume.box_lo(),
+                                                                volume.box_hi()));
+      return glm::dvec4(glm::dvec3(tf) * alpha, alpha);
+    });
     EXPECT_LE(worst, 1e-4) << "step " << step;
   }
 }

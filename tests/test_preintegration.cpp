@@ -169,7 +169,7 @@ TEST_F(PreintegrationGpu, SkippingStaysBitIdentical) {
     FrameTimings with_timings, without_timings;
     Image with = caster.render(rays, scene.width, scene.height, scene.render, &with_timings);
     Image without = caster.render(rays, scene.width, scene.height, off, &without_timings);
-    EXPECT_EQ(std::memcmp(with.pixels.data(), without.pixels.data(), with.pixels.size() * sizeof(glm::vec4)), 0);
+    EXPECT_TRUE(bit_identical(with, without));
     EXPECT_LT(with_timings.samples, without_timings.samples);
   }
 }

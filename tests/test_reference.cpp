@@ -15,15 +15,11 @@ double worst_box_error(const Scene& scene, const Volume& volume) {
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   Image image = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height, scene.render);
   glm::dvec4 tf = scene.transfer_function.evaluate(0.5);
-  double worst = 0.0;
-  for (int y = 0; y < scene.height; ++y)
-    for (int x = 0; x < scene.width; ++x) {
-      Ray ray = pixel_ray(rays, x, y, scene.width, scene.height);
-      double alpha = -std::expm1(-tf.w * chord_length(ray.origin, ray.direction, volume.box_lo(), volume.box_hi()));
-      glm::dvec4 expected(glm::dvec3(tf) * alpha, alpha);
-      for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(double(image.at(x, y)[c]) - expected[c]));
-    }
-  return worst;
+  return testing::max_abs_error(image, [&](int x, int y) {
+    Ray ray = pixel_ray(rays, x, y, scene.width, scene.height);
+    double alpha = -std::expm1(-tf.w * chord_length(ray.origin, ray.direction, volume.box_lo(), volume.box_hi()));
+    return glm::dvec4(glm::dvec3(tf) * alpha, alpha);
+  });
 }
 
 TEST(ReferenceRenderer, ConstantBoxMatchesTheClosedFormForAnyStep) {

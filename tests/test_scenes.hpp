@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "image.hpp"
+#include "image_difference.hpp"
 #include "scene.hpp"
 
 namespace strata::testing {
@@ -41,22 +42,22 @@ inline Scene marschner_lobb_scene(int dims, int image_size) {
   return scene;
 }
 
-struct ImageDifference {
-  double max_abs = 0.0;
-  double rmse = 0.0;
-};
+// Every image comparison in the tests goes through image_difference.hpp: a NaN or Inf makes max_abs
+// and rmse NaN, so neither EXPECT_LT nor EXPECT_GT on them passes a garbage image.
+using strata::ImageDifference;
+inline ImageDifference compare(const Image& a, const Image& b) { return image_difference(a, b); }
 
-inline ImageDifference compare(const Image& a, const Image& b) {
-  ImageDifference d;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i)
-    for (int c = 0; c < 4; ++c) {
-      double e = double(a.pixels[i][c]) - double(b.pixels[i][c]);
-      d.max_abs = std::max(d.max_abs, std::abs(e));
-      sum += e * e;
+// The largest difference of every pixel of `image` from `expected(x, y)` (premultiplied RGBA, double),
+// NaN when a pixel is not finite.
+template <class Expected>
+double max_abs_error(const Image& image, Expected expected) {
+  DifferenceSum sum;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      glm::dvec4 want = expected(x, y);
+      for (int c = 0; c < 4; ++c) sum.add(double(image.at(x, y)[c]), want[c]);
     }
-  d.rmse = std::sqrt(sum / (4.0 * double(a.pixels.size())));
-  return d;
+  return sum.max_abs();
 }
 
 // The chord of a ray through [lo, hi], computed apart from the renderer's own intersection code.

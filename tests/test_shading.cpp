@@ -74,7 +74,7 @@ TEST_F(Shading, SkippingStaysBitIdentical) {
   off.skipping = false;
   Image with = caster.render(rays, scene.width, scene.height, scene.render);
   Image without = caster.render(rays, scene.width, scene.height, off);
-  EXPECT_EQ(std::memcmp(with.pixels.data(), without.pixels.data(), with.pixels.size() * sizeof(glm::vec4)), 0);
+  EXPECT_TRUE(bit_identical(with, without));
 }
 
 }  // namespace

@@ -16,8 +16,12 @@ namespace {
 
 using Skipping = testing::VulkanTest;
 
+// Bit for bit and finite (image_difference.hpp): two NaN images are equal bytes but no success.
 bool bit_identical(const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec4)) == 0;
+  Image x(int(a.size()), 1), y(int(b.size()), 1);
+  x.pixels = a;
+  y.pixels = b;
+  return strata::bit_identical(x, y);
 }
 
 RenderSettings with_skipping(RenderSettings settings, bool skipping) {

@@ -14,6 +14,7 @@
 
 #include "composite.hpp"
 #include "counting_communicator.hpp"
+#include "image_difference.hpp"
 #include "in_process_communicator.hpp"
 #include "run_length_codec.hpp"
 #include "strategy.hpp"
@@ -106,13 +107,6 @@ Run run_ranks(const CompositeStrategy& strategy, const RankSetup& s, int width, 
   return run;
 }
 
-float max_abs_difference(const Image& a, const Image& b) {
-  float worst = 0.0f;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i)
-    for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(a.pixels[i][c] - b.pixels[i][c]));
-  return worst;
-}
-
 struct Named {
   const char* name;
   CompositeStrategy strategy;
@@ -136,7 +130,7 @@ void expect_matches(const Case& c, unsigned seed) {
     Run run = run_ranks(n.strategy, s, c.width, c.height);
     ASSERT_EQ(run.images[0].width, c.width);
     ASSERT_EQ(run.images[0].height, c.height);
-    EXPECT_LE(max_abs_difference(run.images[0], s.expected), 1e-5f);
+    EXPECT_LE(image_difference(run.images[0], s.expected).max_abs, 1e-5);
     for (std::size_t r = 1; r < run.images.size(); ++r) EXPECT_TRUE(run.images[r].pixels.empty());
     for (int r : c.ranks_without_data) EXPECT_EQ(run.bytes[std::size_t(r)], 0u) << "rank " << r << " took part";
   }

@@ -18,7 +18,7 @@ JSON
 check "a files pattern plays every step" "$strata" render --scene "$work/files.json" --frames all --quiet \
   --out "$work/files/%04d.exr" --stats "$work/files_stats.json"
 for t in 5 6 7; do check "frame of step $t is written" test -s "$work/files/000$t.exr"; done
-check "steps differ" bash -c "! '$strata' compare '$work/files/0005.exr' '$work/files/0007.exr' --tolerance 1e-3"
+check "steps differ" "$strata" compare "$work/files/0005.exr" "$work/files/0007.exr" --min-difference 1e-3
 check "stats name the residency" grep -q '"residency": "cache"' "$work/files_stats.json"
 check "stats name the transfer queue" grep -q 'uploads on' "$work/files_stats.json"
 check "stats list the frames' steps" grep -q '"frame_steps"' "$work/files_stats.json"
