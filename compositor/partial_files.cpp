@@ -1,9 +1,11 @@
 #include "partial_files.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "composite.hpp"
+#include "image_difference.hpp"
 #include "image_files.hpp"
 #include "scene.hpp"
 
@@ -31,6 +33,7 @@ glm::vec<N, double> parse_numbers(const std::string& text, const std::string& wh
     while (at < end && *at == ' ') ++at;
     auto result = std::from_chars(at, end, v[i]);
     if (result.ec != std::errc()) throw std::invalid_argument(what + " needs " + std::to_string(N) + " numbers");
+    if (!std::isfinite(v[i])) throw std::invalid_argument(what + " holds a number that is not finite");
     at = result.ptr;
   }
   if (at != end) throw std::invalid_argument(what + " has extra text");
@@ -67,6 +70,10 @@ void write_partial_exr(const PartialImage& partial, const PartialMetadata& metad
 
 PartialFile read_partial_exr(const std::filesystem::path& path) {
   ExrImage exr = read_exr(path);
+  // Blending would carry a NaN into every pixel behind it; Strata never writes one (check_finite).
+  if (NonFinitePixels bad = non_finite_pixels(exr.image); bad.count > 0)
+    throw InputError(path.string() + ": " + std::to_string(bad.count) + " pixels are NaN or Inf (first at x " +
+                     std::to_string(bad.x) + ", y " + std::to_string(bad.y) + "), not a partial image Strata wrote");
   try {
     PartialFile file;
     PartialImage& partial = file.partial;

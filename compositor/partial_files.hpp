@@ -31,7 +31,8 @@ struct PartialFile {
 // image is an attribute. Numbers are written so they read back to the same double.
 void write_partial_exr(const PartialImage& partial, const PartialMetadata& metadata,
                        const std::filesystem::path& path);
-// Throws InputError naming the file when it is not a Strata partial or its attributes are broken.
+// Throws InputError naming the file when it is not a Strata partial, its attributes are broken or not
+// finite, or a pixel is NaN or Inf.
 PartialFile read_partial_exr(const std::filesystem::path& path);
 
 // Composites partial files front to back: checks they describe one image and one camera, orders

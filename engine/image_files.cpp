@@ -23,6 +23,7 @@
 #include <ImfStringAttribute.h>
 #include <png.h>
 
+#include "image_difference.hpp"
 #include "scene.hpp"
 
 namespace strata {
@@ -58,6 +59,18 @@ void require_valid_image(const Image& image, const std::filesystem::path& path) 
   if (image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
     throw std::invalid_argument(path_message(path, "image pixel count does not match its size"));
 }
+
+}  // namespace
+
+void check_finite(const Image& image, const std::filesystem::path& path) {
+  const NonFinitePixels bad = non_finite_pixels(image);
+  if (bad.count == 0) return;
+  throw std::runtime_error(path_message(path, "refusing to write an image with " + std::to_string(bad.count) +
+                                                  " NaN or Inf pixels (first at x " + std::to_string(bad.x) +
+                                                  ", y " + std::to_string(bad.y) + "): a renderer bug"));
+}
+
+namespace {
 
 // ---------------------------------------------------------------------------------------------- EXR
 
@@ -249,6 +262,7 @@ double srgb_decode(double encoded) {
 void write_exr(const Image& image, const std::filesystem::path& path,
                const std::map<std::string, std::string>& attributes) {
   require_valid_image(image, path);
+  check_finite(image, path);
   const Imf::Header header = exr_header(image, attributes, path);
   // Our own stream, because OutputFile writes the line offset table in its destructor and swallows
   // errors there; the stream's state after close() still tells.
@@ -282,6 +296,7 @@ ExrImage read_exr(const std::filesystem::path& path) {
 
 void write_png(const Image& image, glm::dvec4 background, const std::filesystem::path& path) {
   require_valid_image(image, path);
+  check_finite(image, path);
   std::vector<std::uint8_t> bytes = encode_png_pixels(image, background);
   std::vector<png_bytep> rows(std::size_t(image.height));
   for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = bytes.data() + y * std::size_t(image.width) * 4;

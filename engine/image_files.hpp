@@ -17,10 +17,16 @@ namespace strata {
 double srgb_encode(double linear);
 double srgb_decode(double encoded);
 
+// No image holding a NaN or Inf is ever written: every writer calls this first. Throws
+// std::runtime_error "<path>: refusing to write an image with <n> NaN or Inf pixels (first at x, y)",
+// since such pixels are a renderer bug rather than bad input.
+void check_finite(const Image& image, const std::filesystem::path& path);
+
 // Writes a scanline EXR with FLOAT channels R, G, B, A (premultiplied, as EXR defines it) and ZIP
 // compression. `attributes` become string attributes of the header (e.g. a partial image's brick
 // bounds). Throws std::invalid_argument for an empty or inconsistent image or an attribute name that
-// is empty or clashes with a standard one, and std::runtime_error naming the path if writing fails.
+// is empty or clashes with a standard one, and std::runtime_error naming the path if the image holds
+// a NaN or Inf (check_finite) or writing fails.
 void write_exr(const Image& image, const std::filesystem::path& path,
                const std::map<std::string, std::string>& attributes = {});
 
@@ -38,7 +44,7 @@ ExrImage read_exr(const std::filesystem::path& path);
 
 // Writes an 8-bit sRGB RGBA PNG: the premultiplied image composited over `background` (straight RGBA
 // in [0, 1]), un-premultiplied, clamped, sRGB encoded, rounded to nearest; alpha stays linear.
-// Throws std::runtime_error naming the path if writing fails.
+// Throws std::runtime_error naming the path if the image holds a NaN or Inf or writing fails.
 void write_png(const Image& image, glm::dvec4 background, const std::filesystem::path& path);
 
 // The bytes write_png stores, without the file: straight 8-bit sRGB RGBA over `background`, 4 per

@@ -11,6 +11,7 @@
 #include <ImfOutputFile.h>
 #include <ImfStandardAttributes.h>
 
+#include "image_files.hpp"
 #include "scene.hpp"
 
 namespace strata {
@@ -75,6 +76,8 @@ Image anaglyph_dubois(const Image& left, const Image& right) {
 
 void write_multiview_exr(const Image& left, const Image& right, const std::filesystem::path& path) {
   check_same_size(left, right);
+  check_finite(left, path);
+  check_finite(right, path);
   Imf::Header header(left.width, left.height);
   header.compression() = Imf::ZIP_COMPRESSION;
   Imf::addMultiView(header, Imf::StringVector{"left", "right"});

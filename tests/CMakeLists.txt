@@ -75,6 +75,16 @@ add_dependencies(strata_accuracy_command_tests strata)
 gtest_discover_tests(strata_accuracy_command_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 60)
 
+# NaN and Inf: every image comparison fails on them and no writer stores them (CPU), and `strata
+# compare`, `composite` and `bench sweep` given such images, end to end with validation on.
+add_executable(strata_numerics_tests test_finite_images.cpp test_numerics_commands.cpp)
+target_link_libraries(strata_numerics_tests PRIVATE strata_compositor strata_engine OpenEXR::OpenEXR GTest::gtest_main)
+target_compile_definitions(strata_numerics_tests PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>"
+                           STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(strata_numerics_tests strata)
+gtest_discover_tests(strata_numerics_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 120)
+
 # Time-varying volumes end to end: patterns of files, the blobs generator, residency modes, bad input.
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "image_difference.hpp"
 #include "image_files.hpp"
 #include "scene.hpp"
 
@@ -211,7 +212,7 @@ TEST(Srgb, CurveMatchesTheStandard) {
 
 TEST_F(ImageFilesTest, ExrRoundTripIsBitExactWithAttributes) {
   Image image = random_premultiplied(37, 23, 1);
-  image.at(0, 0) = glm::vec4(-0.0f, 1e-40f, 1e30f, std::numeric_limits<float>::infinity());
+  image.at(0, 0) = glm::vec4(-0.0f, 1e-40f, 1e30f, std::numeric_limits<float>::max());  // NaN, Inf: refused
   image.at(36, 22) = glm::vec4(-2.5f, 65505.0f, 1.0f / 3.0f, 1.0f);  // outside what half could keep
   const std::map<std::string, std::string> attributes = {
       {"strata:brick_min", "0 0 0"}, {"strata:brick_max", "64 64 32"}, {"empty", ""}};
@@ -221,7 +222,7 @@ TEST_F(ImageFilesTest, ExrRoundTripIsBitExactWithAttributes) {
   ASSERT_EQ(read.image.width, 37);
   ASSERT_EQ(read.image.height, 23);
   ASSERT_EQ(read.image.pixels.size(), image.pixels.size());
-  EXPECT_EQ(std::memcmp(read.image.pixels.data(), image.pixels.data(), image.pixels.size() * sizeof(glm::vec4)), 0);
+  EXPECT_TRUE(bit_identical(read.image, image));
   EXPECT_EQ(read.attributes, attributes);
 }
 
@@ -309,7 +310,7 @@ TEST_F(ImageFilesTest, PngKnownValues) {
   image.at(1, 0) = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
   image.at(2, 0) = glm::vec4(1.0f, 1.0f, 1.0f, 1.0f);
   image.at(3, 0) = glm::vec4(0.25f, 0.0f, 0.5f, 0.5f);  // straight 0.5, 0, 1 at alpha 0.5
-  image.at(4, 0) = glm::vec4(2.0f, -1.0f, std::nanf(""), 1.0f);  // clamped; NaN gives 0
+  image.at(4, 0) = glm::vec4(2.0f, -1.0f, -0.0f, 1.0f);  // clamped (NaN is refused: test_finite_images.cpp)
   write_png(image, glm::dvec4(0.0), file("a.png"));
 
   const RawPng raw = read_raw_png(file("a.png"));
