@@ -13,9 +13,9 @@ std::string describe(std::size_t point, const std::string& reason) {
   return "transfer function point " + std::to_string(point) + ": " + reason;
 }
 
+// %g style: short, so a range error never prints 300 digits.
 std::string number(double x) {
   std::ostringstream out;
-  out.precision(17);
   out << x;
   return out.str();
 }
@@ -28,9 +28,14 @@ void check_point(const ControlPoint& p, std::size_t i) {
     if (!std::isfinite(p.color[c])) throw TransferFunctionError(i, "colour is not finite");
     if (p.color[c] < 0.0)
       throw TransferFunctionError(i, "colour must be >= 0, got " + number(p.color[c]));
+    if (p.color[c] > kMaxColor)
+      throw TransferFunctionError(i, "colour " + number(p.color[c]) + " exceeds " + number(kMaxColor) +
+                                         " (the radiance must stay finite in float)");
   }
   if (!std::isfinite(p.sigma)) throw TransferFunctionError(i, "sigma is not finite");
   if (p.sigma < 0.0) throw TransferFunctionError(i, "sigma must be >= 0, got " + number(p.sigma));
+  if (p.sigma > kMaxSigma)
+    throw TransferFunctionError(i, "sigma " + number(p.sigma) + " exceeds " + number(kMaxSigma) + ", the largest float");
 }
 
 glm::dvec4 as_vec4(const ControlPoint& p) { return glm::dvec4(p.color, p.sigma); }

@@ -2,6 +2,7 @@
 // The transfer function: a normalized scalar v in [0, 1] maps to an emission colour (linear RGB) and an
 // extinction coefficient sigma per world unit, piecewise linear between control points.
 #include <cstddef>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,16 +25,26 @@ class TransferFunctionError : public std::invalid_argument {
   std::string reason_;
 };
 
+// What the renderer can hold, checked once here for every transfer function (scene, viewer, tests).
+// The GPU's table is float, and the optical model (shaders/optics.h) saturates at any sigma a float
+// holds, so that is the bound on sigma. A ray's radiance is a sum of emission times weights that sum
+// to at most 1, and shading multiplies a colour by at most ambient + diffuse and adds specular (each
+// at most 1e3, docs/scene.md): colours up to 1e30 keep every emission, table entry and radiance far
+// inside float, with room for the sums' rounding.
+inline constexpr double kMaxSigma = std::numeric_limits<float>::max();
+inline constexpr double kMaxColor = 1e30;
+
 struct ControlPoint {
   double value = 0.0;       // v, strictly increasing across points
-  glm::dvec3 color{0.0};    // emission, linear RGB, each >= 0
-  double sigma = 0.0;       // extinction per world unit, >= 0
+  glm::dvec3 color{0.0};    // emission, linear RGB, each in [0, kMaxColor]
+  double sigma = 0.0;       // extinction per world unit, in [0, kMaxSigma]
 };
 
 class TransferFunction {
  public:
   // Throws TransferFunctionError (a std::invalid_argument) if points are empty, values are not
-  // strictly increasing or outside [0, 1], or a colour or sigma is negative or not finite.
+  // strictly increasing or outside [0, 1], or a colour or sigma is negative, not finite or above
+  // kMaxColor or kMaxSigma.
   explicit TransferFunction(std::vector<ControlPoint> points);
 
   // (r, g, b, sigma) at v; constant beyond the first and last points (clamp, as the GPU table does).

@@ -1,7 +1,13 @@
 #include "volume.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
+
+#include "scene.hpp"
+#include "volume_files/volume_file.hpp"
 
 namespace strata {
 
@@ -13,6 +19,20 @@ T load(const std::vector<std::byte>& data, std::size_t index) {
   T value;
   std::memcpy(&value, data.data() + index * sizeof(T), sizeof(T));
   return value;
+}
+
+// The GPU maps a texel x to x * scale + offset in float: a number float cannot hold there (a range
+// narrower than 3e-39 gives an infinite scale, and x * inf - inf is NaN in every sample; one wider
+// than 8e37 a scale that flushes to 0) gives NaN or a constant image.
+bool normal_float(double x) {
+  return x == 0.0 || (std::abs(x) >= double(std::numeric_limits<float>::min()) &&
+                      std::abs(x) <= double(std::numeric_limits<float>::max()));
+}
+
+std::string range_text(glm::dvec2 range) {
+  char text[64];
+  std::snprintf(text, sizeof text, "[%g, %g]", range.x, range.y);
+  return text;
 }
 
 }  // namespace
@@ -71,7 +91,15 @@ double Volume::normalized(std::size_t index) const {
 glm::dvec2 Volume::texture_value_scale_offset() const {
   if (type != VoxelType::float32) return {1.0, 0.0};
   double width = value_range.y - value_range.x;
-  return {1.0 / width, -value_range.x / width};
+  glm::dvec2 map(1.0 / width, -value_range.x / width);
+  if (!(width > 0.0) || !normal_float(map.x) || !normal_float(map.y)) {
+    char numbers[96];
+    std::snprintf(numbers, sizeof numbers, "%g, offset %g", map.x, map.y);
+    throw InputError((file_info ? file_info->file.string() + ": " : std::string()) + "value range " +
+                     range_text(value_range) + " cannot be mapped to [0, 1] in float (scale " + numbers +
+                     "): give a range whose width and offset a float can hold");
+  }
+  return map;
 }
 
 }  // namespace strata

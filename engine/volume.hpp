@@ -59,7 +59,9 @@ struct Volume {
   // The normalized value v of voxel (x, y, z), as the transfer function sees it.
   double normalized(std::size_t x, std::size_t y, std::size_t z) const;
   double normalized(std::size_t index) const;  // by position in `data`
-  // The affine map from the value a GPU texture returns (UNORM in [0, 1], or the raw float) to v.
+  // The affine map from the value a GPU texture returns (UNORM in [0, 1], or the raw float) to v,
+  // (scale, offset). Throws InputError (naming the file, if any) when value_range is empty or its
+  // scale or offset is beyond what a float holds: the GPU maps in float.
   glm::dvec2 texture_value_scale_offset() const;
 };
 

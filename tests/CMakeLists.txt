@@ -85,6 +85,10 @@ add_dependencies(strata_numerics_tests strata)
 gtest_discover_tests(strata_numerics_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 120)
 
+# The numbers a scene hands the renderer, end to end: out-of-range values refused, the largest renders.
+add_test(NAME numerics_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/numerics_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(numerics_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
+
 # Time-varying volumes end to end: patterns of files, the blobs generator, residency modes, bad input.
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)

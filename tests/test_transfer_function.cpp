@@ -90,6 +90,21 @@ TEST(TransferFunction, RejectsInvalidPoints) {
   expect_rejected({{0.0, {}, inf}}, 0, "finite");
 }
 
+// Regression: sigma 1e100 and colour 1e308 are finite doubles, passed, and gave NaN pixels on the GPU
+// (Inf in the reference). What a float cannot hold, or what would overflow the radiance, is refused
+// with the number in %g form.
+TEST(TransferFunction, RejectsValuesAFloatRendererCannotHold) {
+  expect_rejected({{0.0, {}, 0.0}, {1.0, {1.0, 1.0, 1.0}, 1e100}}, 1, "sigma 1e+100 exceeds 3.40282e+38");
+  expect_rejected({{0.0, {}, 3.5e38}}, 0, "sigma 3.5e+38 exceeds");
+  expect_rejected({{0.0, {1e308, 0.0, 0.0}, 1.0}}, 0, "colour 1e+308 exceeds 1e+30");
+  expect_rejected({{0.0, {0.0, 0.0, 2e30}, 1.0}}, 0, "colour 2e+30 exceeds");
+  expect_rejected({{0.0, {}, 0.0}, {0.1234567890123, {}, 0.0}, {0.1, {}, 0.0}}, 2, "0.1 follows 0.123457");
+  // The largest values accepted.
+  TransferFunction largest({{0.0, glm::dvec3(kMaxColor), kMaxSigma}, {1.0, glm::dvec3(kMaxColor), kMaxSigma}});
+  for (const glm::vec4& texel : largest.table(16))
+    for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isfinite(texel[c]));
+}
+
 TEST(TransferFunction, ErrorsAreInvalidArgument) {
   EXPECT_THROW(TransferFunction({}), std::invalid_argument);
 }
