@@ -11,6 +11,9 @@ namespace strata {
 namespace {
 
 constexpr double kUnbounded = 3.0e38;  // a float-representable "infinity" for open brick faces
+// Where shade_blinn_phong clamps a gradient anyway (shading.h): a float volume with a tiny range would
+// otherwise need a scale beyond float.
+constexpr double kMaxGradientScale = 1e30;
 
 glm::vec4 v4(glm::dvec3 v, double w = 0.0) { return glm::vec4(glm::dvec4(v, w)); }
 
@@ -40,9 +43,11 @@ double termination_depth(double ert_transmittance) {
   return ert_transmittance > 0.0 ? -std::log(ert_transmittance) : kUnbounded;
 }
 
-double shading_epsilon2(const Volume& volume) {
-  double epsilon = 1e-3 / std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z});
-  return epsilon * epsilon;
+glm::dvec3 shading_gradient_scale(const Volume& volume) {
+  double finest = std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z});
+  glm::dvec3 scale = finest / (2e-3 * volume.spacing);  // 1 / (2 spacing epsilon), epsilon = 1e-3 / finest
+  // The GPU scales raw texel differences by value_scale times this; capped so that stays a float.
+  return glm::min(scale, glm::dvec3(kMaxGradientScale / volume.texture_value_scale_offset().x));
 }
 
 BrickRegion whole_volume_region(const Volume& volume) {
@@ -104,8 +109,8 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   p.cells = glm::vec4(glm::max(cells, glm::ivec3(1)), 0.0f);
   p.lighting = glm::vec4(glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
                                     settings.lighting.shininess));
-  p.gradient_delta = v4(1.0 / glm::dvec3(resident), shading_epsilon2(volume));
-  p.gradient_scale = v4(value_map.x / (2.0 * volume.spacing));
+  p.gradient_delta = v4(1.0 / glm::dvec3(resident));
+  p.gradient_scale = v4(value_map.x * shading_gradient_scale(volume));  // the texture holds raw values
   p.preintegration = glm::vec4(float(kPreintegrationTableSize - 1), 0.0f, 0.0f, 0.0f);
   p.cell_from_world = v4(glm::dvec3(resident) / (double(STRATA_MACRO_CELL_SIZE) * (resident_hi - resident_lo)));
   return p;

@@ -45,9 +45,13 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region,
                                            std::span<const CameraRays> eyes, int width, int height,
                                            std::span<const Rect> footprints, const RenderSettings& settings);
-// epsilon^2 of shade_blinn_phong (shading.h): a gradient of 1e-3 normalized value per voxel of the
-// finest spacing, far above float noise in flat regions and far below any surface worth shading.
-double shading_epsilon2(const Volume& volume);
+// What turns differences of normalized values one voxel either side into the gradient that
+// shade_blinn_phong takes (shading.h): value per world unit, divided by epsilon = 1e-3 normalized
+// value per voxel of the finest spacing; per axis, finest / (2e-3 spacing). In those units the
+// gradient's size no longer depends on the spacing, so no spacing overflows or underflows it in float.
+// Capped at 1e30 / value scale, so the GPU's scale of raw texel differences is a float; where the cap
+// applies the gradient is beyond shade_blinn_phong's clamp anyway.
+glm::dvec3 shading_gradient_scale(const Volume& volume);
 // Early-termination depth -ln(T) for a transmittance threshold; 0 disables termination.
 double termination_depth(double ert_transmittance);
 

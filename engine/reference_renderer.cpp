@@ -96,7 +96,7 @@ struct RayMarcher {
   int max_samples;
   bool shading;
   glm::dvec4 lighting;
-  double epsilon2;
+  glm::dvec3 gradient_scale;  // shading_gradient_scale: texel differences to the gradient shading.h takes
   bool preintegration;
   Filter filter;
 
@@ -110,14 +110,14 @@ struct RayMarcher {
       forward[a] = grid.filtered(g + h, filter);
       backward[a] = grid.filtered(g - h, filter);
     }
-    glm::dvec3 gradient = shared::central_difference(forward, backward, 1.0 / (2.0 * spacing));
-    return shared::shade_blinn_phong(color, gradient, direction, lighting, epsilon2);
+    glm::dvec3 gradient = shared::central_difference(forward, backward, gradient_scale);
+    return shared::shade_blinn_phong(color, gradient, direction, lighting);
   }
 
   glm::dvec4 march(const Ray& ray, uint64_t& samples) const {
     double t_enter, t_exit;
     if (!shared::intersect_box(ray.origin, ray.direction, lo, hi, t_enter, t_exit)) return glm::dvec4(0.0);
-    glm::dvec3 radiance(0.0);
+    glm::dvec3 radiance(0.0), radiance_error(0.0);
     double depth = 0.0;
     double depth_error = 0.0;
     double transmittance = 1.0;
@@ -133,12 +133,12 @@ struct RayMarcher {
         front = grid.filtered((ray.origin + segment.x * ray.direction - lo) / spacing - 0.5, filter);
       glm::dvec4 optical = preintegration ? strata::preintegrated(tf, front, value) : tf.evaluate(value);
       front = value;
-      shared::accumulate_segment(radiance, depth, depth_error, transmittance,
+      shared::accumulate_segment(radiance, radiance_error, depth, depth_error, transmittance,
                                  emission(glm::dvec3(optical), g, ray.direction), optical.w, segment.y - segment.x);
       ++samples;
       if (segment.y >= t_exit || shared::ray_terminated(depth, stop_depth)) break;
     }
-    return glm::dvec4(radiance, shared::step_alpha(depth));
+    return glm::dvec4(shared::total_radiance(radiance, radiance_error), shared::step_alpha(depth));
   }
 };
 
@@ -152,7 +152,7 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
                         termination_depth(settings.ert_transmittance), max_samples, settings.shading,
                         glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
                                    settings.lighting.shininess),
-                        shading_epsilon2(volume), settings.preintegration, settings.filter};
+                        shading_gradient_scale(volume), settings.preintegration, settings.filter};
   Image image(width, height);
   std::atomic<int> next_row{0};
   std::atomic<uint64_t> samples{0};

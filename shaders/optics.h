@@ -35,6 +35,32 @@ STRATA_FN REAL step_alpha(REAL tau) {
   return REAL(1) - exp(-tau);
 }
 
+// The largest float, written out because GLSL has no FLT_MAX.
+#define STRATA_FLOAT_MAX 3.402823466e38
+
+// The most optical depth one segment adds. Beyond about 104 exp(-tau) is 0 in float (745 in double)
+// and alpha is 1, so the clamp changes no transmittance, weight, alpha or termination test (a
+// termination depth -ln(T) is below 745 for any T > 0); what it does is keep the depth finite: a
+// float sigma times a long segment can overflow to +inf, and then the compensated sum's
+// (sum - depth) - corrected is inf - inf = NaN, in every later sample and the pixel. Summed over the
+// at most 2^24 samples of a ray (optics.md) the depth stays below 2e11.
+#define STRATA_MAX_SEGMENT_DEPTH 1.0e4
+
+// Adds `term` to the compensated sum (sum, error), whose value is sum + error. Each addition's rounding
+// error is recovered exactly by Fast2Sum, (sum - total) + term, and carried in `error`, so 1e5
+// additions lose what about two do instead of up to 1e5 half-ulps of the running sum. This is
+// Neumaier's variant of Kahan's summation without its ordering of the operands: exact while the sum
+// is at least the term; where a term exceeds the sum (a ray's first samples, a dense sample behind
+// thin fog) the sum at least doubles, so those lapses add up to about one ulp of the final sum. Unlike
+// Kahan's form, a term of 0 leaves sum and error unchanged bit for bit (sum + 0 is sum, and the
+// recovered error is (sum - sum) + 0), so a sample that adds nothing needs no update at all.
+STRATA_FN void add_compensated(INOUT(REAL3) sum, INOUT(REAL3) error, REAL3 term) {
+  PRECISE REAL3 total = sum + term;
+  PRECISE REAL3 lost = (sum - total) + term;
+  error += lost;
+  sum = total;
+}
+
 // The ray's state is its premultiplied radiance, the optical depth tau accumulated so far, and the
 // transmittance exp(-tau). The depth is a sum, never a running product of (1 - alpha): a product of
 // 1e5 factors 1 - 1e-7 in float is off by 20% (each factor rounds by up to half an ulp of 1). The sum
@@ -43,9 +69,19 @@ STRATA_FN REAL step_alpha(REAL tau) {
 // within 1e-7. The transmittance is recomputed from the depth, one exp per step.
 // A step's weight T_before * alpha is T_before - T_after, which cancels badly when alpha is small;
 // there the series of step_alpha takes over.
-STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL) optical_depth, INOUT(REAL) depth_error,
-                                  INOUT(REAL) transmittance, REAL3 emission, REAL sigma, REAL length) {
-  PRECISE REAL tau = sigma * length;
+// The radiance is a compensated sum (radiance + radiance_error, add_compensated) for the same reason
+// as the depth: plain, thin fog's colour drifted by up to 1e-3 relative while its alpha was exact.
+// Each term's own error, from the weight, is a few float ulps and does not grow with the step count,
+// so with the sum compensated a homogeneous medium's colour is as exact as its alpha (1e-7 relative
+// over 1e5 steps). Dividing by alpha (a running mean colour) would also keep a homogeneous medium
+// exact, but costs a division a sample and needs alpha accurate at tiny depths; the compensated sum
+// costs three additions a channel and fixes any medium (docs/optics.md, "One step").
+// Sigma and the step's depth are clamped (STRATA_FLOAT_MAX, STRATA_MAX_SEGMENT_DEPTH) so any sigma
+// a float holds, even one a table's interpolation rounds past the largest float, saturates.
+STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL3) radiance_error, INOUT(REAL) optical_depth,
+                                  INOUT(REAL) depth_error, INOUT(REAL) transmittance, REAL3 emission, REAL sigma,
+                                  REAL length) {
+  PRECISE REAL tau = min(min(sigma, REAL(STRATA_FLOAT_MAX)) * length, REAL(STRATA_MAX_SEGMENT_DEPTH));
   PRECISE REAL corrected = tau - depth_error;
   PRECISE REAL sum = optical_depth + corrected;
   depth_error = (sum - optical_depth) - corrected;
@@ -54,13 +90,16 @@ STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL) optical_dep
   // small_step_alpha, not step_alpha: SIMD lanes run both sides of step_alpha's branch, and its exp
   // there would be a second one a sample.
   REAL weight = tau < REAL(STRATA_ALPHA_SERIES_LIMIT) ? transmittance * small_step_alpha(tau) : transmittance - after;
-  radiance += emission * weight;
+  add_compensated(radiance, radiance_error, emission * weight);
   transmittance = after;
 }
 
+// The premultiplied radiance a ray has gathered: the value of its compensated sum.
+STRATA_FN REAL3 total_radiance(REAL3 radiance, REAL3 radiance_error) { return radiance + radiance_error; }
+
 // accumulate_segment of a segment with sigma 0, less what it leaves unchanged: the radiance gains
-// exactly zero, and the transmittance is exp(-optical_depth) again, which the caller recomputes once
-// after several of these. The depth still moves: the compensated sum folds its carried error in.
+// exactly zero (add_compensated of 0 changes neither part of the sum), and the transmittance is
+// exp(-optical_depth) again, which the caller recomputes once after several of these. The depth still moves: the compensated sum folds its carried error in.
 STRATA_FN void accumulate_empty_segment(INOUT(REAL) optical_depth, INOUT(REAL) depth_error) {
   PRECISE REAL corrected = REAL(0) - depth_error;
   PRECISE REAL sum = optical_depth + corrected;

@@ -95,6 +95,7 @@ bool owned(vec3 p) {
 // One ray's march in progress.
 struct March {
   vec3 radiance;
+  vec3 radiance_error;  // the compensated sum's carried error (optics.h, add_compensated)
   float depth;
   float depth_error;
   float transmittance;
@@ -122,8 +123,8 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
   m.front = value;
   // A sample of sigma 0 adds nothing, shaded or not: its six gradient fetches are skipped.
   if (kShading && optical.a > 0.0)
-    optical.rgb = shade_blinn_phong(optical.rgb, gradient_at(u), d, params.lighting, params.gradient_delta.w);
-  accumulate_segment(m.radiance, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
+    optical.rgb = shade_blinn_phong(optical.rgb, gradient_at(u), d, params.lighting);
+  accumulate_segment(m.radiance, m.radiance_error, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
                      mine ? segment_end - m.segment_start : 0.0);
   m.samples += mine ? 1u : 0u;
   m.segment_start = segment_end;
@@ -165,7 +166,8 @@ float empty_run(March m, Ray ray) {
 // chain collapses to one clamp), and the depth gets the zero-depth updates the samples would make.
 // Those are not no-ops while the compensated sum carries an error term, but they reach a fixed point
 // within two updates (the first leaves the exact rounding error of the sum, which the second cannot
-// change by more than one tie), so four updates are as good as n; test_optics.cpp checks this.
+// change by more than one tie), so four updates are as good as n; test_optics.cpp checks this. The
+// compensated radiance sum needs none: adding 0 changes neither of its parts (optics.h).
 // Returns false once the ray is done.
 bool skip_samples(inout March m, vec3 o, vec3 d, float n, float t_exit, float k_last) {
   m.segment_start = clamp(lattice_segment_end(m.k + n - 1.0, params.lattice.x), m.segment_start, t_exit);
@@ -201,7 +203,7 @@ bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
   ray.k_last = min(lattice_index_of(ray.t_exit, step), lattice_index_of(march_exit, step) + 1.0);
   float start = lattice_segment(k, k_first, step, ray.t_enter, ray.t_exit).x;
   float front = kPreintegration ? value_at(texture_coordinate(ray.o + start * ray.d)) : 0.0;
-  m = March(vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
+  m = March(vec3(0.0), vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
   return true;
 }
 
@@ -234,7 +236,7 @@ vec4 cast_ray(uint eye, ivec2 pixel, inout uint samples) {
   for (int trip = 0; trip < STRATA_MAX_MARCH_ITERATIONS; ++trip)
     if (!march_trip(m, ray)) break;
   samples += m.samples;
-  return vec4(m.radiance, step_alpha(m.depth));
+  return vec4(total_radiance(m.radiance, m.radiance_error), step_alpha(m.depth));
 }
 
 void main() {

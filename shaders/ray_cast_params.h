@@ -50,8 +50,8 @@ struct RayCastParams {
   vec4 cells;         // xyz: macro cells per axis of the resident box (empty-space skipping)
   vec4 cell_from_world;  // xyz: macro-cell coordinate = (p - texture_lo) * this
   vec4 lighting;      // shading: x ambient, y diffuse, z specular, w shininess (shading.h)
-  vec4 gradient_delta;   // xyz: one voxel in texture coordinates per axis; w: epsilon^2 of shading.h
-  vec4 gradient_scale;   // xyz: value scale / (2 spacing): texel differences to value per world unit
+  vec4 gradient_delta;   // xyz: one voxel in texture coordinates per axis
+  vec4 gradient_scale;   // xyz: texel differences to the gradient in units of epsilon (shading.h)
   vec4 preintegration;   // x: n - 1 for the n x n pre-integrated table
 };
 

@@ -52,12 +52,7 @@ Image reference_image(const Volume& volume, const Scene& scene) {
                           scene.width, scene.height, scene.render);
 }
 
-bool all_finite(const Image& image) {
-  for (const glm::vec4& p : image.pixels)
-    for (int c = 0; c < 4; ++c)
-      if (!std::isfinite(p[c])) return false;
-  return true;
-}
+bool all_finite(const Image& image) { return non_finite_pixels(image).count == 0; }
 
 // An orthographic camera looking along +y from y = -4: every ray enters the [-1, 1] box at t = 3, so
 // a step dividing 3 puts a lattice point on the entry face.
@@ -92,10 +87,11 @@ TEST_F(HardCases, ExtinctionOfAThousandPerStepSaturatesInTheFirstSample) {
 }
 
 TEST(HardCasesCpu, ThousandsOfSaturatedStepsStayFiniteWithoutTermination) {
-  glm::vec3 radiance(0.0f);
+  glm::vec3 radiance(0.0f), radiance_error(0.0f);
   float depth = 0.0f, error = 0.0f, transmittance = 1.0f;
   for (int i = 0; i < 10000; ++i)
-    shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(0.3f, 0.6f, 0.9f), 1e4f, 0.1f);
+    shared::accumulate_segment(radiance, radiance_error, depth, error, transmittance, glm::vec3(0.3f, 0.6f, 0.9f),
+                               1e4f, 0.1f);
   EXPECT_TRUE(std::isfinite(depth) && std::isfinite(error));
   EXPECT_EQ(transmittance, 0.0f);
   EXPECT_NEAR(radiance.b, 0.9f, 1e-7f);
@@ -134,14 +130,11 @@ TEST_F(HardCases, OneVoxelVolumeMatchesTheClosedForm) {
   CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   Image image = gpu_image(volume, scene);
   ASSERT_TRUE(all_finite(image));
-  double worst = 0.0;
-  for (int y = 0; y < scene.height; ++y)
-    for (int x = 0; x < scene.width; ++x) {
-      Ray ray = pixel_ray(rays, x, y, scene.width, scene.height);
-      double alpha = -std::expm1(-1.5 * testing::chord_length(ray.origin, ray.direction, volume.box_lo(), volume.box_hi()));
-      glm::dvec4 expected(glm::dvec3(0.7, 0.2, 0.9) * alpha, alpha);
-      for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(image.at(x, y)[c] - expected[c]));
-    }
+  double worst = testing::max_abs_error(image, [&](int x, int y) {
+    Ray ray = pixel_ray(rays, x, y, scene.width, scene.height);
+    double alpha = -std::expm1(-1.5 * testing::chord_length(ray.origin, ray.direction, volume.box_lo(), volume.box_hi()));
+    return glm::dvec4(glm::dvec3(0.7, 0.2, 0.9) * alpha, alpha);
+  });
   EXPECT_LE(worst, 1e-4);
 }
 
@@ -173,14 +166,14 @@ TEST_F(HardCases, AnisotropicSpacing) {
   EXPECT_EQ(volume.box_hi(), glm::dvec3(1.0));
   CameraRays rays = camera_rays(box.camera, box.width, box.height);
   Image image = gpu_image(volume, box);
-  double worst = 0.0;
+  DifferenceSum worst;
   for (int y = 0; y < box.height; ++y)
     for (int x = 0; x < box.width; ++x) {
       Ray ray = pixel_ray(rays, x, y, box.width, box.height);
       double alpha = -std::expm1(-1.3 * testing::chord_length(ray.origin, ray.direction, volume.box_lo(), volume.box_hi()));
-      worst = std::max(worst, std::abs(image.at(x, y).a - alpha));
+      worst.add(double(image.at(x, y).a), alpha);
     }
-  EXPECT_LE(worst, 1e-4);
+  EXPECT_LE(worst.max_abs(), 1e-4);
 
   Scene ml = testing::marschner_lobb_scene(32, 48);
   ml.volume.dims = {48, 24, 12};
@@ -233,13 +226,14 @@ TEST_F(HardCases, RaysInsideABrickFaceCompositeToTheSingleDeviceImage) {
     ordered.push_back(&frame.partials[std::size_t(brick)]);
   Image bricks = composite_front_to_back(ordered, scene.width, scene.height);
   Image single = gpu_image(volume, scene), reference = reference_image(volume, scene);
-  double column_alpha = 0.0, worst = 0.0;
+  double column_alpha = 0.0;
+  DifferenceSum worst;
   for (int y = 0; y < scene.height; ++y) {
     column_alpha = std::max(column_alpha, double(single.at(16, y).a));
-    for (int c = 0; c < 4; ++c) worst = std::max(worst, double(std::abs(bricks.at(16, y)[c] - reference.at(16, y)[c])));
+    for (int c = 0; c < 4; ++c) worst.add(double(bricks.at(16, y)[c]), double(reference.at(16, y)[c]));
   }
   EXPECT_GT(column_alpha, 0.05) << "the in-plane column must see the volume";
-  EXPECT_LT(worst, 2e-4);
+  EXPECT_LT(worst.max_abs(), 2e-4);
   EXPECT_LE(compare(bricks, single).max_abs, 1e-5);
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -39,46 +40,123 @@ TEST(StepAlpha, EdgeValues) {
   EXPECT_NEAR(shared::step_alpha(std::nextafter(limit, 0.0f)), shared::step_alpha(limit), 2e-7f);
 }
 
+// A ray's optical state as the shader and the reference carry it, in float or double.
+template <class real>
+struct RayState {
+  glm::vec<3, real> radiance{0}, radiance_error{0};
+  real depth = 0, depth_error = 0, transmittance = 1;
+
+  void add(glm::vec<3, real> emission, real sigma, real length) {
+    shared::accumulate_segment(radiance, radiance_error, depth, depth_error, transmittance, emission, sigma, length);
+  }
+  glm::vec<3, real> total() const { return shared::total_radiance(radiance, radiance_error); }
+  real alpha() const { return shared::step_alpha(depth); }
+  bool operator==(const RayState&) const = default;
+};
+
 TEST(AccumulateSegment, HomogeneousSegmentsSumToTheClosedForm) {
   // Splitting a homogeneous chord into any segments gives c (1 - exp(-sigma L)).
   const double sigma = 2.5, length = 1.7;
   const glm::dvec3 color(0.2, 0.5, 0.9);
   for (int n : {1, 2, 7, 100, 10000}) {
-    glm::dvec3 radiance(0.0);
-    double depth = 0.0, error = 0.0, transmittance = 1.0;
-    for (int i = 0; i < n; ++i)
-      shared::accumulate_segment(radiance, depth, error, transmittance, color, sigma, length / n);
+    RayState<double> ray;
+    for (int i = 0; i < n; ++i) ray.add(color, sigma, length / n);
     double expected = 1.0 - std::exp(-sigma * length);
-    EXPECT_NEAR(shared::step_alpha(depth), expected, 1e-12) << n;
-    EXPECT_NEAR(radiance.z, color.z * expected, 1e-12) << n;
+    EXPECT_NEAR(ray.alpha(), expected, 1e-12) << n;
+    EXPECT_NEAR(ray.total().z, color.z * expected, 1e-12) << n;
   }
 }
 
 TEST(AccumulateSegment, FrontToBackOrderMatters) {
-  glm::vec3 radiance(0.0f);
-  float depth = 0.0f, error = 0.0f, transmittance = 1.0f;
-  shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(1, 0, 0), 1e3f, 1.0f);  // opaque red
-  shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(0, 1, 0), 1e3f, 1.0f);  // hidden green
-  EXPECT_NEAR(radiance.r, 1.0f, 1e-6f);
-  EXPECT_NEAR(radiance.g, 0.0f, 1e-6f);
-  EXPECT_TRUE(std::isfinite(depth));
+  RayState<float> ray;
+  ray.add(glm::vec3(1, 0, 0), 1e3f, 1.0f);  // opaque red
+  ray.add(glm::vec3(0, 1, 0), 1e3f, 1.0f);  // hidden green
+  EXPECT_NEAR(ray.total().r, 1.0f, 1e-6f);
+  EXPECT_NEAR(ray.total().g, 0.0f, 1e-6f);
+  EXPECT_TRUE(std::isfinite(ray.depth));
 }
 
 TEST(AccumulateSegment, ThinFogOverAHundredThousandStepsMatchesTheClosedForm) {
   // sigma d = 1e-7 over 1e5 steps, in float as the shader runs it.
-  float depth = 0.0f, error = 0.0f, transmittance = 1.0f;
-  glm::vec3 radiance(0.0f);
-  for (int i = 0; i < 100000; ++i)
-    shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(1.0f), 1e-2f, 1e-5f);
+  RayState<float> ray;
+  for (int i = 0; i < 100000; ++i) ray.add(glm::vec3(1.0f), 1e-2f, 1e-5f);
   double tau = 1e5 * double(1e-2f * 1e-5f);
   double exact = -std::expm1(-tau);
-  EXPECT_NEAR(shared::step_alpha(depth) / exact, 1.0, 1e-5);
-  EXPECT_NEAR(radiance.r / exact, 1.0, 1e-3);  // the radiance sum is not compensated: about 5e-4
+  EXPECT_NEAR(ray.alpha() / exact, 1.0, 1e-5);
+  EXPECT_NEAR(ray.total().r / exact, 1.0, 1e-5);
   // What the compensation and the depth state avoid:
   float naive_depth = 0.0f, product = 1.0f;
   for (int i = 0; i < 100000; ++i) naive_depth += 1e-2f * 1e-5f, product *= 1.0f - 1e-2f * 1e-5f;
   EXPECT_GT(std::abs(shared::step_alpha(naive_depth) / exact - 1.0), 1e-4);
   EXPECT_GT(std::abs((1.0f - product) / exact - 1.0), 1e-2);
+}
+
+// Regression: thin fog's colour drifted by up to 1e-3 relative (red 0.99951 of what alpha said over
+// 1e5 steps of 1e-7) while its alpha was exact, because the radiance was a plain float sum. The
+// colour of a homogeneous medium must be as exact as its alpha: 1e-6 relative, every channel.
+TEST(AccumulateSegment, ThinFogColourIsAsExactAsItsAlpha) {
+  const glm::vec3 colour(0.7f, 0.3f, 1.0f);
+  for (auto [steps, tau] : {std::pair{100000, 1e-7f}, {40000, 4e-7f}, {100000, 1e-9f}, {100000, 1e-5f}}) {
+    RayState<float> ray;
+    for (int i = 0; i < steps; ++i) ray.add(colour, tau * 1e3f, 1e-3f);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(ray.total()[c] / ray.alpha() / colour[c], 1.0, 1e-6) << steps << " steps of " << tau << ", channel " << c;
+  }
+}
+
+// A sample that adds nothing (sigma 0: empty space, or another brick's sample of length 0) must leave
+// the radiance sum exactly as it was, so skipping such samples changes no bit of it.
+TEST(AccumulateSegment, AZeroTermLeavesTheCompensatedRadianceUnchanged) {
+  uint32_t seed = 99u;
+  auto uniform = [&seed] { seed = seed * 1664525u + 1013904223u; return float(seed >> 8) / float(1 << 24); };
+  for (int ray = 0; ray < 20000; ++ray) {
+    glm::vec3 sum(0.0f), error(0.0f);
+    for (int i = 0, n = 1 + int(uniform() * 60.0f); i < n; ++i)
+      shared::add_compensated(sum, error, glm::vec3(std::pow(10.0f, -9.0f + 9.0f * uniform())));
+    glm::vec3 sum_before = sum, error_before = error;
+    shared::add_compensated(sum, error, glm::vec3(0.0f));
+    ASSERT_EQ(sum, sum_before);
+    ASSERT_EQ(error, error_before);
+  }
+}
+
+// A term larger than the sum so far (a dense sample behind thin fog) is recovered as exactly as a
+// small one: the compensation orders the operands.
+TEST(AccumulateSegment, CompensatedSumRecoversTermsLargerThanTheSum) {
+  glm::vec3 sum(0.0f), error(0.0f);
+  double exact = 0.0;
+  for (int i = 0; i < 10000; ++i) {
+    float term = i % 1000 == 999 ? 0.5f : 1e-7f;
+    shared::add_compensated(sum, error, glm::vec3(term));
+    exact += double(term);
+  }
+  EXPECT_NEAR(double(shared::total_radiance(sum, error).x) / exact, 1.0, 1e-7);
+}
+
+// Any sigma a float holds saturates: sigma times a long segment overflows to +inf, which in the
+// compensated depth sum gave (inf - depth) - inf = NaN, and NaN pixels.
+TEST(AccumulateSegment, AnyFloatSigmaSaturatesWithoutNaN) {
+  const float huge = std::numeric_limits<float>::max();
+  for (float sigma : {1e30f, 1e38f, huge, std::numeric_limits<float>::infinity()})
+    for (float length : {0.0f, 1e-30f, 0.5f, 10.0f, 1e30f}) {
+      RayState<float> ray;
+      ray.add(glm::vec3(0.25f), 0.0f, 0.1f);
+      ray.add(glm::vec3(0.5f), sigma, length);
+      for (int i = 0; i < 1000; ++i) ray.add(glm::vec3(1.0f), sigma, length);
+      ASSERT_TRUE(std::isfinite(ray.depth) && std::isfinite(ray.depth_error)) << sigma << " " << length;
+      glm::vec3 total = ray.total();
+      for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(total[c])) << sigma << " " << length;
+      if (length * sigma >= 1e3f) {
+        EXPECT_EQ(ray.alpha(), 1.0f);
+        EXPECT_EQ(total.r, 0.5f) << "the first dense sample hides the rest";
+      }
+    }
+  RayState<double> ray;
+  ray.add(glm::dvec3(1.0), double(huge), 1e300);
+  ray.add(glm::dvec3(1.0), double(huge), 1e300);
+  EXPECT_TRUE(std::isfinite(ray.depth) && std::isfinite(ray.depth_error));
+  EXPECT_EQ(ray.total().r, 1.0);
+  EXPECT_EQ(ray.alpha(), 1.0);
 }
 
 // Empty-space skipping (ray_cast.comp, skip_samples) replaces n >= 4 samples of sigma 0 by four: the
@@ -88,27 +166,20 @@ TEST(AccumulateSegment, ZeroDepthUpdatesReachAFixedPointWithinFour) {
   uint32_t seed = 12345u;
   auto uniform = [&seed] { seed = seed * 1664525u + 1013904223u; return float(seed >> 8) / float(1 << 24); };
   int changed_by_first = 0;
-  for (int ray = 0; ray < 20000; ++ray) {
-    float depth = 0.0f, error = 0.0f, transmittance = 1.0f;
-    glm::vec3 radiance(0.0f);
+  for (int r = 0; r < 20000; ++r) {
+    RayState<float> ray;
     int samples = 1 + int(uniform() * 60.0f);
     for (int i = 0; i < samples; ++i) {
       float sigma = uniform() < 0.3f ? 0.0f : std::pow(10.0f, -6.0f + 8.0f * uniform());
-      shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(uniform()), sigma,
-                                 0.001f + 0.01f * uniform());
+      ray.add(glm::vec3(uniform()), sigma, 0.001f + 0.01f * uniform());
     }
-    float before = depth;
-    for (int i = 0; i < 4; ++i)
-      shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(0.0f), 0.0f, 0.0f);
-    changed_by_first += depth != before;
-    float d4 = depth, e4 = error, t4 = transmittance;
-    glm::vec3 r4 = radiance;
+    float before = ray.depth;
+    for (int i = 0; i < 4; ++i) ray.add(glm::vec3(0.0f), 0.0f, 0.0f);
+    changed_by_first += ray.depth != before;
+    const RayState<float> fixed = ray;
     for (int i = 0; i < 8; ++i) {
-      shared::accumulate_segment(radiance, depth, error, transmittance, glm::vec3(0.0f), 0.0f, 0.0f);
-      ASSERT_EQ(depth, d4);
-      ASSERT_EQ(error, e4);
-      ASSERT_EQ(transmittance, t4);
-      ASSERT_EQ(radiance, r4);
+      ray.add(glm::vec3(0.0f), 0.0f, 0.0f);
+      ASSERT_TRUE(ray == fixed);
     }
   }
   std::printf("zero-depth updates changed the depth of %d of 20000 rays\n", changed_by_first);
