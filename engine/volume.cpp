@@ -94,7 +94,7 @@ glm::dvec2 Volume::texture_value_scale_offset() const {
   glm::dvec2 map(1.0 / width, -value_range.x / width);
   if (!(width > 0.0) || !normal_float(map.x) || !normal_float(map.y)) {
     char numbers[96];
-    std::snprintf(numbers, sizeof numbers, "%g, offset %g", map.x, map.y);
+    std::snprintf(numbers, sizeof numbers, "%g, offset %g", map.x, map.y + 0.0);  // + 0: no "-0"
     throw InputError((file_info ? file_info->file.string() + ": " : std::string()) + "value range " +
                      range_text(value_range) + " cannot be mapped to [0, 1] in float (scale " + numbers +
                      "): give a range whose width and offset a float can hold");

@@ -68,7 +68,7 @@ class CompareCommand : public ::testing::Test {
 // with --tolerance 0.
 TEST_F(CompareCommand, ANaNImageFailsWithOrWithoutATolerance) {
   for (const std::string& pair : {good + " " + nan, nan + " " + good, nan + " " + nan}) {
-    for (const std::string& flags : {"", " --tolerance 0", " --tolerance 1e30", " --min-difference 0"}) {
+    for (std::string flags : {"", " --tolerance 0", " --tolerance 1e30", " --min-difference 0"}) {
       CommandResult r = run(dir, "compare " + pair + flags);
       EXPECT_EQ(r.code, 1) << pair << flags << ": " << r.out << r.err;
       EXPECT_NE(r.err.find("nan.exr: 2 of 48 pixels are NaN or Inf (first at x 3, y 2)"), std::string::npos) << r.err;
@@ -82,8 +82,8 @@ TEST_F(CompareCommand, ANaNImageFailsWithOrWithoutATolerance) {
 
 // Regression: --tolerance nan passed any pair. A bound that is not a finite number >= 0 is bad input.
 TEST_F(CompareCommand, ABoundThatIsNotAFiniteNonNegativeNumberIsBadInput) {
-  for (const std::string& flag : {"--tolerance", "--min-difference"})
-    for (const std::string& value : {"nan", "inf", "-inf", "-1e-9"}) {
+  for (std::string flag : {"--tolerance", "--min-difference"})
+    for (std::string value : {"nan", "inf", "-inf", "-1e-9"}) {
       CommandResult r = run(dir, "compare " + good + " " + good + " " + flag + " " + value);
       EXPECT_EQ(r.code, 2) << flag << " " << value;
       EXPECT_NE(r.err.find(flag + ": must be a finite number >= 0"), std::string::npos) << r.err;

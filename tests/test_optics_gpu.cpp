@@ -139,7 +139,9 @@ TEST_F(OpticsGpu, AnySigmaAFloatHoldsSaturatesAsInTheReference) {
         int opaque = 0;
         for (std::size_t i = 0; i < gpu.pixels.size(); ++i) {
           opaque += reference.pixels[i].a == 1.0f;
-          if (reference.pixels[i].a == 1.0f) EXPECT_EQ(gpu.pixels[i].a, 1.0f) << i;
+          if (reference.pixels[i].a == 1.0f) {
+            EXPECT_EQ(gpu.pixels[i].a, 1.0f) << i;
+          }
         }
         EXPECT_GT(opaque, 50) << "the sphere should be hit";
         // Where a ray saturates at its first sample of v > 0, the colour is that small v: the float
