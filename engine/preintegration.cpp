@@ -34,7 +34,7 @@ std::vector<glm::vec4> preintegration_table(const TransferFunction& tf, int n) {
   for (int y = 0; y < n; ++y)
     for (int x = 0; x < n; ++x)
       texels[std::size_t(y) * std::size_t(n) + std::size_t(x)] =
-          glm::vec4(preintegrated(tf, double(x) / double(n - 1), double(y) / double(n - 1)));
+          table_texel(preintegrated(tf, double(x) / double(n - 1), double(y) / double(n - 1)));
   return texels;
 }
 

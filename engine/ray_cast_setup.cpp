@@ -10,7 +10,9 @@
 namespace strata {
 namespace {
 
-constexpr double kUnbounded = 3.0e38;  // a float-representable "infinity" for open brick faces
+// A float-representable "infinity" for open brick faces, and the termination depth with termination
+// off: finite, so a depth that overflowed to +inf still ends the ray (optics.h, ray_terminated).
+constexpr double kUnbounded = 3.0e38;
 // Where shade_blinn_phong clamps a gradient anyway (shading.h): a float volume with a tiny range would
 // otherwise need a scale beyond float.
 constexpr double kMaxGradientScale = 1e30;

@@ -68,10 +68,14 @@ glm::dvec4 TransferFunction::evaluate(double v) const {
   return glm::mix(as_vec4(a), as_vec4(b), t);
 }
 
+glm::vec4 table_texel(glm::dvec4 optical) {
+  return glm::vec4(glm::dvec4(glm::dvec3(optical), std::min(optical.w, kMaxTableSigma)));
+}
+
 std::vector<glm::vec4> TransferFunction::table(int n) const {
   if (n < 2) throw std::invalid_argument("TransferFunction::table: need n >= 2, got " + std::to_string(n));
   std::vector<glm::vec4> texels(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) texels[std::size_t(i)] = glm::vec4(evaluate(double(i) / double(n - 1)));
+  for (int i = 0; i < n; ++i) texels[std::size_t(i)] = table_texel(evaluate(double(i) / double(n - 1)));
   return texels;
 }
 

@@ -33,6 +33,14 @@ class TransferFunctionError : public std::invalid_argument {
 // inside float, with room for the sums' rounding.
 inline constexpr double kMaxSigma = std::numeric_limits<float>::max();
 inline constexpr double kMaxColor = 1e30;
+// The largest sigma a GPU table texel holds: interpolating two texels (the shader's mix, the
+// sampler's filter) may round past the largest float when both lie at it, and an infinite sigma times
+// a zero length is NaN. Anything above 1e38 is opaque in every segment longer than 1e-36 anyway.
+inline constexpr double kMaxTableSigma = 1e38;
+
+// A GPU table's texel (colour, sigma) in float, sigma at most kMaxTableSigma. For every table the
+// shader reads: the transfer function's and the pre-integrated one.
+glm::vec4 table_texel(glm::dvec4 optical);
 
 struct ControlPoint {
   double value = 0.0;       // v, strictly increasing across points
@@ -49,7 +57,8 @@ class TransferFunction {
 
   // (r, g, b, sigma) at v; constant beyond the first and last points (clamp, as the GPU table does).
   glm::dvec4 evaluate(double v) const;
-  // The GPU table: n texels, texel i holds evaluate(i / (n - 1)). Throws std::invalid_argument if n < 2.
+  // The GPU table: n texels, texel i holds table_texel(evaluate(i / (n - 1))). Throws
+  // std::invalid_argument if n < 2.
   std::vector<glm::vec4> table(int n) const;
   const std::vector<ControlPoint>& points() const { return points_; }
   double max_sigma() const;

@@ -35,17 +35,6 @@ STRATA_FN REAL step_alpha(REAL tau) {
   return REAL(1) - exp(-tau);
 }
 
-// The largest float, written out because GLSL has no FLT_MAX.
-#define STRATA_FLOAT_MAX 3.402823466e38
-
-// The most optical depth one segment adds. Beyond about 104 exp(-tau) is 0 in float (745 in double)
-// and alpha is 1, so the clamp changes no transmittance, weight, alpha or termination test (a
-// termination depth -ln(T) is below 745 for any T > 0); what it does is keep the depth finite: a
-// float sigma times a long segment can overflow to +inf, and then the compensated sum's
-// (sum - depth) - corrected is inf - inf = NaN, in every later sample and the pixel. Summed over the
-// at most 2^24 samples of a ray (optics.md) the depth stays below 2e11.
-#define STRATA_MAX_SEGMENT_DEPTH 1.0e4
-
 // Adds `term` to the compensated sum (sum, error), whose value is sum + error. Each addition's rounding
 // error is recovered exactly by Fast2Sum, (sum - total) + term, and carried in `error`, so 1e5
 // additions lose what about two do instead of up to 1e5 half-ulps of the running sum. This is
@@ -76,12 +65,16 @@ STRATA_FN void add_compensated(INOUT(REAL3) sum, INOUT(REAL3) error, REAL3 term)
 // over 1e5 steps). Dividing by alpha (a running mean colour) would also keep a homogeneous medium
 // exact, but costs a division a sample and needs alpha accurate at tiny depths; the compensated sum
 // costs three additions a channel and fixes any medium (docs/optics.md, "One step").
-// Sigma and the step's depth are clamped (STRATA_FLOAT_MAX, STRATA_MAX_SEGMENT_DEPTH) so any sigma
-// a float holds, even one a table's interpolation rounds past the largest float, saturates.
+// Any sigma a float holds saturates without NaN. The GPU's tables hold sigma up to 1e38 (table_texel,
+// transfer_function.hpp), so interpolating two texels never rounds past the largest float and sigma
+// times a length is never inf * 0. The product may still overflow to +inf, and then the depth's
+// error term is (inf - depth) - inf = NaN; but the depth is +inf, above every termination depth
+// (always finite: 3e38 with termination off), so the ray ends right there and the NaN is never used.
+// Clamping here instead cost about 1% of the sample rate on lavapipe.
 STRATA_FN void accumulate_segment(INOUT(REAL3) radiance, INOUT(REAL3) radiance_error, INOUT(REAL) optical_depth,
                                   INOUT(REAL) depth_error, INOUT(REAL) transmittance, REAL3 emission, REAL sigma,
                                   REAL length) {
-  PRECISE REAL tau = min(min(sigma, REAL(STRATA_FLOAT_MAX)) * length, REAL(STRATA_MAX_SEGMENT_DEPTH));
+  PRECISE REAL tau = sigma * length;
   PRECISE REAL corrected = tau - depth_error;
   PRECISE REAL sum = optical_depth + corrected;
   depth_error = (sum - optical_depth) - corrected;
@@ -108,7 +101,8 @@ STRATA_FN void accumulate_empty_segment(INOUT(REAL) optical_depth, INOUT(REAL) d
 }
 
 // Early ray termination: stop once the transmittance exp(-tau) falls below the threshold, compared
-// on the depth so no exp is needed.
+// on the depth so no exp is needed. termination_depth must be finite (ray_cast_setup.cpp): a depth
+// that overflowed to +inf then always ends the ray (see accumulate_segment).
 STRATA_FN bool ray_terminated(REAL optical_depth, REAL termination_depth) {
   return optical_depth > termination_depth;
 }

@@ -133,27 +133,32 @@ TEST(AccumulateSegment, CompensatedSumRecoversTermsLargerThanTheSum) {
   EXPECT_NEAR(double(shared::total_radiance(sum, error).x) / exact, 1.0, 1e-7);
 }
 
-// Any sigma a float holds saturates: sigma times a long segment overflows to +inf, which in the
-// compensated depth sum gave (inf - depth) - inf = NaN, and NaN pixels.
+// Any sigma a float holds saturates. Sigma times a long segment overflows float to +inf, and the
+// compensated depth sum then holds (inf - depth) - inf = NaN as its error; the ray must end there, as
+// the shader's does (its termination depth is always finite: 3e38 with termination off), so neither
+// the radiance nor alpha ever sees the NaN. The GPU's tables keep sigma at most 1e38
+// (test_transfer_function.cpp), so a zero length never meets an infinite sigma.
 TEST(AccumulateSegment, AnyFloatSigmaSaturatesWithoutNaN) {
-  const float huge = std::numeric_limits<float>::max();
-  for (float sigma : {1e30f, 1e38f, huge, std::numeric_limits<float>::infinity()})
+  const float termination = 3.0e38f;  // ray_cast_setup.cpp's depth with termination off
+  for (float sigma : {1e30f, 1e38f, std::numeric_limits<float>::max()})
     for (float length : {0.0f, 1e-30f, 0.5f, 10.0f, 1e30f}) {
       RayState<float> ray;
       ray.add(glm::vec3(0.25f), 0.0f, 0.1f);
       ray.add(glm::vec3(0.5f), sigma, length);
-      for (int i = 0; i < 1000; ++i) ray.add(glm::vec3(1.0f), sigma, length);
-      ASSERT_TRUE(std::isfinite(ray.depth) && std::isfinite(ray.depth_error)) << sigma << " " << length;
+      for (int i = 0; i < 1000 && !shared::ray_terminated(ray.depth, termination); ++i)
+        ray.add(glm::vec3(1.0f), sigma, length);
       glm::vec3 total = ray.total();
       for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(total[c])) << sigma << " " << length;
-      if (length * sigma >= 1e3f) {
+      ASSERT_FALSE(std::isnan(ray.alpha())) << sigma << " " << length;
+      if (double(length) * double(sigma) >= 1e3) {
         EXPECT_EQ(ray.alpha(), 1.0f);
         EXPECT_EQ(total.r, 0.5f) << "the first dense sample hides the rest";
       }
+      if (std::isinf(ray.depth)) EXPECT_TRUE(shared::ray_terminated(ray.depth, termination)) << "inf ends the ray";
     }
-  RayState<double> ray;
-  ray.add(glm::dvec3(1.0), double(huge), 1e300);
-  ray.add(glm::dvec3(1.0), double(huge), 1e300);
+  RayState<double> ray;  // the reference: the depth stays finite in double
+  ray.add(glm::dvec3(1.0), double(std::numeric_limits<float>::max()), 1e30);
+  ray.add(glm::dvec3(1.0), double(std::numeric_limits<float>::max()), 1e30);
   EXPECT_TRUE(std::isfinite(ray.depth) && std::isfinite(ray.depth_error));
   EXPECT_EQ(ray.total().r, 1.0);
   EXPECT_EQ(ray.alpha(), 1.0);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "preintegration.hpp"
 #include "transfer_function.hpp"
 
 namespace strata {
@@ -99,10 +100,19 @@ TEST(TransferFunction, RejectsValuesAFloatRendererCannotHold) {
   expect_rejected({{0.0, {1e308, 0.0, 0.0}, 1.0}}, 0, "colour 1e+308 exceeds 1e+30");
   expect_rejected({{0.0, {0.0, 0.0, 2e30}, 1.0}}, 0, "colour 2e+30 exceeds");
   expect_rejected({{0.0, {}, 0.0}, {0.1234567890123, {}, 0.0}, {0.1, {}, 0.0}}, 2, "0.1 follows 0.123457");
-  // The largest values accepted.
+}
+
+// Interpolating two texels at the largest float may round past it (and inf * 0 is NaN in the shader),
+// so the GPU's tables, the transfer function's and the pre-integrated one, hold sigma up to 1e38.
+TEST(TransferFunction, TablesOfTheLargestValuesInterpolateFinitely) {
   TransferFunction largest({{0.0, glm::dvec3(kMaxColor), kMaxSigma}, {1.0, glm::dvec3(kMaxColor), kMaxSigma}});
-  for (const glm::vec4& texel : largest.table(16))
-    for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isfinite(texel[c]));
+  for (const std::vector<glm::vec4>& table : {largest.table(16), preintegration_table(largest, 8)})
+    for (const glm::vec4& texel : table) {
+      EXPECT_EQ(texel.w, float(kMaxTableSigma));
+      EXPECT_EQ(texel.r, float(kMaxColor));
+      EXPECT_TRUE(std::isfinite(texel.w * 0.7f + texel.w * 0.3f + texel.w * 0.5f));
+    }
+  EXPECT_EQ(three_points().table(5)[2], glm::vec4(1.0f, 0.5f, 0.0f, 10.0f)) << "ordinary sigma untouched";
 }
 
 TEST(TransferFunction, ErrorsAreInvalidArgument) {
