@@ -15,8 +15,8 @@ add_library(strata_engine STATIC
   device_fit.cpp
   exr_output.cpp
   host_memory.cpp
+  image_difference.cpp
   image_files.cpp
-  host_memory.cpp
   input_file.cpp
   ray_cast_setup.cpp
   reference_renderer.cpp

@@ -13,9 +13,9 @@ std::string describe(std::size_t point, const std::string& reason) {
   return "transfer function point " + std::to_string(point) + ": " + reason;
 }
 
+// %g style: short, so a range error never prints 300 digits.
 std::string number(double x) {
   std::ostringstream out;
-  out.precision(17);
   out << x;
   return out.str();
 }
@@ -28,9 +28,14 @@ void check_point(const ControlPoint& p, std::size_t i) {
     if (!std::isfinite(p.color[c])) throw TransferFunctionError(i, "colour is not finite");
     if (p.color[c] < 0.0)
       throw TransferFunctionError(i, "colour must be >= 0, got " + number(p.color[c]));
+    if (p.color[c] > kMaxColor)
+      throw TransferFunctionError(i, "colour " + number(p.color[c]) + " exceeds " + number(kMaxColor) +
+                                         " (the radiance must stay finite in float)");
   }
   if (!std::isfinite(p.sigma)) throw TransferFunctionError(i, "sigma is not finite");
   if (p.sigma < 0.0) throw TransferFunctionError(i, "sigma must be >= 0, got " + number(p.sigma));
+  if (p.sigma > kMaxSigma)
+    throw TransferFunctionError(i, "sigma " + number(p.sigma) + " exceeds " + number(kMaxSigma) + ", the largest float");
 }
 
 glm::dvec4 as_vec4(const ControlPoint& p) { return glm::dvec4(p.color, p.sigma); }
@@ -63,10 +68,14 @@ glm::dvec4 TransferFunction::evaluate(double v) const {
   return glm::mix(as_vec4(a), as_vec4(b), t);
 }
 
+glm::vec4 table_texel(glm::dvec4 optical) {
+  return glm::vec4(glm::dvec4(glm::dvec3(optical), std::min(optical.w, kMaxTableSigma)));
+}
+
 std::vector<glm::vec4> TransferFunction::table(int n) const {
   if (n < 2) throw std::invalid_argument("TransferFunction::table: need n >= 2, got " + std::to_string(n));
   std::vector<glm::vec4> texels(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) texels[std::size_t(i)] = glm::vec4(evaluate(double(i) / double(n - 1)));
+  for (int i = 0; i < n; ++i) texels[std::size_t(i)] = table_texel(evaluate(double(i) / double(n - 1)));
   return texels;
 }
 

@@ -40,6 +40,7 @@ add_executable(strata_vulkan_tests
   test_shading.cpp
   test_preintegration.cpp
   test_cubic_filter.cpp
+  test_optics_gpu.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -95,6 +96,20 @@ add_executable(strata_cluster_tests test_cluster_agreement.cpp ${PROJECT_SOURCE_
 target_include_directories(strata_cluster_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(strata_cluster_tests PRIVATE strata_compositor strata_engine CLI11::CLI11 GTest::gtest_main)
 gtest_discover_tests(strata_cluster_tests DISCOVERY_TIMEOUT 60)
+
+# NaN and Inf: every image comparison fails on them and no writer stores them (CPU), and `strata
+# compare`, `composite` and `bench sweep` given such images, end to end with validation on.
+add_executable(strata_numerics_tests test_finite_images.cpp test_numerics_commands.cpp)
+target_link_libraries(strata_numerics_tests PRIVATE strata_compositor strata_engine OpenEXR::OpenEXR GTest::gtest_main)
+target_compile_definitions(strata_numerics_tests PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>"
+                           STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(strata_numerics_tests strata)
+gtest_discover_tests(strata_numerics_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 120)
+
+# The numbers a scene hands the renderer, end to end: out-of-range values refused, the largest renders.
+add_test(NAME numerics_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/numerics_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(numerics_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
 
 # Time-varying volumes end to end: patterns of files, the blobs generator, residency modes, bad input.
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
