@@ -88,7 +88,9 @@ TEST(CubicFilterCpu, ErrorOnMarschnerLobbAgainstTrilinear) {
                 std::sqrt(linear / count), std::sqrt(smoothing / count), std::sqrt(cubic / count));
     EXPECT_GT(smoothing, linear) << "the B-spline smooths";
     interpolating.push_back(std::sqrt(cubic / count));
-    if (n >= 64) EXPECT_LT(cubic, 0.5 * linear);
+    if (n >= 64) {
+      EXPECT_LT(cubic, 0.5 * linear);
+    }
   }
   EXPECT_LT(interpolating[2], 0.15 * interpolating[1]) << "fourth order once resolved";
 }

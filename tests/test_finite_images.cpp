@@ -139,6 +139,7 @@ TEST_F(FiniteImageWriters, APartialImageHoldingNaNIsRefusedAsBadInput) {
   PartialMetadata metadata;
   metadata.image_width = good.width;
   metadata.image_height = good.height;
+  metadata.set = PartialSet{new_render_id(), "", 1, {0}};
   write_partial_exr(partial, metadata, dir / "good.exr");
   ExrImage exr = read_exr(dir / "good.exr");
   ASSERT_NO_THROW(read_partial_exr(dir / "good.exr"));

@@ -154,7 +154,9 @@ TEST(AccumulateSegment, AnyFloatSigmaSaturatesWithoutNaN) {
         EXPECT_EQ(ray.alpha(), 1.0f);
         EXPECT_EQ(total.r, 0.5f) << "the first dense sample hides the rest";
       }
-      if (std::isinf(ray.depth)) EXPECT_TRUE(shared::ray_terminated(ray.depth, termination)) << "inf ends the ray";
+      if (std::isinf(ray.depth)) {
+        EXPECT_TRUE(shared::ray_terminated(ray.depth, termination)) << "inf ends the ray";
+      }
     }
   RayState<double> ray;  // the reference: the depth stays finite in double
   ray.add(glm::dvec3(1.0), double(std::numeric_limits<float>::max()), 1e30);

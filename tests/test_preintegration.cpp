@@ -43,8 +43,9 @@ TEST(Preintegration, ClosedFormMatchesFineNumericalIntegration) {
       }
       glm::dvec4 exact = preintegrated(f, front, back);
       EXPECT_NEAR(exact.w, depth / (back - front), 1e-6 * (1.0 + exact.w)) << front << " " << back;
-      if (depth != 0.0)
+      if (depth != 0.0) {
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(exact[c], weighted[c] / depth, 1e-6) << front << " " << back;
+      }
     }
   }
   EXPECT_EQ(preintegrated(spike(), 0.5, 0.5).w, 400.0);  // on the diagonal: the point value
@@ -109,7 +110,9 @@ TEST_F(PreintegrationGpu, SpikeErrorAtLargeStepsFallsTenfold) {
     e.preintegrated = compare(caster.render(rays, scene.width, scene.height, settings), truth).rmse;
     std::printf("spike, step %.2g voxel: RMSE point %.3g, pre-integrated %.3g (%.1fx)\n", steps, e.point,
                 e.preintegrated, e.point / e.preintegrated);
-    if (steps >= 2.0) EXPECT_GE(e.point, 10.0 * e.preintegrated) << "step " << steps << " voxels";
+    if (steps >= 2.0) {
+      EXPECT_GE(e.point, 10.0 * e.preintegrated) << "step " << steps << " voxels";
+    }
   }
 }
 

@@ -127,8 +127,12 @@ TEST_F(Stereo, DisparityMatchesTheOffAxisFormulaWithoutVerticalParallax) {
                 expected, right.y - left.y);
     EXPECT_NEAR(right.x - left.x, expected, 0.5) << "depth " << depth;
     EXPECT_NEAR(right.y, left.y, 0.05) << "vertical parallax at depth " << depth;
-    if (depth < 4.0) EXPECT_LT(right.x - left.x, -1.0) << "nearer than convergence: crossed";
-    if (depth > 4.0) EXPECT_GT(right.x - left.x, 1.0) << "farther: uncrossed";
+    if (depth < 4.0) {
+      EXPECT_LT(right.x - left.x, -1.0) << "nearer than convergence: crossed";
+    }
+    if (depth > 4.0) {
+      EXPECT_GT(right.x - left.x, 1.0) << "farther: uncrossed";
+    }
   }
 }
 
