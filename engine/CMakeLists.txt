@@ -30,6 +30,7 @@ add_library(strata_engine STATIC
   scene_checks.cpp
   scene_json.cpp
   transfer_function.cpp
+  transparency.cpp
   volume.cpp
   volume_generators.cpp
   volume_sequence.cpp

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <limits>
 
-#include "brick_partition.hpp"
 
 namespace strata {
 namespace {
@@ -37,7 +36,7 @@ bool raw_range(const Volume& volume, const BrickRegion& region, double& lo, doub
 
 }  // namespace
 
-bool step_brick_empty(const Volume& volume, const TransferFunction& tf, const BrickRegion& region) {
+bool step_brick_empty(const Volume& volume, const Transparency& transparency, const BrickRegion& region) {
   double lo = 0.0, hi = 0.0;
   bool finite = true;
   switch (volume.type) {
@@ -55,10 +54,7 @@ bool step_brick_empty(const Volume& volume, const TransferFunction& tf, const Br
     }
   }
   if (!finite) return false;  // the sampler would spread a NaN into its neighbours
-  // The GPU interpolates a table of kTransferTableSize texels: one texel either side of the range
-  // keeps "empty" true of the table too (as BrickPartition does).
-  const double texel = 1.0 / double(kTransferTableSize - 1);
-  return max_sigma_in(tf, lo - texel, hi + texel) == 0.0;
+  return transparency.transparent(lo, hi);
 }
 
 }  // namespace strata

@@ -3,13 +3,14 @@
 // cell by cell, on the volume it is built from; a time-varying volume changes under a fixed
 // partition, so each step of each brick is judged again before it is uploaded, more coarsely (the
 // value range of the whole resident box, ghosts included) but in one pass and conservatively: a
-// brick called empty has sigma 0 on every value a sample inside it can take.
+// brick called empty is transparent (Transparency, the one emptiness rule) on every value a sample
+// inside it can take, for point samples and pre-integrated segments alike.
 #include "ray_cast_setup.hpp"
-#include "transfer_function.hpp"
+#include "transparency.hpp"
 #include "volume.hpp"
 
 namespace strata {
 
-bool step_brick_empty(const Volume& volume, const TransferFunction& tf, const BrickRegion& region);
+bool step_brick_empty(const Volume& volume, const Transparency& transparency, const BrickRegion& region);
 
 }  // namespace strata

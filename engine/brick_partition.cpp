@@ -2,6 +2,7 @@
 
 #include "coarse_cost_grid.hpp"
 #include "ray_cast_setup.hpp"
+#include "transparency.hpp"
 
 #include <algorithm>
 #include <array>
@@ -31,70 +32,7 @@ void check_brick_count(glm::ivec3 dims, int ranks, int devices, int bricks_per_d
                    " voxels a side); use fewer devices or bricks per device");
 }
 
-double max_sigma_in(const TransferFunction& tf, double lo, double hi) {
-  if (hi < lo) std::swap(lo, hi);
-  double result = std::max(tf.evaluate(lo).w, tf.evaluate(hi).w);
-  for (const ControlPoint& p : tf.points())
-    if (p.value > lo && p.value < hi) result = std::max(result, p.sigma);
-  return result;
-}
-
 namespace {
-
-// The value ranges on which sigma is 0, as sorted, disjoint closed intervals. Classifying tens of
-// millions of cells with max_sigma_in directly would cost two binary searches each; this is one, over
-// a list that is usually one or two long. It is derived from max_sigma_in piece by piece (between
-// consecutive control points sigma is linear), so the two agree exactly.
-class TransparentRanges {
- public:
-  explicit TransparentRanges(const TransferFunction& tf) {
-    constexpr double inf = std::numeric_limits<double>::infinity();
-    const auto& points = tf.points();
-    add_if_transparent(tf, -inf, points.front().value);
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      double next = i + 1 < points.size() ? points[i + 1].value : inf;
-      add_if_transparent(tf, points[i].value, points[i].value);  // an isolated zero at a control point
-      add_if_transparent(tf, points[i].value, next);
-    }
-    shrink_by_one_table_texel();
-  }
-
-  // Whether sigma is 0 on all of [lo, hi] (lo <= hi).
-  bool contains(double lo, double hi) const {
-    auto after = std::upper_bound(starts_.begin(), starts_.end(), lo);
-    if (after == starts_.begin()) return false;
-    return hi <= ends_[std::size_t(after - starts_.begin()) - 1];
-  }
-
- private:
-  void add_if_transparent(const TransferFunction& tf, double lo, double hi) {
-    if (max_sigma_in(tf, lo, hi) != 0.0) return;
-    if (!ends_.empty() && lo <= ends_.back()) {
-      ends_.back() = std::max(ends_.back(), hi);  // candidates arrive in increasing order of lo
-    } else {
-      starts_.push_back(lo);
-      ends_.push_back(hi);
-    }
-  }
-
-  // The GPU interpolates a table of kTransferTableSize texels, not the exact function: between the
-  // last transparent texel and the first opaque one its sigma is already above 0. Shrinking every
-  // transparent range by one texel spacing keeps "empty" a promise about the table too, so skipping
-  // an empty brick never changes the GPU image.
-  void shrink_by_one_table_texel() {
-    const double texel = 1.0 / double(kTransferTableSize - 1);
-    std::vector<double> starts, ends;
-    for (std::size_t i = 0; i < starts_.size(); ++i) {
-      double lo = std::isfinite(starts_[i]) ? starts_[i] + texel : starts_[i];
-      double hi = std::isfinite(ends_[i]) ? ends_[i] - texel : ends_[i];
-      if (lo <= hi) starts.push_back(lo), ends.push_back(hi);
-    }
-    starts_ = std::move(starts);
-    ends_ = std::move(ends);
-  }
-
-  std::vector<double> starts_, ends_;
-};
 
 std::size_t voxel_index(glm::ivec3 dims, int x, int y, int z) {
   return (std::size_t(z) * std::size_t(dims.y) + std::size_t(y)) * std::size_t(dims.x) + std::size_t(x);
@@ -143,7 +81,7 @@ CellRange2D slice_cell_ranges(const Volume& volume, int z) {
 // 1 for each voxel that some cell touching its box can contribute through, else 0. Each cell slab
 // between voxel slices k and k + 1 is classified once and scattered onto the up to 8 voxels it
 // touches, so only two slices of values are held at a time.
-std::vector<std::uint8_t> counting_voxels(const Volume& volume, const TransparentRanges& transparent) {
+std::vector<std::uint8_t> counting_voxels(const Volume& volume, const Transparency& transparent) {
   const glm::ivec3 d = volume.dims;
   const int cx = cell_count(d.x), cy = cell_count(d.y), cz = cell_count(d.z);
   std::vector<std::uint8_t> flags(volume.voxel_count(), 0);
@@ -154,7 +92,7 @@ std::vector<std::uint8_t> counting_voxels(const Volume& volume, const Transparen
     for (int j = 0; j < cy; ++j) {
       for (int i = 0; i < cx; ++i) {
         const std::size_t c = std::size_t(j) * cx + i;
-        if (transparent.contains(std::min(below.lo[c], above.lo[c]), std::max(below.hi[c], above.hi[c]))) continue;
+        if (transparent.transparent(std::min(below.lo[c], above.lo[c]), std::max(below.hi[c], above.hi[c]))) continue;
         for (int z : {k, k1})
           for (int y : {j, upper_corner(j, d.y)})
             for (int x : {i, upper_corner(i, d.x)}) flags[voxel_index(d, x, y, z)] = 1;
@@ -205,11 +143,11 @@ class VoxelFlags final : public CountingVoxels {
 // memory and time follow the macro-cell count, not the voxel count.
 class CoarseFlags final : public CountingVoxels {
  public:
-  CoarseFlags(const CoarseCostGrid& grid, const TransparentRanges& transparent) {
+  CoarseFlags(const CoarseCostGrid& grid, const Transparency& transparent) {
     for (int a = 0; a < 3; ++a) segments_[a] = axis_segments(grid.volume_dims[a], grid.cell_size, grid.cells[a]);
     std::vector<std::uint8_t> contributes(grid.lo.size());
     for (std::size_t c = 0; c < grid.lo.size(); ++c)
-      contributes[c] = grid.lo[c] > grid.hi[c] ? 0 : !transparent.contains(grid.lo[c], grid.hi[c]);
+      contributes[c] = grid.lo[c] > grid.hi[c] ? 0 : !transparent.transparent(grid.lo[c], grid.hi[c]);
     const auto& [sx, sy, sz] = segments_;
     flags_.resize(sx.size() * sy.size() * sz.size());
     std::size_t n = 0;
@@ -434,7 +372,7 @@ BrickPartition BrickPartition::build(const Volume& volume, const TransferFunctio
     throw std::invalid_argument("BrickPartition::build: group_size " + std::to_string(group_size) +
                                 " does not divide brick_count " + std::to_string(brick_count));
   BrickPartition partition;
-  const VoxelFlags flags(volume.dims, counting_voxels(volume, TransparentRanges(tf)));
+  const VoxelFlags flags(volume.dims, counting_voxels(volume, Transparency(tf)));
   BrickPartitionBuilder(volume.dims, volume.spacing, flags, partition, group_size).run(brick_count);
   return partition;
 }
@@ -456,7 +394,7 @@ BrickPartition BrickPartition::build(const CoarseCostGrid& grid, glm::dvec3 spac
     throw std::invalid_argument("BrickPartition::build: group_size " + std::to_string(group_size) +
                                 " does not divide brick_count " + std::to_string(brick_count));
   BrickPartition partition;
-  const CoarseFlags flags(grid, TransparentRanges(tf));
+  const CoarseFlags flags(grid, Transparency(tf));
   BrickPartitionBuilder(d, spacing, flags, partition, group_size).run(brick_count);
   return partition;
 }

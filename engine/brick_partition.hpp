@@ -26,11 +26,6 @@ struct CoarseCostGrid;  // coarse_cost_grid.hpp
 // The weight of a voxel that cannot contribute, relative to 1 for one that can.
 inline constexpr double empty_voxel_cost = 0.05;
 
-// The largest sigma of `tf` over normalized values in [min(lo, hi), max(lo, hi)]. Exact: sigma is
-// piecewise linear (constant beyond the first and last points), so the maximum lies at an end of the
-// interval or at a control point inside it. lo may be -infinity and hi +infinity.
-double max_sigma_in(const TransferFunction& tf, double lo, double hi);
-
 // Bricks thinner than this many voxels along an axis cost more in ghost layers (2 a side), dispatches
 // and partial images than splitting saves: a volume is cut into at most max_bricks(dims) bricks,
 // floor(dims / kMinBrickSide) per axis (1 for an axis shorter than that).

@@ -1,7 +1,5 @@
 #include "macro_cells.hpp"
 
-#include "brick_partition.hpp"
-#include "preintegration.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -135,73 +133,14 @@ MacroCellGrid macro_cell_ranges(const Volume& volume, const BrickRegion& region)
   return {};
 }
 
-namespace {
-
-// The texels [first, last] of an n-texel table that ray_cast.comp's hand-interpolated lookups
-// (transfer_function_at, and preintegrated_at along each axis) can read. A lookup at v reads texels
-// floor(x) and floor(x) + 1 at x = clamp(v, 0, 1) * (n - 1).
-struct TexelSpan {
-  int first, last;
-};
-
-// Any value in [lo, hi], with a texel of margin either side for the float rounding of x.
-TexelSpan texels_of_range(double lo, double hi, int n) {
-  auto texel = [n](double v) { return int(std::floor(std::clamp(v, 0.0, 1.0) * double(n - 1))); };
-  return {std::max(texel(lo) - 1, 0), std::min(texel(hi) + 2, n - 1)};
-}
-
-// Exactly the shader's float operations at v: at a whole texel position the next texel's weight is
-// exactly 0 and its value does not matter.
-TexelSpan texels_of_value(float v, int n) {
-  float x = std::clamp(v, 0.0f, 1.0f) * float(n - 1);
-  int i = std::min(int(x), n - 2);
-  return {i, x - float(i) == 0.0f ? i : i + 1};
-}
-
-// Point samples: empty where every texel read has sigma 0 (a prefix count of the opaque ones).
-class PointSampleTest {
- public:
-  explicit PointSampleTest(std::span<const glm::vec4> table) : n_(int(table.size())), opaque_before_(table.size() + 1, 0) {
-    for (int i = 0; i < n_; ++i)
-      opaque_before_[std::size_t(i) + 1] = opaque_before_[std::size_t(i)] + (table[std::size_t(i)].w != 0.0f);
-  }
-  bool range_empty(double lo, double hi) const { return empty(texels_of_range(lo, hi, n_)); }
-  bool value_empty(float v) const { return empty(texels_of_value(v, n_)); }
-
- private:
-  bool empty(TexelSpan t) const { return opaque_before_[std::size_t(t.last) + 1] == opaque_before_[std::size_t(t.first)]; }
-  int n_;
-  std::vector<int> opaque_before_;
-};
-
-// Pre-integrated segments: texel (i, j) of the 2D table has sigma 0 exactly when sigma is 0 between
-// values i and j, so a segment is empty where sigma is 0 across the span its ends can read.
-class SegmentTest {
- public:
-  explicit SegmentTest(const TransferFunction& tf) : tf_(tf) {}
-  bool range_empty(double lo, double hi) const { return empty(texels_of_range(lo, hi, n_)); }
-  bool value_empty(float v) const { return empty(texels_of_value(v, n_)); }
-
- private:
-  bool empty(TexelSpan t) const {
-    return max_sigma_in(tf_, double(t.first) / double(n_ - 1), double(t.last) / double(n_ - 1)) == 0.0;
-  }
-  const TransferFunction& tf_;
-  int n_ = kPreintegrationTableSize;
-};
-
-}  // namespace
-
-std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, std::span<const glm::vec4> table,
-                                               const TransferFunction& tf) {
-  PointSampleTest point(table);
-  SegmentTest segment(tf);
-  bool zero_point = point.value_empty(grid.zero_value), zero_segment = segment.value_empty(grid.zero_value);
+std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, const Transparency& transparency) {
+  bool zero_point = transparency.point_value_transparent(grid.zero_value);
+  bool zero_segment = transparency.segment_value_transparent(grid.zero_value);
   std::vector<std::uint8_t> occupancy(grid.lo.size());
   for (std::size_t c = 0; c < occupancy.size(); ++c) {
     bool finite = std::isfinite(grid.lo[c]) && std::isfinite(grid.hi[c]);
-    bool empty_point = grid.zero[c] ? zero_point : finite && point.range_empty(grid.lo[c], grid.hi[c]);
-    bool empty_segment = grid.zero[c] ? zero_segment : finite && segment.range_empty(grid.lo[c], grid.hi[c]);
+    bool empty_point = grid.zero[c] ? zero_point : finite && transparency.points_transparent(grid.lo[c], grid.hi[c]);
+    bool empty_segment = grid.zero[c] ? zero_segment : finite && transparency.segments_transparent(grid.lo[c], grid.hi[c]);
     occupancy[c] = empty_point && empty_segment ? 0 : empty_point ? kEmptyForPointSamples : 255;
   }
   return occupancy;

@@ -19,6 +19,7 @@
 #include "ray_cast_params.h"
 #include "ray_cast_setup.hpp"
 #include "transfer_function.hpp"
+#include "transparency.hpp"
 #include "volume.hpp"
 
 namespace strata {
@@ -45,15 +46,11 @@ glm::ivec3 macro_cells(glm::ivec3 resident_size);
 // The grid of `region`'s resident box of `volume` (which holds the whole volume). Thread-safe.
 MacroCellGrid macro_cell_ranges(const Volume& volume, const BrickRegion& region);
 
-// Per cell: 0 where every sample in it has sigma exactly 0 both in `table` (the GPU's
-// kTransferTableSize texels) and in the pre-integrated table of `tf` (kPreintegrationTableSize^2,
-// whose texel between values a and b has sigma 0 exactly when sigma is 0 on all of [a, b]);
-// kEmptyForPointSamples where only the first holds; 255 where neither does. A cell's value range is
-// widened by one texel of each table on each side, so values rounded in float by the shader's mapping
-// still land on checked texels; a cell of zero texels is checked at the exact table positions of
-// zero_value instead.
+// Per cell: 0 where every sample in it has sigma exactly 0 both for point samples and for
+// pre-integrated segments (Transparency, the one emptiness rule); kEmptyForPointSamples where only the
+// first holds; 255 where neither does. A cell of zero texels is checked at the exact table positions
+// of zero_value instead of with a margin.
 inline constexpr std::uint8_t kEmptyForPointSamples = 128;
-std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, std::span<const glm::vec4> table,
-                                               const TransferFunction& tf);
+std::vector<std::uint8_t> classify_macro_cells(const MacroCellGrid& grid, const Transparency& transparency);
 
 }  // namespace strata

@@ -108,6 +108,7 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
       sequence_(owned_sequence_ ? *owned_sequence_ : *sequence),
       volume_(sequence_.description()),
       transfer_function_(transfer_function),
+      transparency_(transfer_function),
       reach_(options.reach),
       partition_(partition ? std::move(*partition) : build_partition(sequence_, transfer_function, options)),
       partition_mode_(options.partition),
@@ -167,7 +168,7 @@ void MultiDeviceRenderer::judge_static_emptiness(const MultiDeviceOptions& optio
     const Brick& brick = partition_.bricks()[std::size_t(id)];
     if (brick.empty)
       empty_[std::size_t(id)] =
-          step_brick_empty(*volume, transfer_function_, brick_region(volume_, brick.lo, brick.hi, reach_.values));
+          step_brick_empty(*volume, transparency_, brick_region(volume_, brick.lo, brick.hi, reach_.values));
   }
 }
 
@@ -262,7 +263,7 @@ bool MultiDeviceRenderer::brick_empty_at(int brick_id, const Volume& volume) con
   const Brick& brick = partition_.bricks()[std::size_t(brick_id)];
   // A static volume's bricks were judged at construction; empty ones were never assigned.
   if (sequence_.steps() == 1) return brick_empty(brick_id);
-  return step_brick_empty(volume, transfer_function_, brick_region(volume_, brick.lo, brick.hi, reach_.ghosts));
+  return step_brick_empty(volume, transparency_, brick_region(volume_, brick.lo, brick.hi, reach_.ghosts));
 }
 
 // Uploads the worker's bricks of `step` that are not resident yet (empty ones are only marked).

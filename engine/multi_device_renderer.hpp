@@ -27,6 +27,7 @@
 #include "residency.hpp"
 #include "scene.hpp"
 #include "transfer_function.hpp"
+#include "transparency.hpp"
 #include "volume.hpp"
 #include "volume_sequence.hpp"
 #include "vulkan/device.hpp"
@@ -165,6 +166,7 @@ class MultiDeviceRenderer {
   const VolumeSequence& sequence_;
   const Volume& volume_;  // description of every step: dims, spacing, type; no voxels
   const TransferFunction& transfer_function_;
+  const Transparency transparency_;  // judges each step's bricks (read-only: uploader threads share it)
   SampleReach reach_;
   BrickPartition partition_;
   std::vector<bool> empty_;  // static volumes: brick_empty, by brick id

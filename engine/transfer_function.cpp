@@ -86,4 +86,12 @@ double TransferFunction::max_sigma() const {
   return result;
 }
 
+double max_sigma_in(const TransferFunction& tf, double lo, double hi) {
+  if (hi < lo) std::swap(lo, hi);
+  double result = std::max(tf.evaluate(lo).w, tf.evaluate(hi).w);
+  for (const ControlPoint& p : tf.points())
+    if (p.value > lo && p.value < hi) result = std::max(result, p.sigma);
+  return result;
+}
+
 }  // namespace strata

@@ -67,4 +67,9 @@ class TransferFunction {
   std::vector<ControlPoint> points_;
 };
 
+// The largest sigma of `tf` over normalized values in [min(lo, hi), max(lo, hi)]. Exact: sigma is
+// piecewise linear (constant beyond the first and last points), so the maximum lies at an end of the
+// interval or at a control point inside it. lo may be -infinity and hi +infinity.
+double max_sigma_in(const TransferFunction& tf, double lo, double hi);
+
 }  // namespace strata

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "brick_partition.hpp"
+#include "transparency.hpp"
 #include "coarse_cost_grid.hpp"
 #include "ray_cast_setup.hpp"
 #include "reference_renderer.hpp"
@@ -65,6 +66,7 @@ struct BruteCost {
 
 BruteCost brute_cost(const Volume& v, const TransferFunction& tf, glm::ivec3 lo, glm::ivec3 hi) {
   const glm::ivec3 cells = glm::max(v.dims - 1, glm::ivec3(1));
+  const Transparency transparency(tf);
   auto cell_contributes = [&](glm::ivec3 c) {
     double mn = 1e300, mx = -1e300;
     for (int dz = 0; dz < 2; ++dz)
@@ -74,10 +76,8 @@ BruteCost brute_cost(const Volume& v, const TransferFunction& tf, glm::ivec3 lo,
           double value = v.normalized(std::size_t(p.x), std::size_t(p.y), std::size_t(p.z));
           mn = std::min(mn, value), mx = std::max(mx, value);
         }
-    // The GPU interpolates a table, so a cell is transparent only if the function is 0 a table
-    // texel beyond its value range on both sides (see TransparentRanges in brick_partition.cpp).
-    const double texel = 1.0 / double(kTransferTableSize - 1);
-    return max_sigma_in(tf, mn - texel, mx + texel) > 0.0;
+    // The GPU interpolates tables, so a cell is transparent only where the one emptiness rule says so.
+    return !transparency.transparent(mn, mx);
   };
   BruteCost cost;
   for (int z = lo.z; z < hi.z; ++z)

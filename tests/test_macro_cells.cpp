@@ -57,15 +57,15 @@ TEST(MacroCells, RangesCoverEveryVoxelASampleInTheCellReads) {
 TEST(MacroCells, ZeroCellsAreExactOtherRangesWidenedByATexel) {
   TransferFunction rising({{0.0, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0), 5.0}});  // sigma > 0 above 0
   TransferFunction gap({{0.0, glm::dvec3(1.0), 0.0}, {0.5, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(1.0), 5.0}});
-  std::vector<glm::vec4> rising_table = rising.table(kTransferTableSize), gap_table = gap.table(kTransferTableSize);
+  const Transparency rising_rule(rising), gap_rule(gap);
   MacroCellGrid grid{{4, 1, 1}, {0.0, 0.0, 0.49, 0.4999}, {0.0, 1e-9, 0.49, 0.4999}, {1, 0, 0, 0}, 0.0f};
-  EXPECT_EQ(classify_macro_cells(grid, rising_table, rising), (std::vector<std::uint8_t>{0, 255, 255, 255}));
+  EXPECT_EQ(classify_macro_cells(grid, rising_rule), (std::vector<std::uint8_t>{0, 255, 255, 255}));
   // 0.4999 lies within a texel of 0.5, where the gap's sigma starts to rise: not empty.
-  EXPECT_EQ(classify_macro_cells(grid, gap_table, gap), (std::vector<std::uint8_t>{0, 0, 0, 255}));
+  EXPECT_EQ(classify_macro_cells(grid, gap_rule), (std::vector<std::uint8_t>{0, 0, 0, 255}));
   // The pre-integration table is coarser (1/1023): 0.499 is within two of its texels of 0.5, so that
   // cell is empty for point samples only.
   grid.lo[2] = grid.hi[2] = 0.499;
-  EXPECT_EQ(classify_macro_cells(grid, gap_table, gap),
+  EXPECT_EQ(classify_macro_cells(grid, gap_rule),
             (std::vector<std::uint8_t>{0, 0, kEmptyForPointSamples, 255}));
 }
 

@@ -233,6 +233,36 @@ TEST_F(MultiDevice, BricksThatAWiderFilterReachesIntoAreRendered) {
   }
 }
 
+// Regression: a brick's emptiness allowed one point-table texel of margin (1/4095), the macro cells two
+// of the coarser pre-integrated table (1/1023). A brick of values just below a transfer function's
+// edge was skipped on 8 devices while one device sampled the same values through the pre-integrated
+// table's texels beyond the edge: 5e-4 apart. Now one rule (Transparency) judges both.
+TEST_F(MultiDevice, PreintegratedBricksBesideATransferFunctionEdgeEqualOneDevice) {
+  Scene scene;
+  scene.volume.dims = {16, 16, 16};
+  scene.transfer_function = TransferFunction({{0.0, glm::dvec3(1.0), 0.0},
+                                              {0.5023, glm::dvec3(1.0), 0.0},
+                                              {0.5024, glm::dvec3(1.0), 100.0},
+                                              {0.6, glm::dvec3(1.0), 100.0},
+                                              {0.61, glm::dvec3(0.0), 0.0},
+                                              {1.0, glm::dvec3(0.0), 0.0}});
+  scene.camera.eye = {2.0, -3.0, 1.5};
+  scene.width = scene.height = 32;
+  scene.render.ert_transmittance = 0.0;
+  scene.render.preintegration = true;
+  Volume volume;  // 128 / 255 = 0.50196 everywhere, 1 in one corner: a brick far from it holds one value
+  volume.dims = scene.volume.dims;
+  volume.data.assign(volume.voxel_count(), std::byte{128});
+  for (int z = 13; z < 16; ++z)
+    for (int y = 13; y < 16; ++y)
+      for (int x = 13; x < 16; ++x) volume.data[volume.index(x, y, z)] = std::byte{255};
+  MultiDeviceOptions options{1, 8, {}};
+  options.reach = sample_reach(scene.render, volume.spacing);
+  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+  EXPECT_EQ(renderer.empty_bricks(), 0) << "the pre-integrated table reads past the edge in every brick";
+  EXPECT_LE(compare(composited(renderer, scene, volume), single_device(scene, volume)).max_abs, 1e-5);
+}
+
 // Regression: a brick moved to a surviving device after that device had rendered a frame found its
 // descriptor set without the output image, and rendered nothing.
 TEST_F(MultiDevice, ABrickAddedAfterAFrameRendersLikeOneAddedBefore) {

@@ -50,9 +50,9 @@ RayCaster::RayCaster(vk::Device& device, const TransferFunction& transfer_functi
       storage_(storage),
       program_(program),
       transfer_function_(transfer_function),
+      transparency_(transfer_function),
       transfer_(device, staging_slot_bytes) {
-  table_ = transfer_function.table(kTransferTableSize);
-  const std::vector<glm::vec4>& table = table_;
+  const std::vector<glm::vec4> table = transfer_function.table(kTransferTableSize);
   transfer_image_ = vk::Image(device, {VK_IMAGE_TYPE_1D, VK_FORMAT_R32G32B32A32_SFLOAT,
                                        {uint32_t(kTransferTableSize), 1, 1},
                                        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
@@ -249,8 +249,7 @@ vk::SyncPoint RayCaster::upload(int brick_handle, int slot_index, const Volume& 
 // queue's timeline, so one wait covers both. Its cost is a pass over the resident voxels.
 vk::SyncPoint RayCaster::upload_occupancy(const ResidentBrick& brick, BrickSlot& slot, const Volume& volume,
                                           const vk::SyncPoint& last_read) {
-  std::vector<std::uint8_t> occupancy = classify_macro_cells(macro_cell_ranges(volume, brick.region), table_,
-                                                                transfer_function_);
+  std::vector<std::uint8_t> occupancy = classify_macro_cells(macro_cell_ranges(volume, brick.region), transparency_);
   glm::ivec3 cells = macro_cells(brick.region.resident_hi - brick.region.resident_lo);
   std::size_t slice = std::size_t(cells.x) * std::size_t(cells.y);
   return transfer_.upload(

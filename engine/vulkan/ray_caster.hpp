@@ -22,6 +22,7 @@
 #include "ray_cast_setup.hpp"
 #include "scene.hpp"
 #include "transfer_function.hpp"
+#include "transparency.hpp"
 #include "volume.hpp"
 #include "vulkan/brick_texels.hpp"
 #include "vulkan/device.hpp"
@@ -115,10 +116,9 @@ class RayCaster {
   RayCastProgram program_;
   vk::Owned<VkPipeline> pipelines_[kVariants];
   bool warmed_up_[kVariants] = {};
-  // The GPU transfer-function table, kept for classifying macro cells at upload (read-only after
-  // construction, so uploader threads may read it).
-  std::vector<glm::vec4> table_;
   TransferFunction transfer_function_;
+  // Classifies macro cells at upload (read-only after construction, so uploader threads may use it).
+  const Transparency transparency_;
   vk::Image preintegration_image_;  // 2D, kPreintegrationTableSize^2 (preintegration.hpp) once ready
   bool preintegration_ready_ = false;
   vk::Buffer params_;
