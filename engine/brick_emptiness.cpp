@@ -40,20 +40,14 @@ bool step_brick_empty(const Volume& volume, const Transparency& transparency, co
   double lo = 0.0, hi = 0.0;
   bool finite = true;
   switch (volume.type) {
-    case VoxelType::uint8: raw_range<std::uint8_t>(volume, region, lo, hi); lo /= 255.0, hi /= 255.0; break;
-    case VoxelType::uint16: raw_range<std::uint16_t>(volume, region, lo, hi); lo /= 65535.0, hi /= 65535.0; break;
-    case VoxelType::int16:
-      raw_range<std::int16_t>(volume, region, lo, hi);
-      lo = (lo + 32768.0) / 65535.0, hi = (hi + 32768.0) / 65535.0;
-      break;
-    case VoxelType::float32: {
-      finite = raw_range<float>(volume, region, lo, hi);
-      const double a = volume.value_range.x, w = volume.value_range.y - volume.value_range.x;
-      lo = (lo - a) / w, hi = (hi - a) / w;
-      break;
-    }
+    case VoxelType::uint8: raw_range<std::uint8_t>(volume, region, lo, hi); break;
+    case VoxelType::uint16: raw_range<std::uint16_t>(volume, region, lo, hi); break;
+    case VoxelType::int16: raw_range<std::int16_t>(volume, region, lo, hi); break;
+    case VoxelType::float32: finite = raw_range<float>(volume, region, lo, hi); break;
   }
   if (!finite) return false;  // the sampler would spread a NaN into its neighbours
+  const ValueMap map = volume.value_map();
+  lo = map(lo), hi = map(hi);
   return transparency.transparent(lo, hi);
 }
 

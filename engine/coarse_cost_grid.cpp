@@ -124,16 +124,6 @@ void scan_slab(const VolumeFileInfo& info, const std::vector<std::byte>& bytes, 
   }
 }
 
-// v of a stored integer, as Volume::normalized maps it.
-double normalized_integer(StoredType type, double raw) {
-  switch (type) {
-    case StoredType::uint8: return raw / 255.0;
-    case StoredType::uint16: return raw / 65535.0;
-    case StoredType::int16: return (raw + 32768.0) / 65535.0;
-    default: throw std::logic_error("normalized_integer: " + to_string(type));
-  }
-}
-
 void put_int(std::vector<std::byte>& out, std::int64_t value) {
   const std::size_t at = out.size();
   out.resize(at + sizeof value);
@@ -255,9 +245,10 @@ FileCoarseGrid assemble_coarse_grid(const VolumeFileInfo& info, std::optional<gl
   grid.lo.resize(count);
   grid.hi.resize(count);
   if (info.type != VoxelType::float32) {
+    const ValueMap map = value_map(info.type);  // as Volume::normalized maps the voxels once read
     for (std::size_t c = 0; c < count; ++c) {
-      grid.lo[c] = normalized_integer(info.stored_type, lo[c]);
-      grid.hi[c] = normalized_integer(info.stored_type, hi[c]);
+      grid.lo[c] = map(lo[c]);
+      grid.hi[c] = map(hi[c]);
     }
     return out;
   }
@@ -267,10 +258,11 @@ FileCoarseGrid assemble_coarse_grid(const VolumeFileInfo& info, std::optional<gl
     if (lo[c] <= hi[c]) data_lo = std::min(data_lo, lo[c]), data_hi = std::max(data_hi, hi[c]);
   out.value_range = float_value_range(info, data_lo, data_hi, range);
   const double base = out.value_range.x, width = out.value_range.y - out.value_range.x;
-  const double fill_v = (double(float(base - width)) - base) / width;  // decode_voxels' empty value
+  const ValueMap map = value_map(VoxelType::float32, out.value_range);
+  const double fill_v = map(double(float(base - width)));  // decode_voxels' empty value
   for (std::size_t c = 0; c < count; ++c) {
-    grid.lo[c] = lo[c] <= hi[c] ? (lo[c] - base) / width : inf;
-    grid.hi[c] = lo[c] <= hi[c] ? (hi[c] - base) / width : -inf;
+    grid.lo[c] = lo[c] <= hi[c] ? map(lo[c]) : inf;
+    grid.hi[c] = lo[c] <= hi[c] ? map(hi[c]) : -inf;
     if (fill[c]) grid.lo[c] = std::min(grid.lo[c], fill_v), grid.hi[c] = std::max(grid.hi[c], fill_v);
   }
   return out;

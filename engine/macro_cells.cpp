@@ -84,17 +84,6 @@ Ranges<T> reduce_x(const Volume& volume, const BrickRegion& region) {
   return out;
 }
 
-// The normalized value the shader computes from a raw voxel (brick_texels.cpp's storage, then
-// ray_cast_params' value scale and offset), in double.
-template <class T>
-double normalized(T raw, const Volume& volume) {
-  if constexpr (std::is_same_v<T, uint8_t>) return double(raw) / 255.0;
-  if constexpr (std::is_same_v<T, uint16_t>) return double(raw) / 65535.0;
-  if constexpr (std::is_same_v<T, int16_t>) return (double(raw) + 32768.0) / 65535.0;
-  glm::dvec2 map = volume.texture_value_scale_offset();
-  return double(raw) * map.x + map.y;
-}
-
 template <class T>
 MacroCellGrid ranges_typed(const Volume& volume, const BrickRegion& region) {
   glm::ivec3 size = region.resident_hi - region.resident_lo;
@@ -109,9 +98,10 @@ MacroCellGrid ranges_typed(const Volume& volume, const BrickRegion& region) {
   // 0 * scale + offset, which is the float offset itself.
   const T zero_raw = std::is_same_v<T, int16_t> ? T(std::numeric_limits<int16_t>::lowest()) : T(0);
   grid.zero_value = std::is_same_v<T, float> ? float(volume.texture_value_scale_offset().y) : 0.0f;
+  const ValueMap map = volume.value_map();  // what the shader computes from a raw voxel, in double
   for (std::size_t i = 0; i < r.lo.size(); ++i) {
-    grid.lo[i] = normalized(r.lo[i], volume);
-    grid.hi[i] = normalized(r.hi[i], volume);
+    grid.lo[i] = map(double(r.lo[i]));
+    grid.hi[i] = map(double(r.hi[i]));
     grid.zero[i] = r.lo[i] == zero_raw && r.hi[i] == zero_raw;
   }
   return grid;

@@ -72,19 +72,10 @@ struct VoxelGrid {
   double filtered(glm::dvec3 g, Filter filter) const { return filter == Filter::cubic ? tricubic(g) : trilinear(g); }
 };
 
-// The integer types' full range maps to [0, 1] as UNORM does; int16 is offset by 32768.
 template <class T>
 VoxelGrid<T> grid_of(const Volume& volume) {
-  double scale = 1.0, offset = 0.0;
-  if constexpr (std::is_same_v<T, uint8_t>) scale = 1.0 / 255.0;
-  if constexpr (std::is_same_v<T, uint16_t>) scale = 1.0 / 65535.0;
-  if constexpr (std::is_same_v<T, int16_t>) scale = 1.0 / 65535.0, offset = 32768.0 / 65535.0;
-  if constexpr (std::is_same_v<T, float>) {
-    double range = volume.value_range.y - volume.value_range.x;
-    scale = 1.0 / range;
-    offset = -volume.value_range.x / range;
-  }
-  return {reinterpret_cast<const T*>(volume.data.data()), volume.dims, scale, offset};
+  const ValueMap map = volume.value_map();
+  return {reinterpret_cast<const T*>(volume.data.data()), volume.dims, map.scale, map.offset};
 }
 
 template <class T>

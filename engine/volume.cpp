@@ -74,24 +74,36 @@ double Volume::normalized(std::size_t x, std::size_t y, std::size_t z) const {
   return normalized(index(x, y, z));
 }
 
-double Volume::normalized(std::size_t index) const {
+ValueMap value_map(VoxelType type, glm::dvec2 value_range) {
   switch (type) {
-    case VoxelType::uint8: return double(load<std::uint8_t>(data, index)) / 255.0;
-    case VoxelType::uint16: return double(load<std::uint16_t>(data, index)) / 65535.0;
+    case VoxelType::uint8: return {1.0 / 255.0, 0.0};
+    case VoxelType::uint16: return {1.0 / 65535.0, 0.0};
     // The GPU samples int16 as R16_UNORM after flipping the sign bit, i.e. (x + 32768) / 65535.
-    case VoxelType::int16: return (double(load<std::int16_t>(data, index)) + 32768.0) / 65535.0;
+    case VoxelType::int16: return {1.0 / 65535.0, 32768.0 / 65535.0};
     case VoxelType::float32: {
-      double lo = value_range.x, hi = value_range.y;
-      return (double(load<float>(data, index)) - lo) / (hi - lo);
+      const double width = value_range.y - value_range.x;
+      return {1.0 / width, -value_range.x / width};
     }
+  }
+  throw std::invalid_argument("value_map: unknown VoxelType");
+}
+
+double Volume::normalized(std::size_t index) const {
+  const ValueMap map = value_map();
+  switch (type) {
+    case VoxelType::uint8: return map(load<std::uint8_t>(data, index));
+    case VoxelType::uint16: return map(load<std::uint16_t>(data, index));
+    case VoxelType::int16: return map(load<std::int16_t>(data, index));
+    case VoxelType::float32: return map(load<float>(data, index));
   }
   throw std::invalid_argument("Volume::normalized: unknown VoxelType");
 }
 
 glm::dvec2 Volume::texture_value_scale_offset() const {
-  if (type != VoxelType::float32) return {1.0, 0.0};
-  double width = value_range.y - value_range.x;
-  glm::dvec2 map(1.0 / width, -value_range.x / width);
+  if (type != VoxelType::float32) return {1.0, 0.0};  // UNORM textures return the mapped value
+  const double width = value_range.y - value_range.x;
+  const ValueMap value = value_map();
+  glm::dvec2 map(value.scale, value.offset);
   if (!(width > 0.0) || !normal_float(map.x) || !normal_float(map.y)) {
     char numbers[96];
     std::snprintf(numbers, sizeof numbers, "%g, offset %g", map.x, map.y + 0.0);  // + 0: no "-0"

@@ -24,6 +24,17 @@ inline constexpr std::uint64_t max_volume_bytes = std::uint64_t(16) << 30;
 // to 65536); 0 if any dimension is below 1 or above 65536.
 std::uint64_t volume_bytes(glm::ivec3 dims, VoxelType type);
 
+// The one value map, from a voxel's raw value to the normalized v the transfer function takes:
+// v = raw * scale + offset. Integer types map their full range to [0, 1] as the GPU's UNORM textures
+// do (int16 through its sign-flipped R16_UNORM: (raw + 32768) / 65535); float32 maps value_range to
+// [0, 1]. The reference, the macro cells, the emptiness tests and the partition's costs all map with
+// it, so they agree with each other to the bit (and with the GPU's float mapping to its rounding).
+struct ValueMap {
+  double scale = 1.0, offset = 0.0;
+  double operator()(double raw) const { return raw * scale + offset; }
+};
+ValueMap value_map(VoxelType type, glm::dvec2 value_range = {0.0, 1.0});
+
 // Voxel values sit at cell centres; the volume's box is dims * spacing world units centred at the
 // origin. Integer data maps the type's full range to [0, 1] (as UNORM sampling does); float data maps
 // value_range to [0, 1] (the identity, [0, 1], unless a scene gives "range").
@@ -56,6 +67,7 @@ struct Volume {
     return (x - std::size_t(data_lo.x)) +
            std::size_t(held.x) * ((y - std::size_t(data_lo.y)) + std::size_t(held.y) * (z - std::size_t(data_lo.z)));
   }
+  ValueMap value_map() const { return strata::value_map(type, value_range); }
   // The normalized value v of voxel (x, y, z), as the transfer function sees it.
   double normalized(std::size_t x, std::size_t y, std::size_t z) const;
   double normalized(std::size_t index) const;  // by position in `data`

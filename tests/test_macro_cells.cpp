@@ -45,13 +45,47 @@ TEST(MacroCells, RangesCoverEveryVoxelASampleInTheCellReads) {
               glm::ivec3 g = region.resident_lo + glm::ivec3(x, y, z);
               uint16_t raw;
               std::memcpy(&raw, volume.data.data() + 2 * volume.index(g.x, g.y, g.z), 2);
-              lo = std::min(lo, raw / 65535.0);
-              hi = std::max(hi, raw / 65535.0);
+              lo = std::min(lo, volume.value_map()(raw));
+              hi = std::max(hi, volume.value_map()(raw));
             }
         std::size_t i = (std::size_t(cz) * grid.cells.y + cy) * grid.cells.x + cx;
         EXPECT_EQ(grid.lo[i], lo);
         EXPECT_EQ(grid.hi[i], hi);
       }
+}
+
+// One value map (Volume::value_map): the cells' ranges and Volume::normalized, which the partition
+// and the tests read, give a voxel the same v to the bit. They were written apart, as raw / 255 in one
+// and raw * (1 / 255) in the other, (raw - lo) / width against raw * scale + offset for float.
+TEST(MacroCells, MapValuesAsTheVolumeDoes) {
+  struct Case {
+    VoxelType type;
+    double raw;
+  };
+  for (Case c : {Case{VoxelType::uint8, 77}, Case{VoxelType::uint16, 40001}, Case{VoxelType::int16, -12345},
+                 Case{VoxelType::float32, 0.1}, Case{VoxelType::float32, 3.7}}) {
+    Volume volume;
+    volume.dims = {9, 9, 9};
+    volume.type = c.type;
+    volume.value_range = {-3.0, 4.9};
+    volume.data.resize(volume.voxel_count() * voxel_size(c.type));
+    for (std::size_t i = 0; i < volume.voxel_count(); ++i) {
+      auto put = [&](auto value) { std::memcpy(volume.data.data() + i * sizeof value, &value, sizeof value); };
+      switch (c.type) {
+        case VoxelType::uint8: put(std::uint8_t(c.raw)); break;
+        case VoxelType::uint16: put(std::uint16_t(c.raw)); break;
+        case VoxelType::int16: put(std::int16_t(c.raw)); break;
+        case VoxelType::float32: put(float(c.raw)); break;
+      }
+    }
+    MacroCellGrid grid = macro_cell_ranges(volume, whole_volume_region(volume));
+    const double v = volume.normalized(0);
+    EXPECT_EQ(v, volume.value_map()(c.type == VoxelType::float32 ? double(float(c.raw)) : c.raw)) << c.raw;
+    for (std::size_t i = 0; i < grid.lo.size(); ++i) {
+      EXPECT_EQ(grid.lo[i], v) << to_string(c.type) << " " << c.raw;
+      EXPECT_EQ(grid.hi[i], v) << to_string(c.type) << " " << c.raw;
+    }
+  }
 }
 
 TEST(MacroCells, ZeroCellsAreExactOtherRangesWidenedByATexel) {

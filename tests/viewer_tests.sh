@@ -9,7 +9,10 @@ strata="$1"
 png_diff="$2"
 source "$(dirname "$0")/check_helpers.sh"
 
-view() { xvfb-run -a "$strata" view --quiet "$@"; }
+# xvfb-run -a starts looking for a free display at :99, and two runs at once (two checkouts' suites on
+# one machine) can both take it; starting at a random number makes that unlikely.
+xvfb() { xvfb-run -a -n "$((100 + RANDOM % 9000))" "$@"; }
+view() { xvfb "$strata" view --quiet "$@"; }
 
 expect_error() {  # expect_error NAME CODE PATTERN COMMAND...: exits CODE with a one-line error
   expect_command_error "$@"
@@ -48,7 +51,7 @@ check "view anaglyph equals render" "$png_diff" "$work/ana_v.png" "$work/ana_r.p
 check "anaglyph is not mono" "$png_diff" "$work/ana_v.png" "$work/render.png" --min-diff 20
 
 # Orbiting (the benchmark mode): the camera moved, and the frame rate is printed.
-check "view orbiting" bash -c "xvfb-run -a '$strata' view --frames 4 --orbit --width 96 --height 80 \
+check "view orbiting" bash -c "xvfb-run -a -n $((100 + RANDOM % 9000)) '$strata' view --frames 4 --orbit --width 96 --height 80 \
   --screenshot '$work/orbit.png' | grep -qE 'fps'"
 check "the orbit moved the camera" "$png_diff" "$work/orbit.png" "$work/render.png" --min-diff 20
 
@@ -65,9 +68,9 @@ check "which is not step 0" "$png_diff" "$work/played.png" "$work/steps/0.png" -
 # Keys and mouse, read off the window title (xdotool drives the window); then each input held past
 # its limit, and window resizes against renders at the new sizes.
 if command -v xdotool >/dev/null; then
-  check "keys: S, [, ], T, drag, Esc" xvfb-run -a "$(dirname "$0")/viewer_keys.sh" "$strata"
-  check "no key or drag ends the viewer" xvfb-run -a "$(dirname "$0")/viewer_limits.sh" "$strata" "$work"
-  check "the image follows the window's size" xvfb-run -a "$(dirname "$0")/viewer_resize.sh" "$strata" "$png_diff" \
+  check "keys: S, [, ], T, drag, Esc" xvfb "$(dirname "$0")/viewer_keys.sh" "$strata"
+  check "no key or drag ends the viewer" xvfb "$(dirname "$0")/viewer_limits.sh" "$strata" "$work"
+  check "the image follows the window's size" xvfb "$(dirname "$0")/viewer_resize.sh" "$strata" "$png_diff" \
     "$work"
 else
   failures=$((failures + 1)); echo "FAIL: xdotool is not installed (Debian: xdotool; scripts/setup.sh installs it)"
