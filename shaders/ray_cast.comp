@@ -11,24 +11,24 @@ layout(local_size_x = 16, local_size_y = 16) in;
 
 // A specialization constant, not a uniform: the single-device pipeline carries no ownership test at
 // all (it cost about 10% of the sample rate on lavapipe as a uniform branch).
-layout(constant_id = 0) const bool kBricked = true;
+layout(constant_id = STRATA_CONSTANT_BRICKED) const bool kBricked = true;
 // Empty-space skipping (render.skipping): off, the pipeline has no occupancy lookups at all.
-layout(constant_id = 1) const bool kSkipping = false;
+layout(constant_id = STRATA_CONSTANT_SKIPPING) const bool kSkipping = false;
 // Gradient shading (the scene's "lighting"): off, the pipeline has no gradient fetches or lighting.
-layout(constant_id = 2) const bool kShading = false;
+layout(constant_id = STRATA_CONSTANT_SHADING) const bool kShading = false;
 // Pre-integration (render.preintegration): a segment's optics from the values at its two ends.
-layout(constant_id = 3) const bool kPreintegration = false;
+layout(constant_id = STRATA_CONSTANT_PREINTEGRATION) const bool kPreintegration = false;
 // The tricubic B-spline filter (render.filter "cubic"): eight trilinear fetches a sample instead of one.
-layout(constant_id = 4) const bool kCubic = false;
+layout(constant_id = STRATA_CONSTANT_CUBIC) const bool kCubic = false;
 
-layout(binding = 0) uniform sampler3D volume;
-layout(binding = 1) uniform sampler1D transfer_function;
-layout(binding = 2, std140) uniform ParamsBlock { RayCastParams params; };
-layout(binding = 3, rgba32f) uniform writeonly image2D radiance_image;
-layout(binding = 4, std430) writeonly buffer SampleCounts { uint samples_per_workgroup[]; };
+layout(binding = STRATA_BINDING_VOLUME) uniform sampler3D volume;
+layout(binding = STRATA_BINDING_TRANSFER_FUNCTION) uniform sampler1D transfer_function;
+layout(binding = STRATA_BINDING_PARAMS, std140) uniform ParamsBlock { RayCastParams params; };
+layout(binding = STRATA_BINDING_RADIANCE, rgba32f) uniform writeonly image2D radiance_image;
+layout(binding = STRATA_BINDING_SAMPLE_COUNTS, std430) writeonly buffer SampleCounts { uint samples_per_workgroup[]; };
 // Per macro cell: 0 where every segment has sigma 0, 0.5 where only point samples do (macro_cells.hpp).
-layout(binding = 5) uniform sampler3D occupancy;
-layout(binding = 6) uniform sampler2D preintegrated;  // x: front value, y: back value (preintegration.hpp)
+layout(binding = STRATA_BINDING_OCCUPANCY) uniform sampler3D occupancy;
+layout(binding = STRATA_BINDING_PREINTEGRATED) uniform sampler2D preintegrated;  // x: front value, y: back value (preintegration.hpp)
 
 shared uint workgroup_samples;
 

@@ -24,6 +24,24 @@ using ivec4 = glm::ivec4;
 // enough that a skip passes many samples, small enough to fit around the sparse scene's sphere.
 #define STRATA_MACRO_CELL_SIZE 8
 
+// The ray caster's descriptor bindings and specialization constants: one numbering for the shaders'
+// layout qualifiers (ray_cast.comp, sampling_loop.comp) and RayCaster's descriptor set layout, its
+// descriptor writes and its pipeline variants (bit i of a variant is constant i).
+#define STRATA_BINDING_VOLUME 0
+#define STRATA_BINDING_TRANSFER_FUNCTION 1
+#define STRATA_BINDING_PARAMS 2
+#define STRATA_BINDING_RADIANCE 3
+#define STRATA_BINDING_SAMPLE_COUNTS 4
+#define STRATA_BINDING_OCCUPANCY 5
+#define STRATA_BINDING_PREINTEGRATED 6
+#define STRATA_BINDING_COUNT 7
+#define STRATA_CONSTANT_BRICKED 0
+#define STRATA_CONSTANT_SKIPPING 1
+#define STRATA_CONSTANT_SHADING 2
+#define STRATA_CONSTANT_PREINTEGRATION 3
+#define STRATA_CONSTANT_CUBIC 4
+#define STRATA_CONSTANT_COUNT 5
+
 struct EyeRays {
   vec4 origin;
   vec4 origin_du;

@@ -10,11 +10,11 @@
 
 layout(local_size_x = 16, local_size_y = 16) in;
 
-layout(binding = 0) uniform sampler3D volume;
-layout(binding = 1) uniform sampler1D transfer_function;
-layout(binding = 2, std140) uniform ParamsBlock { RayCastParams params; };
-layout(binding = 3, rgba32f) uniform writeonly image2D radiance_image;
-layout(binding = 4, std430) writeonly buffer SampleCounts { uint samples_per_workgroup[]; };
+layout(binding = STRATA_BINDING_VOLUME) uniform sampler3D volume;
+layout(binding = STRATA_BINDING_TRANSFER_FUNCTION) uniform sampler1D transfer_function;
+layout(binding = STRATA_BINDING_PARAMS, std140) uniform ParamsBlock { RayCastParams params; };
+layout(binding = STRATA_BINDING_RADIANCE, rgba32f) uniform writeonly image2D radiance_image;
+layout(binding = STRATA_BINDING_SAMPLE_COUNTS, std430) writeonly buffer SampleCounts { uint samples_per_workgroup[]; };
 
 shared uint workgroup_samples;
 

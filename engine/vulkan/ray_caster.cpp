@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
@@ -83,13 +84,17 @@ RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFun
 
 RayCaster::~RayCaster() = default;
 
-// Bindings: volume, transfer function, parameters, output image, per-workgroup sample counts, occupancy,
-// pre-integrated transfer function.
-constexpr VkDescriptorType kBindings[] = {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                          VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-                                          VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                          VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                          VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER};
+// By binding number (ray_cast_params.h).
+constexpr VkDescriptorType kBindings[] = {
+    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,  // STRATA_BINDING_VOLUME
+    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,  // STRATA_BINDING_TRANSFER_FUNCTION
+    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,          // STRATA_BINDING_PARAMS
+    VK_DESCRIPTOR_TYPE_STORAGE_IMAGE,           // STRATA_BINDING_RADIANCE
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,          // STRATA_BINDING_SAMPLE_COUNTS
+    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,  // STRATA_BINDING_OCCUPANCY
+    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,  // STRATA_BINDING_PREINTEGRATED
+};
+static_assert(std::size(kBindings) == STRATA_BINDING_COUNT);
 
 void RayCaster::create_pipelines(RayCastProgram) {
   VkDevice device = device_.get();
@@ -102,7 +107,7 @@ VkPipeline RayCaster::pipeline(unsigned variant) {
   if (pipeline.get() != VK_NULL_HANDLE) return pipeline.get();
   bool renderer = program_ == RayCastProgram::emission_absorption;
   std::span<const uint32_t> code = renderer ? shaders::ray_cast() : shaders::sampling_loop();
-  constexpr uint32_t kConstants = 5;
+  constexpr uint32_t kConstants = STRATA_CONSTANT_COUNT;
   VkBool32 constants[kConstants];
   VkSpecializationMapEntry entries[kConstants];
   for (uint32_t i = 0; i < kConstants; ++i) {
@@ -117,12 +122,12 @@ VkPipeline RayCaster::pipeline(unsigned variant) {
 
 namespace {
 
-VkWriteDescriptorSet descriptor_write(VkDescriptorSet set, uint32_t binding, VkDescriptorType type) {
+VkWriteDescriptorSet descriptor_write(VkDescriptorSet set, uint32_t binding) {
   VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
   write.dstSet = set;
   write.dstBinding = binding;
   write.descriptorCount = 1;
-  write.descriptorType = type;
+  write.descriptorType = kBindings[binding];
   return write;
 }
 
@@ -147,7 +152,7 @@ void RayCaster::ensure_preintegration() {
 
 void RayCaster::write_preintegration_descriptor(const BrickSlot& slot) {
   VkDescriptorImageInfo table{sampler_.get(), preintegration_image_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet write = descriptor_write(slot.set, 6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER);
+  VkWriteDescriptorSet write = descriptor_write(slot.set, STRATA_BINDING_PREINTEGRATED);
   write.pImageInfo = &table;
   vkUpdateDescriptorSets(device_.get(), 1, &write, 0, nullptr);
 }
@@ -187,11 +192,11 @@ int RayCaster::add_brick(const Volume& volume, const BrickRegion& region, int sl
     VkDescriptorImageInfo occupancy{sampler_.get(), slot.occupancy.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo preintegrated{sampler_.get(), preintegration_image_.view(),
                                         VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet writes[] = {descriptor_write(slot.set, 0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
-                                     descriptor_write(slot.set, 1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
-                                     descriptor_write(slot.set, 2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER),
-                                     descriptor_write(slot.set, 5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
-                                     descriptor_write(slot.set, 6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER)};
+    VkWriteDescriptorSet writes[] = {descriptor_write(slot.set, STRATA_BINDING_VOLUME),
+                                     descriptor_write(slot.set, STRATA_BINDING_TRANSFER_FUNCTION),
+                                     descriptor_write(slot.set, STRATA_BINDING_PARAMS),
+                                     descriptor_write(slot.set, STRATA_BINDING_OCCUPANCY),
+                                     descriptor_write(slot.set, STRATA_BINDING_PREINTEGRATED)};
     writes[0].pImageInfo = &volume_info;
     writes[1].pImageInfo = &transfer;
     writes[2].pBufferInfo = &params;
@@ -269,8 +274,10 @@ vk::UploadStats RayCaster::upload_stats() const {
 // timings measure rendering alone.
 unsigned RayCaster::pipeline_variant(const ResidentBrick& brick, const RenderSettings& settings) const {
   bool whole = brick.region.voxels_lo == glm::ivec3(0) && brick.region.voxels_hi == brick.info.dims;
-  return (whole ? 0u : 1u) | (settings.skipping ? 2u : 0u) | (settings.shading ? 4u : 0u) |
-         (settings.preintegration ? 8u : 0u) | (settings.filter == Filter::cubic ? 16u : 0u);
+  auto bit = [](bool on, unsigned constant) { return on ? 1u << constant : 0u; };
+  return bit(!whole, STRATA_CONSTANT_BRICKED) | bit(settings.skipping, STRATA_CONSTANT_SKIPPING) |
+         bit(settings.shading, STRATA_CONSTANT_SHADING) | bit(settings.preintegration, STRATA_CONSTANT_PREINTEGRATION) |
+         bit(settings.filter == Filter::cubic, STRATA_CONSTANT_CUBIC);
 }
 
 void RayCaster::warm_up(int brick, int slot) { warm_up(brick, slot, RenderSettings{}); }
@@ -313,8 +320,8 @@ void RayCaster::ensure_output(int width, int height) {
 void RayCaster::write_output_descriptors(const BrickSlot& brick) {
   VkDescriptorImageInfo output{VK_NULL_HANDLE, output_image_.view(), VK_IMAGE_LAYOUT_GENERAL};
   VkDescriptorBufferInfo counts{sample_counts_.get(), 0, VK_WHOLE_SIZE};
-  VkWriteDescriptorSet writes[] = {descriptor_write(brick.set, 3, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
-                                   descriptor_write(brick.set, 4, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
+  VkWriteDescriptorSet writes[] = {descriptor_write(brick.set, STRATA_BINDING_RADIANCE),
+                                   descriptor_write(brick.set, STRATA_BINDING_SAMPLE_COUNTS)};
   writes[0].pImageInfo = &output;
   writes[1].pBufferInfo = &counts;
   vkUpdateDescriptorSets(device_.get(), 2, writes, 0, nullptr);

@@ -112,7 +112,7 @@ class RayCaster {
   vk::Owned<VkDescriptorSetLayout> set_layout_;
   vk::Owned<VkPipelineLayout> pipeline_layout_;
   // By pipeline_variant(), created at first use: a scene pays only for the variants it renders with.
-  static constexpr unsigned kVariants = 32;
+  static constexpr unsigned kVariants = 1u << STRATA_CONSTANT_COUNT;
   RayCastProgram program_;
   vk::Owned<VkPipeline> pipelines_[kVariants];
   bool warmed_up_[kVariants] = {};
