@@ -14,14 +14,27 @@ ended() {  # ended NAME: true (and a failure) when the viewer is no longer runni
   fail "$1: the viewer ended (exit $?)"
 }
 
+# A viewer started right after the previous one quit sometimes finds no display (exit 2, "Failed to
+# open display"; about 1 run in 3 at the resize checks), likely while the X server resets after its
+# last client left. Such a start is tried once more, a second later.
 start_viewer() {  # start_viewer ARGS...: sets $pid and $window, once the first frame's time is in the title
-  "$strata" view "$@" &
-  pid=$!
-  window=""
-  for _ in $(seq 600); do
-    window=$(xdotool search --name "strata view: " 2>/dev/null | head -1) && [ -n "$window" ] && return 0
-    ended "start" && return 1
-    sleep 0.1
+  local attempt
+  for attempt in 1 2; do
+    "$strata" view "$@" &
+    pid=$!
+    window=""
+    for _ in $(seq 600); do
+      window=$(xdotool search --name "strata view: " 2>/dev/null | head -1) && [ -n "$window" ] && return 0
+      if ! kill -0 "$pid" 2>/dev/null; then
+        wait "$pid"
+        local code=$?
+        [ "$attempt" -eq 1 ] && [ "$code" -eq 2 ] && { sleep 1; continue 2; }
+        fail "start: the viewer ended (exit $code)"
+        return 1
+      fi
+      sleep 0.1
+    done
+    break
   done
   fail "no window with a frame time in its title"
   kill "$pid"
