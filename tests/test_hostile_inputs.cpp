@@ -22,6 +22,7 @@
 #include "scene_checks.hpp"
 #include "strict_json.hpp"
 #include "temp_dir.hpp"
+#include "test_files.hpp"
 #include "volume_files/invesalius_reader.hpp"
 #include "volume_files/volume_file.hpp"
 
@@ -30,38 +31,15 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::TempDir;
+using testing::error_of;
+using testing::gzip_bytes;
+using testing::deflate_bytes;
+using testing::write_file;
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
-fs::path write_file(const fs::path& file, const std::string& bytes) {
-  std::ofstream(file, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-  return file;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
-
-// Raw deflate of `data`, flushed to a byte boundary (Z_SYNC_FLUSH) and not finished, so that more
-// blocks can follow.
-std::string deflate_flushed(const std::string& data) {
-  z_stream z{};
-  deflateInit2(&z, Z_BEST_COMPRESSION, Z_DEFLATED, -15, 9, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&z, uLong(data.size())) + 64, '\0');
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  z.avail_in = uInt(data.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = uInt(out.size());
-  deflate(&z, Z_SYNC_FLUSH);
-  out.resize(z.total_out);
-  deflateEnd(&z);
-  return out;
-}
+// Raw deflate of `data`, flushed to a byte boundary and not finished, so that more blocks can follow.
+std::string deflate_flushed(const std::string& data) { return deflate_bytes(data, -15, Z_BEST_COMPRESSION, Z_SYNC_FLUSH); }
 
 // A stream that inflates to `prefix` and then 2 GiB of zeros, in about 2 MB: one flushed chunk of
 // 16 MiB of zeros repeated (it refers to nothing before itself). Its checksum is wrong, which only a
@@ -74,21 +52,6 @@ std::string bomb_stream(const std::string& prefix, bool gzip) {
   for (int i = 0; i < kBombChunks; ++i) out += zeros;
   out += std::string("\x03\x00", 2);                 // an empty final block
   out += std::string(gzip ? 8 : 4, '\0');             // CRC-32 and size, or Adler-32
-  return out;
-}
-
-// A whole gzip stream of `data`, checksum and all.
-std::string gzip_bytes(const std::string& data) {
-  z_stream z{};
-  deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&z, uLong(data.size())) + 32, '\0');
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  z.avail_in = uInt(data.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = uInt(out.size());
-  deflate(&z, Z_FINISH);
-  out.resize(z.total_out);
-  deflateEnd(&z);
   return out;
 }
 

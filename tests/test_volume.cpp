@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "temp_dir.hpp"
+#include "test_files.hpp"
 
 #include "raw_volume_file.hpp"
 #include "scene.hpp"
@@ -26,6 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using testing::TempDir;
+using testing::error_of;
 
 // Writes values little-endian, byte by byte, whatever the host order.
 template <class T>
@@ -38,15 +40,6 @@ fs::path write_raw(const fs::path& file, const std::vector<T>& values) {
     out.write(reinterpret_cast<const char*>(bytes), sizeof(T));
   }
   return file;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
 }
 
 TEST(Volume, VoxelSizesAndNames) {

@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "temp_dir.hpp"
+#include "test_files.hpp"
 #include <netcdf.h>
 #include <nlohmann/json.hpp>
 #include <nifti2_io.h>
@@ -39,11 +40,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 using testing::TempDir;
-
-fs::path write_file(const fs::path& file, const std::string& bytes) {
-  std::ofstream(file, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-  return file;
-}
+using testing::error_of;
+using testing::gzip_bytes;
+using testing::write_file;
+using testing::zlib_bytes;
 
 // Values in the given byte order, byte by byte, whatever the host's.
 template <class T>
@@ -57,31 +57,6 @@ std::string encode(const std::vector<T>& values, ByteOrder order) {
     out.append(bytes, sizeof(T));
   }
   return out;
-}
-
-std::string deflate_bytes(const std::string& data, int window_bits) {
-  z_stream z{};
-  deflateInit2(&z, Z_BEST_SPEED, Z_DEFLATED, window_bits, 8, Z_DEFAULT_STRATEGY);
-  std::string out(deflateBound(&z, uLong(data.size())) + 32, '\0');
-  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
-  z.avail_in = uInt(data.size());
-  z.next_out = reinterpret_cast<Bytef*>(out.data());
-  z.avail_out = uInt(out.size());
-  deflate(&z, Z_FINISH);
-  out.resize(z.total_out);
-  deflateEnd(&z);
-  return out;
-}
-std::string gzip_bytes(const std::string& data) { return deflate_bytes(data, 15 + 16); }
-std::string zlib_bytes(const std::string& data) { return deflate_bytes(data, 15); }
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
 }
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
