@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(strata VERSION 0.1.0 LANGUAGES CXX)
+project(strata VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,7 +17,7 @@ find_package(PNG REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(GTest REQUIRED)
-# Volume file formats (engine/volume_files/): zlib for gzip and zlib streams, the NetCDF C library, and
+# Volume file formats (src/strata/io/): zlib for gzip and zlib streams, the NetCDF C library, and
 # niftilib. Debian's NIFTIConfig.cmake names files that its packages do not install (/usr/lib/libznz.so.3.0.0),
 # so NIfTI is found by its header and libraries instead.
 find_package(ZLIB REQUIRED)
@@ -33,9 +33,12 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 include(cmake/Shaders.cmake)
-add_subdirectory(shaders)
-add_subdirectory(engine)
-add_subdirectory(compositor)
+option(STRATA_FUZZ "Build the libFuzzer targets of the volume file readers (clang only)" OFF)
+if(STRATA_FUZZ)
+  set(STRATA_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link ${STRATA_FUZZ_FLAGS})
+endif()
+add_subdirectory(src)
 add_subdirectory(apps)
 
 enable_testing()
@@ -44,7 +47,6 @@ add_subdirectory(tests)
 # libFuzzer targets for the volume file readers (docs/formats.md; fuzz/run builds and runs them), in a
 # separate build with clang:
 #   cmake -S . -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DSTRATA_FUZZ=ON
-option(STRATA_FUZZ "Build the libFuzzer targets of the volume file readers (clang only)" OFF)
 if(STRATA_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -7,8 +7,9 @@
 #include "commands.hpp"
 #include "number_flags.hpp"
 #include "render_report.hpp"
-#include "scene.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata::app {
 namespace {

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "composite.hpp"
-#include "gpu_compositor.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/render/gpu_compositor.hpp>
 #include "render_report.hpp"
-#include "vulkan/device.hpp"
-#include "vulkan/instance.hpp"
+#include <strata/vk/device.hpp>
+#include <strata/vk/instance.hpp>
 
 namespace strata::app {
 namespace {

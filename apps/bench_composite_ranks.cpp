@@ -8,12 +8,12 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "counting_communicator.hpp"
-#include "in_process_communicator.hpp"
-#include "mpi_communicator.hpp"
+#include <strata/composite/counting_communicator.hpp>
+#include <strata/composite/in_process_communicator.hpp>
+#include <strata/mpi/mpi_communicator.hpp>
 #include "render_report.hpp"
-#include "strategy.hpp"
-#include "synthetic_layer.hpp"
+#include <strata/composite/strategies/strategy.hpp>
+#include <strata/composite/synthetic_layer.hpp>
 
 namespace strata::app {
 namespace {

@@ -13,11 +13,12 @@
 #include <unistd.h>
 
 #include "commands.hpp"
-#include "multi_device_renderer.hpp"
+#include <strata/render/multi_device_renderer.hpp>
 #include "render_report.hpp"
-#include "volume_generators.hpp"
-#include "volume_sequence.hpp"
-#include "vulkan/instance.hpp"
+#include <strata/core/volume_generators.hpp>
+#include <strata/io/volume_sequence.hpp>
+#include <strata/vk/instance.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata::app {
 namespace {

@@ -11,7 +11,8 @@
 #include "number_flags.hpp"
 #include "output_files.hpp"
 #include "render_report.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata::app::sweep {
 namespace {

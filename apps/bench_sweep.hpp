@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "image.hpp"
-#include "scene.hpp"
-#include "volume.hpp"
+#include <strata/core/image.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/core/volume.hpp>
 
 namespace strata::app::sweep {
 

@@ -5,8 +5,8 @@
 #include <limits>
 
 #include "bench_sweep.hpp"
-#include "image_difference.hpp"
-#include "image_files.hpp"
+#include <strata/core/image_difference.hpp>
+#include <strata/io/image_files.hpp>
 
 namespace strata::app::sweep {
 namespace {

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench_sweep.hpp"
-#include "checked_file.hpp"
+#include <strata/io/checked_file.hpp>
 
 namespace strata::app::sweep {
 namespace {

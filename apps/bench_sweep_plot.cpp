@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "bench_sweep.hpp"
-#include "checked_file.hpp"
+#include <strata/io/checked_file.hpp>
 
 namespace strata::app::sweep {
 namespace {

@@ -5,10 +5,11 @@
 #include <sstream>
 
 #include "bench_sweep.hpp"
-#include "image_files.hpp"
-#include "input_file.hpp"
+#include <strata/io/image_files.hpp>
+#include <strata/io/input_file.hpp>
 #include "output_files.hpp"
-#include "reference_renderer.hpp"
+#include <strata/reference/reference_renderer.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata::app::sweep {
 namespace {

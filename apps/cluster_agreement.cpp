@@ -4,8 +4,8 @@
 #include <stdexcept>
 
 #include "commands.hpp"
-#include "scene.hpp"
-#include "vulkan/vk_check.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/vk/vk_check.hpp>
 
 namespace strata::app {
 

@@ -14,7 +14,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "communicator.hpp"
+#include <strata/composite/communicator.hpp>
 
 namespace strata::app {
 

@@ -4,8 +4,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "screen_footprint.hpp"
-#include "visibility_order.hpp"
+#include <strata/partition/screen_footprint.hpp>
+#include <strata/partition/visibility_order.hpp>
 
 namespace strata::app {
 

@@ -5,13 +5,13 @@
 #include <string>
 #include <vector>
 
-#include "communicator.hpp"
+#include <strata/composite/communicator.hpp>
 #include "eye_views.hpp"
-#include "image.hpp"
-#include "multi_device_renderer.hpp"
+#include <strata/core/image.hpp>
+#include <strata/render/multi_device_renderer.hpp>
 #include "render_report.hpp"
-#include "scene.hpp"
-#include "strategy.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/composite/strategies/strategy.hpp>
 
 namespace strata::app {
 

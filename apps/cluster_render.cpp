@@ -10,17 +10,17 @@
 #include "cluster_time_render.hpp"
 #include "cluster_volume.hpp"
 #include "commands.hpp"
-#include "counting_communicator.hpp"
+#include <strata/composite/counting_communicator.hpp>
 #include "eye_views.hpp"
 #include "frame_plan.hpp"
 #include "output_files.hpp"
-#include "mpi_communicator.hpp"
-#include "multi_device_renderer.hpp"
+#include <strata/mpi/mpi_communicator.hpp>
+#include <strata/render/multi_device_renderer.hpp>
 #include "render_report.hpp"
-#include "strategy_selector.hpp"
+#include <strata/composite/strategy_selector.hpp>
 #include "view_outputs.hpp"
-#include "volume_sequence.hpp"
-#include "vulkan/instance.hpp"
+#include <strata/io/volume_sequence.hpp>
+#include <strata/vk/instance.hpp>
 
 namespace strata::app {
 namespace {

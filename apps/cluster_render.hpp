@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "residency.hpp"
-#include "scene.hpp"
+#include <strata/partition/residency.hpp>
+#include <strata/core/scene.hpp>
 
 namespace strata::app {
 

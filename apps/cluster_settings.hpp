@@ -13,7 +13,7 @@
 #include <glm/glm.hpp>
 
 #include "cluster_agreement.hpp"
-#include "scene.hpp"
+#include <strata/core/scene.hpp>
 
 namespace strata::app {
 

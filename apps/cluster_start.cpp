@@ -3,7 +3,7 @@
 #include "cluster_settings.hpp"
 #include "output_files.hpp"
 #include "view_outputs.hpp"
-#include "volume_sequence.hpp"
+#include <strata/io/volume_sequence.hpp>
 
 namespace strata::app {
 namespace {

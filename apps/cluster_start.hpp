@@ -5,9 +5,9 @@
 #include "cluster_agreement.hpp"
 #include "cluster_render.hpp"
 #include "frame_plan.hpp"
-#include "multi_device_renderer.hpp"
-#include "scene.hpp"
-#include "strategy_selector.hpp"
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/composite/strategy_selector.hpp>
 
 namespace strata::app {
 

@@ -7,14 +7,14 @@
 #include "cluster_exchange.hpp"
 #include "cluster_settings.hpp"
 #include "commands.hpp"
-#include "composite.hpp"
-#include "counting_communicator.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/composite/counting_communicator.hpp>
 #include "frame_plan.hpp"
 #include "output_files.hpp"
-#include "strategy_selector.hpp"
+#include <strata/composite/strategy_selector.hpp>
 #include "view_outputs.hpp"
-#include "volume_sequence.hpp"
-#include "vulkan/instance.hpp"
+#include <strata/io/volume_sequence.hpp>
+#include <strata/vk/instance.hpp>
 
 namespace strata::app {
 namespace {

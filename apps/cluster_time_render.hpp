@@ -9,7 +9,7 @@
 #include "cluster_agreement.hpp"
 #include "cluster_render.hpp"
 #include "cluster_start.hpp"
-#include "mpi_communicator.hpp"
+#include <strata/mpi/mpi_communicator.hpp>
 
 namespace strata::app {
 

@@ -1,11 +1,13 @@
 #include "cluster_volume.hpp"
 
-#include "all_gather.hpp"
+#include <strata/composite/all_gather.hpp>
 #include "cluster_settings.hpp"
-#include "coarse_cost_grid.hpp"
-#include "ray_cast_setup.hpp"
-#include "volume_files/region_reader.hpp"
-#include "volume_files/volume_file.hpp"
+#include <strata/partition/coarse_cost_grid.hpp>
+#include <strata/io/coarse_rows_scan.hpp>
+#include <strata/core/ray_cast_setup.hpp>
+#include <strata/io/region_reader.hpp>
+#include <strata/io/volume_file.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata::app {
 namespace {

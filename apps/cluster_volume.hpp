@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "brick_partition.hpp"
+#include <strata/partition/brick_partition.hpp>
 #include "cluster_agreement.hpp"
-#include "multi_device_renderer.hpp"
-#include "scene.hpp"
-#include "volume.hpp"
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/core/volume.hpp>
 
 namespace strata::app {
 

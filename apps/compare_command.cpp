@@ -7,10 +7,10 @@
 #include <string>
 
 #include "commands.hpp"
-#include "image_difference.hpp"
-#include "image_files.hpp"
+#include <strata/core/image_difference.hpp>
+#include <strata/io/image_files.hpp>
 #include "number_flags.hpp"
-#include "scene.hpp"
+#include <strata/core/scene.hpp>
 
 namespace strata::app {
 namespace {

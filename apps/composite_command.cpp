@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "partial_files.hpp"
+#include <strata/io/partial_files.hpp>
 #include "render_report.hpp"
 
 namespace strata::app {

@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-#include "vulkan/ray_caster.hpp"
+#include <strata/render/ray_caster.hpp>
 
 namespace strata::app {
 

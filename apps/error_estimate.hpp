@@ -1,12 +1,12 @@
 #pragma once
 // `strata render --error-estimate`: the step-size error of a finished render, from a second render of
 // a centred tile of the same pixels at half the step (render_error.hpp, docs/accuracy.md).
-#include "camera.hpp"
-#include "image.hpp"
+#include <strata/core/camera.hpp>
+#include <strata/core/image.hpp>
 #include "render_report.hpp"
-#include "scene.hpp"
-#include "volume.hpp"
-#include "vulkan/instance.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/core/volume.hpp>
+#include <strata/vk/instance.hpp>
 
 namespace strata::app {
 

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "camera.hpp"
-#include "scene.hpp"
+#include <strata/core/camera.hpp>
+#include <strata/core/scene.hpp>
 
 namespace strata::app {
 

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "scene.hpp"
-#include "volume_sequence.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/io/volume_sequence.hpp>
 
 namespace strata::app {
 namespace {

@@ -3,8 +3,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "vulkan/instance.hpp"
-#include "vulkan/queue_selection.hpp"
+#include <strata/vk/instance.hpp>
+#include <strata/vk/queue_selection.hpp>
 
 namespace strata::app {
 

@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "scene.hpp"
-#include "vulkan/instance.hpp"
-#include "vulkan/vk_check.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/vk/instance.hpp>
+#include <strata/vk/vk_check.hpp>
 
 namespace strata::app {
 

@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "number_text.hpp"
+#include <strata/core/number_text.hpp>
 
 namespace strata::app {
 

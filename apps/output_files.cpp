@@ -7,7 +7,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include "scene.hpp"
+#include <strata/core/scene.hpp>
 
 namespace strata::app {
 

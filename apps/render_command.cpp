@@ -11,13 +11,14 @@
 #include "frame_plan.hpp"
 #include "number_flags.hpp"
 #include "output_files.hpp"
-#include "preflight.hpp"
-#include "reference_renderer.hpp"
+#include <strata/render/preflight.hpp>
+#include <strata/reference/reference_renderer.hpp>
 #include "render_report.hpp"
-#include "scene.hpp"
+#include <strata/core/scene.hpp>
 #include "sort_last_render.hpp"
 #include "view_outputs.hpp"
-#include "volume_sequence.hpp"
+#include <strata/io/volume_sequence.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata::app {
 namespace {

@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include "checked_file.hpp"
+#include <strata/io/checked_file.hpp>
 #include "frame_plan.hpp"
-#include "image_files.hpp"
-#include "scene.hpp"
+#include <strata/io/image_files.hpp>
+#include <strata/core/scene.hpp>
 
 namespace strata::app {
 namespace {

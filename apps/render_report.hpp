@@ -9,9 +9,9 @@
 
 #include <glm/glm.hpp>
 
-#include "image.hpp"
+#include <strata/core/image.hpp>
 #include "output_files.hpp"
-#include "render_error.hpp"
+#include <strata/core/render_error.hpp>
 
 namespace strata::app {
 

@@ -6,12 +6,12 @@
 #include <optional>
 #include <stdexcept>
 
-#include "composite.hpp"
+#include <strata/composite/composite.hpp>
 #include "eye_views.hpp"
-#include "gpu_compositor.hpp"
-#include "multi_device_renderer.hpp"
-#include "partial_files.hpp"
-#include "visibility_order.hpp"
+#include <strata/render/gpu_compositor.hpp>
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/io/partial_files.hpp>
+#include <strata/partition/visibility_order.hpp>
 
 namespace strata::app {
 namespace {

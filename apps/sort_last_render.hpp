@@ -7,15 +7,15 @@
 #include <string>
 #include <vector>
 
-#include "image.hpp"
-#include "multi_device_renderer.hpp"
+#include <strata/core/image.hpp>
+#include <strata/render/multi_device_renderer.hpp>
 #include "output_files.hpp"
 #include "render_report.hpp"
-#include "scene.hpp"
-#include "residency.hpp"
-#include "volume.hpp"
-#include "volume_sequence.hpp"
-#include "vulkan/instance.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/partition/residency.hpp>
+#include <strata/core/volume.hpp>
+#include <strata/io/volume_sequence.hpp>
+#include <strata/vk/instance.hpp>
 
 namespace strata::app {
 

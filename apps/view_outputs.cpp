@@ -3,8 +3,8 @@
 #include <filesystem>
 
 #include "render_report.hpp"
-#include "scene.hpp"
-#include "stereo_images.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/io/stereo_images.hpp>
 
 namespace strata::app {
 namespace {

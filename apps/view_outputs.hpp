@@ -8,7 +8,7 @@
 
 #include "output_files.hpp"
 #include "sort_last_render.hpp"
-#include "stereo.hpp"
+#include <strata/core/stereo.hpp>
 
 namespace strata::app {
 

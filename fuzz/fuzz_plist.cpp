@@ -3,8 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scene.hpp"
-#include "volume_files/invesalius_reader.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/io/invesalius_reader.hpp>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

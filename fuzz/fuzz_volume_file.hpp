@@ -11,8 +11,8 @@
 
 #include <unistd.h>
 
-#include "scene.hpp"
-#include "volume_files/volume_file.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/io/volume_file.hpp>
 
 namespace strata::fuzz {
 

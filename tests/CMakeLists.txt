@@ -14,7 +14,6 @@ add_executable(strata_unit_tests
   test_visibility_order.cpp
   test_degenerate_eyes.cpp
   test_partial_files.cpp
-  test_direct_send.cpp
   test_strategies.cpp
   test_region_reader.cpp
   test_macro_cells.cpp

@@ -9,9 +9,9 @@
 #include <iostream>
 #include <string>
 
-#include "image_difference.hpp"
-#include "image_files.hpp"
-#include "scene.hpp"
+#include <strata/core/image_difference.hpp>
+#include <strata/io/image_files.hpp>
+#include <strata/core/scene.hpp>
 
 namespace {
 

@@ -2,7 +2,7 @@
 // Random premultiplied partial images for compositor tests.
 #include <random>
 
-#include "partial_image.hpp"
+#include <strata/core/partial_image.hpp>
 
 namespace strata::testing {
 

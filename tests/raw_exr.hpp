@@ -11,7 +11,7 @@
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
 
-#include "image.hpp"
+#include <strata/core/image.hpp>
 
 namespace strata::testing {
 

@@ -3,7 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "test_scenes.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

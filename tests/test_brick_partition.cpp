@@ -9,11 +9,12 @@
 #include <random>
 #include <stdexcept>
 
-#include "brick_partition.hpp"
-#include "transparency.hpp"
-#include "coarse_cost_grid.hpp"
-#include "ray_cast_setup.hpp"
-#include "reference_renderer.hpp"
+#include <strata/partition/brick_partition.hpp>
+#include <strata/partition/transparency.hpp>
+#include <strata/partition/coarse_cost_grid.hpp>
+#include <strata/core/ray_cast_setup.hpp>
+#include <strata/reference/reference_renderer.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata {
 namespace {

@@ -1,8 +1,8 @@
 // Sizes in messages: never rounded up to the next unit (a 1 KiB time step was once "1 MiB").
 #include <gtest/gtest.h>
 
-#include "byte_size.hpp"
-#include "residency.hpp"
+#include <strata/core/byte_size.hpp>
+#include <strata/partition/residency.hpp>
 
 namespace strata {
 namespace {

@@ -8,7 +8,7 @@
 #include "cluster_agreement.hpp"
 #include "cluster_settings.hpp"
 #include "commands.hpp"
-#include "in_process_communicator.hpp"
+#include <strata/composite/in_process_communicator.hpp>
 
 namespace strata::app {
 namespace {

@@ -13,12 +13,12 @@
 #include <sstream>
 #include <string>
 
-#include "brick_partition.hpp"
-#include "optics.h"
-#include "ray_cast_setup.hpp"
-#include "rays.h"
-#include "stereo.hpp"
-#include "visibility_order.hpp"
+#include <strata/partition/brick_partition.hpp>
+#include <strata/shaders/optics.h>
+#include <strata/core/ray_cast_setup.hpp>
+#include <strata/shaders/rays.h>
+#include <strata/core/stereo.hpp>
+#include <strata/partition/visibility_order.hpp>
 
 namespace strata {
 namespace {

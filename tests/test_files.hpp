@@ -8,7 +8,7 @@
 
 #include <zlib.h>
 
-#include "scene.hpp"
+#include <strata/core/scene.hpp>
 
 namespace strata::testing {
 

@@ -8,12 +8,12 @@
 
 #include <gtest/gtest.h>
 
-#include "image_difference.hpp"
-#include "image_files.hpp"
-#include "partial_files.hpp"
-#include "render_error.hpp"
-#include "scene.hpp"
-#include "stereo_images.hpp"
+#include <strata/core/image_difference.hpp>
+#include <strata/io/image_files.hpp>
+#include <strata/io/partial_files.hpp>
+#include <strata/core/render_error.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/io/stereo_images.hpp>
 #include "raw_exr.hpp"
 #include "temp_dir.hpp"
 #include "test_scenes.hpp"

@@ -7,8 +7,8 @@
 #include <string>
 #include <stdexcept>
 
-#include "composite.hpp"
-#include "gpu_compositor.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/render/gpu_compositor.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

@@ -8,9 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include "reference_renderer.hpp"
+#include <strata/reference/reference_renderer.hpp>
 #include "test_scenes.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

@@ -11,15 +11,16 @@
 #include <glm/gtc/packing.hpp>
 #include <gtest/gtest.h>
 
-#include "composite.hpp"
-#include "multi_device_renderer.hpp"
-#include "optics.h"
-#include "reference_renderer.hpp"
-#include "render_error.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/shaders/optics.h>
+#include <strata/reference/reference_renderer.hpp>
+#include <strata/core/render_error.hpp>
 #include "test_scenes.hpp"
-#include "visibility_order.hpp"
-#include "volume_generators.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/partition/visibility_order.hpp>
+#include <strata/core/volume_generators.hpp>
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

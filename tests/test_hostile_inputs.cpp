@@ -14,17 +14,18 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
-#include "camera.hpp"
-#include "declared_volume.hpp"
-#include "host_memory.hpp"
-#include "ray_cast_setup.hpp"
-#include "scene.hpp"
-#include "scene_checks.hpp"
-#include "strict_json.hpp"
+#include <strata/core/camera.hpp>
+#include <strata/io/declared_volume.hpp>
+#include <strata/core/host_memory.hpp>
+#include <strata/core/ray_cast_setup.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/io/scene_checks.hpp>
+#include <strata/io/strict_json.hpp>
 #include "temp_dir.hpp"
 #include "test_files.hpp"
-#include "volume_files/invesalius_reader.hpp"
-#include "volume_files/volume_file.hpp"
+#include <strata/io/invesalius_reader.hpp>
+#include <strata/io/volume_file.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata {
 namespace {

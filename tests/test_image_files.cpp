@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "image_difference.hpp"
-#include "image_files.hpp"
-#include "scene.hpp"
+#include <strata/core/image_difference.hpp>
+#include <strata/io/image_files.hpp>
+#include <strata/core/scene.hpp>
 
 namespace strata {
 namespace {

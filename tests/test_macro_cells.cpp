@@ -6,9 +6,9 @@
 
 #include <gtest/gtest.h>
 
-#include "macro_cells.hpp"
-#include "ray_cast_setup.hpp"
-#include "transfer_function.hpp"
+#include <strata/partition/macro_cells.hpp>
+#include <strata/core/ray_cast_setup.hpp>
+#include <strata/core/transfer_function.hpp>
 
 namespace strata {
 namespace {

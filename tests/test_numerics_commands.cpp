@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "image_files.hpp"
+#include <strata/io/image_files.hpp>
 #include "raw_exr.hpp"
 #include "temp_dir.hpp"
 

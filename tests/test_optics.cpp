@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "optics.h"
+#include <strata/shaders/optics.h>
 
 namespace strata {
 namespace {

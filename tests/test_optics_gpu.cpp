@@ -6,14 +6,15 @@
 
 #include <gtest/gtest.h>
 
-#include "composite.hpp"
-#include "image_difference.hpp"
-#include "multi_device_renderer.hpp"
-#include "reference_renderer.hpp"
-#include "stereo.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/core/image_difference.hpp>
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/reference/reference_renderer.hpp>
+#include <strata/core/stereo.hpp>
 #include "test_scenes.hpp"
-#include "visibility_order.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/partition/visibility_order.hpp>
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

@@ -11,11 +11,11 @@
 #include <string>
 #include <system_error>
 
-#include "checked_file.hpp"
-#include "image_files.hpp"
+#include <strata/io/checked_file.hpp>
+#include <strata/io/image_files.hpp>
 #include "output_files.hpp"
-#include "scene.hpp"
-#include "stereo_images.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/io/stereo_images.hpp>
 #include "temp_dir.hpp"
 
 namespace strata {

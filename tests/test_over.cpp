@@ -4,7 +4,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "over.hpp"
+#include <strata/composite/over.hpp>
 
 namespace strata {
 namespace {

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "composite.hpp"
-#include "image_files.hpp"
-#include "partial_files.hpp"
-#include "scene.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/io/image_files.hpp>
+#include <strata/io/partial_files.hpp>
+#include <strata/core/scene.hpp>
 #include "temp_dir.hpp"
 
 namespace strata {

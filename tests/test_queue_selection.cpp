@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "vulkan/queue_selection.hpp"
+#include <strata/vk/queue_selection.hpp>
 
 namespace strata::vk {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "camera.hpp"
-#include "rays.h"
+#include <strata/core/camera.hpp>
+#include <strata/shaders/rays.h>
 
 namespace strata {
 namespace {

@@ -9,11 +9,12 @@
 
 #include <gtest/gtest.h>
 
-#include "camera.hpp"
-#include "image.hpp"
-#include "scene.hpp"
-#include "volume_files/volume_file.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/core/camera.hpp>
+#include <strata/core/image.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/io/volume_file.hpp>
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

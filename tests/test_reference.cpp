@@ -2,7 +2,8 @@
 // trilinear interpolation.
 #include <gtest/gtest.h>
 
-#include "reference_renderer.hpp"
+#include <strata/reference/reference_renderer.hpp>
+#include <strata/io/scene_file.hpp>
 #include "test_scenes.hpp"
 
 namespace strata {

@@ -8,13 +8,14 @@
 #include <random>
 #include <thread>
 
-#include "all_gather.hpp"
-#include "coarse_cost_grid.hpp"
-#include "in_process_communicator.hpp"
-#include "scene.hpp"
+#include <strata/composite/all_gather.hpp>
+#include <strata/partition/coarse_cost_grid.hpp>
+#include <strata/io/coarse_rows_scan.hpp>
+#include <strata/composite/in_process_communicator.hpp>
+#include <strata/core/scene.hpp>
 #include "temp_dir.hpp"
-#include "volume_files/region_reader.hpp"
-#include "volume_files/volume_file.hpp"
+#include <strata/io/region_reader.hpp>
+#include <strata/io/volume_file.hpp>
 
 namespace strata {
 namespace {

@@ -10,7 +10,8 @@
 #include "temp_dir.hpp"
 #include <nlohmann/json.hpp>
 
-#include "scene.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata {
 namespace {

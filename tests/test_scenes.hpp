@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "image.hpp"
-#include "image_difference.hpp"
-#include "scene.hpp"
+#include <strata/core/image.hpp>
+#include <strata/core/image_difference.hpp>
+#include <strata/core/scene.hpp>
 
 namespace strata::testing {
 

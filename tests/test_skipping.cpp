@@ -5,10 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include "brick_partition.hpp"
-#include "stereo.hpp"
+#include <strata/partition/brick_partition.hpp>
+#include <strata/core/stereo.hpp>
 #include "test_scenes.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

@@ -4,13 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include "composite.hpp"
-#include "multi_device_renderer.hpp"
-#include "stereo.hpp"
-#include "stereo_images.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/core/stereo.hpp>
+#include <strata/io/stereo_images.hpp>
 #include "test_scenes.hpp"
-#include "visibility_order.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/partition/visibility_order.hpp>
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

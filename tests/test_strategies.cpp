@@ -12,12 +12,12 @@
 #include <stdexcept>
 #include <thread>
 
-#include "composite.hpp"
-#include "counting_communicator.hpp"
-#include "image_difference.hpp"
-#include "in_process_communicator.hpp"
-#include "run_length_codec.hpp"
-#include "strategy.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/composite/counting_communicator.hpp>
+#include <strata/core/image_difference.hpp>
+#include <strata/composite/in_process_communicator.hpp>
+#include <strata/composite/run_length_codec.hpp>
+#include <strata/composite/strategies/strategy.hpp>
 
 namespace strata {
 namespace {
@@ -206,6 +206,26 @@ TEST(RunLengthCodec, MalformedMessagesAreRejected) {
   std::vector<std::byte> wrong = message;
   wrong[0] = std::byte{0};
   EXPECT_THROW(RunView{wrong}, std::runtime_error);
+}
+
+TEST(InProcessHub, MessagesBetweenAPairArriveInOrder) {
+  InProcessHub hub(3);
+  std::jthread sender([&] {
+    for (int i = 0; i < 100; ++i) hub.rank(1).send(2, std::vector<std::byte>(std::size_t(i), std::byte(i)));
+  });
+  hub.rank(0).send(2, {std::byte{42}});
+  for (int i = 0; i < 100; ++i) {
+    std::vector<std::byte> message = hub.rank(2).receive(1);
+    ASSERT_EQ(message.size(), std::size_t(i));
+    if (i > 0) {
+      EXPECT_EQ(message.front(), std::byte(i));
+    }
+  }
+  EXPECT_EQ(hub.rank(2).receive(0), std::vector<std::byte>{std::byte{42}});
+  EXPECT_EQ(hub.rank(2).rank(), 2);
+  EXPECT_EQ(hub.rank(2).size(), 3);
+  EXPECT_THROW(hub.rank(3), std::out_of_range);
+  EXPECT_THROW(InProcessHub(0), std::invalid_argument);
 }
 
 }  // namespace

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "preintegration.hpp"
-#include "transfer_function.hpp"
+#include <strata/core/preintegration.hpp>
+#include <strata/core/transfer_function.hpp>
 
 namespace strata {
 namespace {

@@ -7,11 +7,11 @@
 
 #include <gtest/gtest.h>
 
-#include "brick_emptiness.hpp"
-#include "macro_cells.hpp"
-#include "preintegration.hpp"
-#include "ray_cast_setup.hpp"
-#include "transparency.hpp"
+#include <strata/partition/brick_emptiness.hpp>
+#include <strata/partition/macro_cells.hpp>
+#include <strata/core/preintegration.hpp>
+#include <strata/core/ray_cast_setup.hpp>
+#include <strata/partition/transparency.hpp>
 
 namespace strata {
 namespace {

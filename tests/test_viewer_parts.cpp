@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "image_files.hpp"
-#include "ray_cast_setup.hpp"
+#include <strata/io/image_files.hpp>
+#include <strata/core/ray_cast_setup.hpp>
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_timer.hpp"
 #include "viewer/orbit_controller.hpp"

@@ -9,9 +9,9 @@
 #include <sstream>
 #include <string>
 
-#include "brick_partition.hpp"
-#include "rays.h"
-#include "visibility_order.hpp"
+#include <strata/partition/brick_partition.hpp>
+#include <strata/shaders/rays.h>
+#include <strata/partition/visibility_order.hpp>
 
 namespace strata {
 namespace {

@@ -16,10 +16,10 @@
 #include "temp_dir.hpp"
 #include "test_files.hpp"
 
-#include "raw_volume_file.hpp"
-#include "scene.hpp"
-#include "volume.hpp"
-#include "volume_generators.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/core/volume.hpp>
+#include <strata/core/volume_generators.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata {
 namespace {
@@ -82,6 +82,19 @@ TEST(Volume, TextureScaleOffset) {
   EXPECT_DOUBLE_EQ(so.y, 0.25);
   EXPECT_DOUBLE_EQ(-2.0 * so.x + so.y, 0.0);
   EXPECT_DOUBLE_EQ(6.0 * so.x + so.y, 1.0);
+}
+
+// A raw file read as a scene names it (the volume file loader; no header).
+Volume read_raw_volume(const fs::path& file, glm::ivec3 dims, VoxelType type, std::optional<glm::dvec2> range,
+                       glm::dvec3 spacing) {
+  Scene scene;
+  scene.volume.file = file;
+  scene.volume.dims = dims;
+  scene.volume.type = type;
+  scene.volume.range = range;
+  scene.spacing = spacing;
+  scene.spacing_from_scene = true;
+  return make_volume(scene);
 }
 
 TEST(RawVolume, Uint8RoundTripByIndex) {

@@ -25,12 +25,13 @@
 #include <nifti2_io.h>
 #include <zlib.h>
 
-#include "camera.hpp"
-#include "image.hpp"
-#include "scene.hpp"
-#include "volume_files/invesalius_reader.hpp"
-#include "volume_files/volume_file.hpp"
-#include "vulkan/ray_caster.hpp"
+#include <strata/core/camera.hpp>
+#include <strata/core/image.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/io/invesalius_reader.hpp>
+#include <strata/io/volume_file.hpp>
+#include <strata/render/ray_caster.hpp>
+#include <strata/io/scene_file.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "vulkan/vk_check.hpp"
+#include <strata/vk/vk_check.hpp>
 #include "vulkan_test_support.hpp"
 
 namespace strata {

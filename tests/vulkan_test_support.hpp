@@ -4,8 +4,8 @@
 // There is no skip: without a Vulkan device (lavapipe in CI) these tests fail.
 #include <gtest/gtest.h>
 
-#include "vulkan/device.hpp"
-#include "vulkan/instance.hpp"
+#include <strata/vk/device.hpp>
+#include <strata/vk/instance.hpp>
 
 namespace strata::testing {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "image_files.hpp"
+#include <strata/io/image_files.hpp>
 
 namespace strata::viewer {
 namespace {

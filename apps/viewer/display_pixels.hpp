@@ -7,8 +7,8 @@
 
 #include <glm/glm.hpp>
 
-#include "image.hpp"
-#include "vulkan/swapchain.hpp"
+#include <strata/core/image.hpp>
+#include <strata/vk/swapchain.hpp>
 
 namespace strata::viewer {
 

@@ -6,7 +6,7 @@
 // window's framebuffer size (the swapchain is made anew when they differ); none while minimized. No
 // key or drag can end the loop: the step keys stop at the limits the view allows, and the camera
 // stays within the orbit controller's.
-#include "scene.hpp"
+#include <strata/core/scene.hpp>
 #include "viewer/frame_timer.hpp"
 #include "viewer/orbit_controller.hpp"
 #include "viewer/presenter.hpp"

@@ -6,7 +6,7 @@
 // runs off to where no step the renderer accepts could see the volume.
 #include <glm/glm.hpp>
 
-#include "camera.hpp"
+#include <strata/core/camera.hpp>
 
 namespace strata::viewer {
 

@@ -3,7 +3,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "vulkan/vk_check.hpp"
+#include <strata/vk/vk_check.hpp>
 
 namespace strata::viewer {
 namespace {

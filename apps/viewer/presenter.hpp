@@ -10,9 +10,9 @@
 #include <optional>
 #include <vector>
 
-#include "vulkan/device.hpp"
-#include "vulkan/gpu_resources.hpp"
-#include "vulkan/swapchain.hpp"
+#include <strata/vk/device.hpp>
+#include <strata/vk/gpu_resources.hpp>
+#include <strata/vk/swapchain.hpp>
 
 namespace strata::viewer {
 

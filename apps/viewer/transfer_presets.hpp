@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "transfer_function.hpp"
-#include "volume.hpp"
+#include <strata/core/transfer_function.hpp>
+#include <strata/core/volume.hpp>
 
 namespace strata::viewer {
 

@@ -5,15 +5,16 @@
 #include <optional>
 
 #include "commands.hpp"
-#include "image_files.hpp"
+#include <strata/io/image_files.hpp>
 #include "number_flags.hpp"
 #include "output_files.hpp"
-#include "preflight.hpp"
-#include "scene.hpp"
+#include <strata/render/preflight.hpp>
+#include <strata/core/scene.hpp>
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_loop.hpp"
-#include "volume_sequence.hpp"
-#include "vulkan/device.hpp"
+#include <strata/io/volume_sequence.hpp>
+#include <strata/vk/device.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata::app {
 namespace {

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "composite.hpp"
-#include "ray_cast_setup.hpp"
-#include "stereo_images.hpp"
-#include "visibility_order.hpp"
+#include <strata/composite/composite.hpp>
+#include <strata/core/ray_cast_setup.hpp>
+#include <strata/io/stereo_images.hpp>
+#include <strata/partition/visibility_order.hpp>
 
 namespace strata::viewer {
 namespace {

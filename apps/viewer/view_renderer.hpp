@@ -6,11 +6,11 @@
 #include <memory>
 #include <vector>
 
-#include "image.hpp"
-#include "multi_device_renderer.hpp"
-#include "scene.hpp"
-#include "stereo.hpp"
-#include "volume_sequence.hpp"
+#include <strata/core/image.hpp>
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/core/stereo.hpp>
+#include <strata/io/volume_sequence.hpp>
 #include "viewer/transfer_presets.hpp"
 
 namespace strata::viewer {

@@ -7,8 +7,8 @@
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
-#include "scene.hpp"
-#include "vulkan/vk_check.hpp"
+#include <strata/core/scene.hpp>
+#include <strata/vk/vk_check.hpp>
 
 namespace strata::viewer {
 namespace {

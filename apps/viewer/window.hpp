@@ -7,8 +7,8 @@
 #include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
 
-#include "vulkan/instance.hpp"
-#include "vulkan/swapchain.hpp"
+#include <strata/vk/instance.hpp>
+#include <strata/vk/swapchain.hpp>
 
 struct GLFWwindow;
 

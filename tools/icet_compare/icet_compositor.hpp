@@ -10,7 +10,7 @@
 #include <IceT.h>
 #include <glm/glm.hpp>
 
-#include "partial_image.hpp"
+#include <strata/core/partial_image.hpp>
 
 namespace strata::icet {
 

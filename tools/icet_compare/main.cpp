@@ -18,11 +18,11 @@
 #include <CLI/CLI.hpp>
 
 #include "blend_convention.hpp"
-#include "composite.hpp"
+#include <strata/composite/composite.hpp>
 #include "icet_compositor.hpp"
-#include "mpi_communicator.hpp"
-#include "strategy.hpp"
-#include "synthetic_layer.hpp"
+#include <strata/mpi/mpi_communicator.hpp>
+#include <strata/composite/strategies/strategy.hpp>
+#include <strata/composite/synthetic_layer.hpp>
 
 namespace strata {
 namespace {

@@ -15,8 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "image_files.hpp"
-#include "scene.hpp"
+#include <strata/io/image_files.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/io/scene_file.hpp>
 
 namespace strata {
 namespace {

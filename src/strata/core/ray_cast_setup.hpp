@@ -1,0 +1,82 @@
+#pragma once
+// What the ray caster's shader is given for one view of one brick: rays, lattice, the brick's boxes,
+// value mapping and limits. The CPU reference takes the same numbers so that both walk one lattice.
+#include <span>
+#include <string>
+
+#include "strata/core/camera.hpp"
+#include "strata/core/partial_image.hpp"
+#include "strata/shaders/ray_cast_params.h"
+#include "strata/core/scene.hpp"
+#include "strata/core/volume.hpp"
+
+namespace strata {
+
+// Texels in the GPU transfer-function table, interpolated linearly in the shader. That reproduces
+// the piecewise-linear function exactly where its breakpoints fall on texels, and within
+// slope_change * h / 4 elsewhere (h = 1 / 4095).
+inline constexpr int kTransferTableSize = 4096;
+
+// The part of a volume one dispatch works on. Voxel ranges are [lo, hi) in index space.
+struct BrickRegion {
+  glm::ivec3 voxels_lo{0}, voxels_hi{0};      // the brick itself
+  glm::ivec3 resident_lo{0}, resident_hi{0};  // what the device holds: the brick plus ghost layers
+};
+
+// Ghost layers a brick keeps at least (sample_reach may ask for more). Trilinear samples need 1;
+// central-difference gradients (shading) or the cubic B-spline read one voxel further, 2.
+inline constexpr int kGhostLayers = 2;
+
+// How far beyond a brick's box, in voxels along any axis, the ray caster reads the volume for the
+// samples the brick owns under `settings`. `values` decides whether a sample has sigma > 0: the
+// trilinear cell that straddles a face (1), the cubic B-spline's one voxel more, and with
+// pre-integration the segment ends, up to half a step past the owned lattice point. `ghosts` is what
+// the brick must hold for every fetch to filter as on the whole volume: `values`, plus one for
+// shading's one-voxel gradient offsets, and never below kGhostLayers. A brick with fewer ghosts
+// renders another image than one device does; one judged empty on fewer values can skip samples
+// that are not empty.
+struct SampleReach {
+  int values = 1;
+  int ghosts = kGhostLayers;
+  bool operator==(const SampleReach&) const = default;
+};
+SampleReach sample_reach(const RenderSettings& settings, glm::dvec3 spacing);
+
+// The whole volume as one brick (no ghosts needed: clamp to edge is the volume's own boundary rule).
+BrickRegion whole_volume_region(const Volume& volume);
+// A brick [lo, hi) with `ghost` layers of neighbouring voxels, clamped to the volume. One layer is
+// what trilinear filtering needs at a face; a filter reaching r voxels beyond the sample's cell
+// (tricubic B-spline: 2; central-difference gradients of trilinear samples: 2) needs r.
+BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int ghost = kGhostLayers);
+// The brick's world box: its voxels' cells.
+std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi);
+
+// What is wrong with `step` for rays from `rays` through `volume`'s box, or empty: lattice indices
+// are floats in the shader (k = t / step is exact below 2^24), and a ray takes at most
+// STRATA_MAX_SAMPLES_PER_RAY samples. The text starts with the step: "1e-09 is too small for ...".
+std::string lattice_range_problem(const Volume& volume, const CameraRays& rays, double step);
+
+// The rays, lattice and mapping the shader needs for `region`, rendering the pixels of `footprint`.
+// Throws InputError "render.step: ..." when lattice_range_problem finds one.
+shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region, const CameraRays& rays,
+                                           int width, int height, Rect footprint, const RenderSettings& settings);
+// Both eyes of a stereo pair (or one eye) in one dispatch: eyes and footprints have 1 or 2 entries.
+// Eye 1's pixels are stored below eye 0's in the output image, from row footprints[0].height.
+shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region,
+                                           std::span<const CameraRays> eyes, int width, int height,
+                                           std::span<const Rect> footprints, const RenderSettings& settings);
+// The smallest step make_ray_cast_params accepts for `rays` on `volume` (smaller ones throw): lattice
+// indices stay below 2^24 at the box's farthest point from any ray origin, and a ray through the box
+// takes at most STRATA_MAX_SAMPLES_PER_RAY samples. The viewer clamps its step keys to it.
+double smallest_step(const Volume& volume, const CameraRays& rays);
+// What turns differences of normalized values one voxel either side into the gradient that
+// shade_blinn_phong takes (shading.h): value per world unit, divided by epsilon = 1e-3 normalized
+// value per voxel of the finest spacing; per axis, finest / (2e-3 spacing). In those units the
+// gradient's size no longer depends on the spacing, so no spacing overflows or underflows it in float.
+// Capped at 1e30 / value scale, so the GPU's scale of raw texel differences is a float; where the cap
+// applies the gradient is beyond shade_blinn_phong's clamp anyway.
+glm::dvec3 shading_gradient_scale(const Volume& volume);
+// Early-termination depth -ln(T) for a transmittance threshold; 0 disables termination.
+double termination_depth(double ert_transmittance);
+
+}  // namespace strata

@@ -1,0 +1,81 @@
+#pragma once
+// A scalar volume on a regular grid, in host memory: what a reader or generator produces and what the
+// GPU and the reference renderer sample.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace strata {
+
+struct VolumeFileInfo;  // io/volume_file.hpp
+
+enum class VoxelType { uint8, uint16, int16, float32 };
+
+std::size_t voxel_size(VoxelType type);
+std::string to_string(VoxelType type);
+
+// The largest volume Strata accepts, in bytes of voxel data.
+inline constexpr std::uint64_t max_volume_bytes = std::uint64_t(16) << 30;
+// dims.x * dims.y * dims.z * voxel_size(type), computed without overflow (at most 2^50 for dims up
+// to 65536); 0 if any dimension is below 1 or above 65536.
+std::uint64_t volume_bytes(glm::ivec3 dims, VoxelType type);
+
+// The one value map, from a voxel's raw value to the normalized v the transfer function takes:
+// v = raw * scale + offset. Integer types map their full range to [0, 1] as the GPU's UNORM textures
+// do (int16 through its sign-flipped R16_UNORM: (raw + 32768) / 65535); float32 maps value_range to
+// [0, 1]. The reference, the macro cells, the emptiness tests and the partition's costs all map with
+// it, so they agree with each other to the bit (and with the GPU's float mapping to its rounding).
+struct ValueMap {
+  double scale = 1.0, offset = 0.0;
+  double operator()(double raw) const { return raw * scale + offset; }
+};
+ValueMap value_map(VoxelType type, glm::dvec2 value_range = {0.0, 1.0});
+
+// Voxel values sit at cell centres; the volume's box is dims * spacing world units centred at the
+// origin. Integer data maps the type's full range to [0, 1] (as UNORM sampling does); float data maps
+// value_range to [0, 1] (the identity, [0, 1], unless a scene gives "range").
+struct Volume {
+  glm::ivec3 dims{0};
+  glm::dvec3 spacing{1.0};
+  VoxelType type = VoxelType::uint8;
+  glm::dvec2 value_range{0.0, 1.0};  // float32 only
+  std::vector<std::byte> data;       // x fastest, then y, then z; native byte order; the held box only
+  // Said while reading the file (a scene's spacing overriding the header's, an unevenly spaced axis):
+  // apps/ prints them, engine/ does not.
+  std::vector<std::string> warnings;
+  // Where the voxels came from (format, file, byte offset, encoding); null for generated volumes.
+  std::shared_ptr<const VolumeFileInfo> file_info;
+  std::string file;  // the file the voxels came from, for messages (file_info's); empty when generated
+  // The box of voxels `data` holds, [data_lo, data_lo + data_dims): an MPI rank reads only its bricks
+  // and their ghosts (docs/cluster.md). data_dims 0 means the whole volume. dims, extent and box stay
+  // the whole volume's, so world coordinates do not depend on what is held.
+  glm::ivec3 data_lo{0};
+  glm::ivec3 data_dims{0};
+
+  std::size_t voxel_count() const;
+  glm::dvec3 extent() const { return glm::dvec3(dims) * spacing; }
+  glm::dvec3 box_lo() const { return -0.5 * extent(); }
+  glm::dvec3 box_hi() const { return 0.5 * extent(); }
+
+  glm::ivec3 held_dims() const { return data_dims.x > 0 ? data_dims : dims; }
+  // The position in `data` (in voxels) of voxel (x, y, z) of the whole volume, which must be held.
+  std::size_t index(std::size_t x, std::size_t y, std::size_t z) const {
+    const glm::ivec3 held = held_dims();
+    return (x - std::size_t(data_lo.x)) +
+           std::size_t(held.x) * ((y - std::size_t(data_lo.y)) + std::size_t(held.y) * (z - std::size_t(data_lo.z)));
+  }
+  ValueMap value_map() const { return strata::value_map(type, value_range); }
+  // The normalized value v of voxel (x, y, z), as the transfer function sees it.
+  double normalized(std::size_t x, std::size_t y, std::size_t z) const;
+  double normalized(std::size_t index) const;  // by position in `data`
+  // The affine map from the value a GPU texture returns (UNORM in [0, 1], or the raw float) to v,
+  // (scale, offset). Throws InputError (naming the file, if any) when value_range is empty or its
+  // scale or offset is beyond what a float holds: the GPU maps in float.
+  glm::dvec2 texture_value_scale_offset() const;
+};
+
+}  // namespace strata

@@ -1,0 +1,141 @@
+#include "strata/io/coarse_rows_scan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "strata/core/errors.hpp"
+#include "strata/core/number_text.hpp"
+#include "strata/io/reader_support.hpp"
+#include "strata/io/region_reader.hpp"
+#include "strata/io/voxel_decode.hpp"
+
+namespace strata {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+template <class T>
+T load(const std::byte* data, std::size_t index) {
+  T value;
+  std::memcpy(&value, data + index * sizeof(T), sizeof(T));
+  return value;
+}
+
+std::string position_text(int x, int y, int z) {
+  return "(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) + ")";
+}
+
+// The stored values of a slab, checked and fill-handled as decode_voxels does, into the accumulator.
+template <class T>
+void scan_slab(const VolumeFileInfo& info, const std::vector<std::byte>& bytes, int z0, CoarseRowAccumulator& cells) {
+  const glm::ivec3 d = info.dims;
+  const std::optional<double>& fill = info.fill_value;
+  // Integer fill voxels become the type's lowest value (v = 0), only for a fill the type can hold.
+  const bool integer_fill = std::is_integral_v<T> && fill && *fill == std::floor(*fill) &&
+                            *fill >= double(std::numeric_limits<T>::lowest()) &&
+                            *fill <= double(std::numeric_limits<T>::max());
+  const std::size_t count = bytes.size() / sizeof(T);
+  for (std::size_t n = 0; n < count; ++n) {
+    const int x = int(n % std::size_t(d.x)), y = int(n / std::size_t(d.x) % std::size_t(d.y));
+    const int z = z0 + int(n / (std::size_t(d.x) * std::size_t(d.y)));
+    const T value = load<T>(bytes.data(), n);
+    if constexpr (std::is_integral_v<T>) {
+      const double v = integer_fill && value == T(*fill) ? double(std::numeric_limits<T>::lowest()) : double(value);
+      cells.at(x, y, z, [&](std::size_t c) { cells.widen(c, v, v); });
+    } else {
+      if (fill && (std::isnan(*fill) ? std::isnan(value) : value == T(*fill))) {
+        cells.at(x, y, z, [&](std::size_t c) { cells.rows().fill[c] = 1; });
+        continue;
+      }
+      if (!std::isfinite(value))
+        throw InputError(info.file.string() + ": voxel " + position_text(x, y, z) + " is " +
+                         (std::isnan(value) ? "NaN" : (value > 0 ? "+Inf" : "-Inf")) +
+                         "; Strata rejects non-finite voxels");
+      if (std::abs(double(value)) > double(std::numeric_limits<float>::max()))
+        throw InputError(info.file.string() + ": voxel " + position_text(x, y, z) + " is " +
+                         number_text(double(value)) + ", beyond the float32 range Strata renders");
+      // The GPU samples the float32 the volume holds, so the range is over those.
+      const double v = double(float(value));
+      cells.at(x, y, z, [&](std::size_t c) { cells.widen(c, v, v); });
+    }
+  }
+}
+
+}  // namespace
+
+CoarseRows scan_coarse_rows(const VolumeFileInfo& info, int cell_size, int first_row, int last_row,
+                            std::uint64_t& bytes_read) {
+  const glm::ivec3 d = info.dims;
+  CoarseRowAccumulator cells(d, cell_size, first_row, last_row);
+  if (first_row >= last_row) return std::move(cells.rows());
+  const int z0 = coarse_cell_voxels(first_row, d.z, cell_size).first;
+  const int z1 = coarse_cell_voxels(last_row - 1, d.z, cell_size).second + 1;
+  const std::vector<std::byte> bytes = read_box_bytes(info, {0, 0, z0}, {d.x, d.y, z1}, bytes_read);
+  switch (info.stored_type) {
+    case StoredType::uint8: scan_slab<std::uint8_t>(info, bytes, z0, cells); break;
+    case StoredType::uint16: scan_slab<std::uint16_t>(info, bytes, z0, cells); break;
+    case StoredType::int16: scan_slab<std::int16_t>(info, bytes, z0, cells); break;
+    case StoredType::float32: scan_slab<float>(info, bytes, z0, cells); break;
+    case StoredType::float64: scan_slab<double>(info, bytes, z0, cells); break;
+    default: throw std::logic_error("scan_coarse_rows: " + to_string(info.stored_type) + " has no in-memory type");
+  }
+  return std::move(cells.rows());
+}
+
+FileCoarseGrid assemble_coarse_grid(const VolumeFileInfo& info, std::optional<glm::dvec2> range, int cell_size,
+                                    const std::vector<CoarseRows>& shares) {
+  FileCoarseGrid out;
+  CoarseCostGrid& grid = out.grid;
+  grid.volume_dims = info.dims;
+  grid.cell_size = cell_size;
+  grid.cells = {coarse_cells(info.dims.x, cell_size), coarse_cells(info.dims.y, cell_size),
+                coarse_cells(info.dims.z, cell_size)};
+  const std::size_t per_row = std::size_t(grid.cells.x) * std::size_t(grid.cells.y);
+  const std::size_t count = per_row * std::size_t(grid.cells.z);
+  std::vector<double> lo(count), hi(count);
+  std::vector<std::uint8_t> fill(count), seen(std::size_t(grid.cells.z), 0);
+  for (const CoarseRows& share : shares) {
+    if (share.first_row < 0 || share.last_row > grid.cells.z || share.first_row > share.last_row ||
+        share.lo.size() != per_row * std::size_t(share.last_row - share.first_row))
+      throw std::invalid_argument("assemble_coarse_grid: a share does not fit the grid");
+    for (int r = share.first_row; r < share.last_row; ++r) {
+      if (seen[std::size_t(r)]++) throw std::invalid_argument("assemble_coarse_grid: row given twice");
+    }
+    const std::size_t at = per_row * std::size_t(share.first_row);
+    std::copy(share.lo.begin(), share.lo.end(), lo.begin() + std::ptrdiff_t(at));
+    std::copy(share.hi.begin(), share.hi.end(), hi.begin() + std::ptrdiff_t(at));
+    std::copy(share.fill.begin(), share.fill.end(), fill.begin() + std::ptrdiff_t(at));
+  }
+  if (std::count(seen.begin(), seen.end(), 0) > 0) throw std::invalid_argument("assemble_coarse_grid: rows missing");
+  grid.lo.resize(count);
+  grid.hi.resize(count);
+  if (info.type != VoxelType::float32) {
+    const ValueMap map = value_map(info.type);  // as Volume::normalized maps the voxels once read
+    for (std::size_t c = 0; c < count; ++c) {
+      grid.lo[c] = map(lo[c]);
+      grid.hi[c] = map(hi[c]);
+    }
+    return out;
+  }
+  // The whole file's range, as decode_voxels finds it over every non-fill voxel.
+  double data_lo = inf, data_hi = -inf;
+  for (std::size_t c = 0; c < count; ++c)
+    if (lo[c] <= hi[c]) data_lo = std::min(data_lo, lo[c]), data_hi = std::max(data_hi, hi[c]);
+  out.value_range = float_value_range(info, data_lo, data_hi, range);
+  const double base = out.value_range.x, width = out.value_range.y - out.value_range.x;
+  const ValueMap map = value_map(VoxelType::float32, out.value_range);
+  const double fill_v = map(double(float(base - width)));  // decode_voxels' empty value
+  for (std::size_t c = 0; c < count; ++c) {
+    grid.lo[c] = lo[c] <= hi[c] ? map(lo[c]) : inf;
+    grid.hi[c] = lo[c] <= hi[c] ? map(hi[c]) : -inf;
+    if (fill[c]) grid.lo[c] = std::min(grid.lo[c], fill_v), grid.hi[c] = std::max(grid.hi[c], fill_v);
+  }
+  return out;
+}
+
+}  // namespace strata

@@ -1,0 +1,112 @@
+#pragma once
+// One logical device with its compute queue and its transfer queue (vulkan/queue_selection.hpp), a
+// command pool and a timeline semaphore for each. Submissions return a SyncPoint (a value on one of the
+// two timelines); a submission can wait for points of either, on the device, so uploads and renders are
+// ordered without the host waiting. Submitting is thread-safe (an uploader thread may feed the transfer
+// queue while another renders); everything else is used from one host thread at a time.
+#include <cstdint>
+#include <mutex>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+#include "strata/vk/instance.hpp"
+#include "strata/vk/queue_selection.hpp"
+#include "strata/vk/vk_owner.hpp"
+
+namespace strata::vk {
+
+enum class QueueRole { compute, transfer };
+
+// A value of one queue's timeline; value 0 is reached from the start.
+struct SyncPoint {
+  uint64_t value = 0;
+  QueueRole queue = QueueRole::compute;
+};
+
+class CommandBuffer {
+ public:
+  CommandBuffer() = default;
+  CommandBuffer(VkDevice device, VkCommandPool pool);
+  CommandBuffer(CommandBuffer&& other) noexcept;
+  CommandBuffer& operator=(CommandBuffer&& other) noexcept;
+  ~CommandBuffer();
+  VkCommandBuffer get() const { return buffer_; }
+  // Resets and begins recording a one-time-submit buffer.
+  void begin();
+  void end();
+
+ private:
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkCommandBuffer buffer_ = VK_NULL_HANDLE;
+};
+
+// The size of a physical device's largest device-local heap, in bytes: the default volume budget.
+VkDeviceSize device_local_bytes(VkPhysicalDevice physical);
+
+class Device {
+ public:
+  // `extensions`: device extensions beyond Strata's own (VK_KHR_swapchain for a viewer that presents).
+  Device(const Instance& instance, std::size_t physical_device_index, std::vector<std::string> extensions = {});
+  ~Device();
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  VkDevice get() const { return device_; }
+  VkPhysicalDevice physical() const { return physical_; }
+  const std::string& name() const { return name_; }
+  uint32_t compute_family() const { return queues_.compute_family; }
+  VkQueue compute_queue() const { return compute_queue_; }
+  const QueueChoice& queues() const { return queues_; }
+  const VkPhysicalDeviceLimits& limits() const { return properties_.limits; }
+  // The size of the largest device-local heap, in bytes.
+  VkDeviceSize device_local_bytes() const;
+
+  CommandBuffer allocate_command_buffer() const;
+  CommandBuffer allocate_transfer_command_buffer() const;
+  // Submits on the compute queue after every point of `after` is reached; the returned point is
+  // reached when the work has finished.
+  SyncPoint submit(const CommandBuffer& commands, std::span<const SyncPoint> after = {});
+  // The same on the transfer queue.
+  SyncPoint submit_transfer(const CommandBuffer& commands, std::span<const SyncPoint> after = {});
+  // Compute, also waiting for and signalling binary semaphores (a swapchain's acquire and present).
+  SyncPoint submit(const CommandBuffer& commands, std::span<const VkSemaphoreSubmitInfo> waits,
+                   std::span<const VkSemaphoreSubmitInfo> signals);
+  void wait(SyncPoint point) const;
+  // Presenting uses the compute queue too, so it takes the same lock as submitting to it.
+  std::mutex& compute_queue_mutex() { return compute_lock_; }
+  // A memory type among type_bits with all of `required`; throws if there is none.
+  uint32_t memory_type(uint32_t type_bits, VkMemoryPropertyFlags required) const;
+
+ private:
+  VkPhysicalDevice physical_ = VK_NULL_HANDLE;
+  VkPhysicalDeviceProperties properties_{};
+  VkPhysicalDeviceMemoryProperties memory_{};
+  std::string name_;
+  QueueChoice queues_;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkQueue compute_queue_ = VK_NULL_HANDLE;
+  VkQueue transfer_queue_ = VK_NULL_HANDLE;  // may be compute_queue_ itself
+  // Declared after device_: destroyed before it.
+  Owned<VkCommandPool> command_pool_;
+  Owned<VkCommandPool> transfer_pool_;
+  struct Timeline {
+    Owned<VkSemaphore> semaphore;
+    uint64_t last_submitted = 0;
+  };
+  Timeline timelines_[2];  // by QueueRole
+  // A VkQueue must not be used by two threads at once; when both roles share one queue they share
+  // the compute lock.
+  std::mutex compute_lock_, transfer_lock_;
+  std::mutex& lock_for(QueueRole role) {
+    return role == QueueRole::transfer && queues_.separate_queue() ? transfer_lock_ : compute_lock_;
+  }
+  SyncPoint submit_on(QueueRole role, const CommandBuffer& commands, std::span<const SyncPoint> after,
+                      std::span<const VkSemaphoreSubmitInfo> waits, std::span<const VkSemaphoreSubmitInfo> signals);
+  VkSemaphore semaphore(QueueRole role) const { return timelines_[int(role)].semaphore.get(); }
+};
+
+}  // namespace strata::vk
