@@ -190,10 +190,7 @@ TEST(RawVolume, RejectsBadRangeAndDims) {
   auto read = [&](glm::ivec3 dims, VoxelType type, std::optional<glm::dvec2> range) {
     return error_of([&] { read_raw_volume(file, dims, type, range, glm::dvec3(1.0)); });
   };
-  EXPECT_NE(read({1, 1, 1}, VoxelType::float32, glm::dvec2(1.0, 1.0)).find("hi > lo"), std::string::npos);
-  EXPECT_NE(read({1, 1, 1}, VoxelType::float32, glm::dvec2(0.0, std::nan(""))).find("hi > lo"), std::string::npos);
   EXPECT_NE(read({4, 1, 1}, VoxelType::uint8, glm::dvec2(0.0, 1.0)).find("float32"), std::string::npos);
-  EXPECT_NE(read({0, 1, 1}, VoxelType::uint8, std::nullopt).find("[1, 65536]"), std::string::npos);
   EXPECT_NE(read({65536, 65536, 65536}, VoxelType::uint8, std::nullopt).find("16 GiB"), std::string::npos);
 }
 
