@@ -11,7 +11,6 @@ add_executable(strata
   cluster_agreement.cpp
   cluster_settings.cpp
   cluster_start.cpp
-  eye_views.cpp
   frame_plan.cpp
   output_files.cpp
   view_outputs.cpp

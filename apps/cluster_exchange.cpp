@@ -4,39 +4,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include <strata/partition/screen_footprint.hpp>
-#include <strata/partition/visibility_order.hpp>
 
 namespace strata::app {
-
-// The same on every rank: computed from the partition and the camera, never from pixels, so every
-// rank agrees on who takes part without a message. Per eye: a split plane between the eyes orders
-// the bricks differently for each.
-CompositeOrder composite_order(const MultiDeviceRenderer& renderer, const MultiDeviceOptions& options,
-                               const Volume& volume, const Scene& scene, const EyeView& view) {
-  const BrickPartition& partition = renderer.partition();
-  CompositeOrder order;
-  order.front_to_back_bricks = visibility_order(partition, volume, view.camera);
-  const int per_rank = rank_bricks(options, 0).second;
-  // The partition's emptiness is the same on every rank, but final only for a static volume whose
-  // settings read no further than the trilinear cell; otherwise a brick's owner alone knows, so it
-  // takes part (with an empty partial if it has nothing).
-  const bool emptiness_known = renderer.steps() == 1 && options.reach.values <= 1;
-  for (const Brick& brick : partition.bricks()) {
-    order.brick_rank.push_back(brick.id / per_rank);
-    auto [lo, hi] = partition.world_bounds(brick.id, volume);
-    order.brick_active.push_back(!(emptiness_known && brick.empty) &&
-                                 !screen_footprint(view.rays, scene.width, scene.height, lo, hi).empty());
-  }
-  return order;
-}
-
-std::vector<PartialImage> own_partials(std::vector<PartialImage>& partials, const MultiDeviceOptions& options) {
-  auto [first, last] = rank_bricks(options, options.rank);
-  std::vector<PartialImage> local;
-  for (int id = first; id < last; ++id) local.push_back(std::move(partials[std::size_t(id)]));
-  return local;
-}
 
 namespace {
 

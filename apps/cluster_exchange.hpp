@@ -1,12 +1,10 @@
 #pragma once
 // What the ranks of a cluster render agree on and send each other besides the compositing itself:
-// the composite order (from the partition and camera alone, so no message is needed), each rank's own
-// partials, the per-rank records gathered on rank 0, and whole frames sent to rank 0 (time partition).
+// the per-rank records gathered on rank 0, and whole frames sent to rank 0 (time partition).
 #include <string>
 #include <vector>
 
 #include <strata/composite/communicator.hpp>
-#include "eye_views.hpp"
 #include <strata/core/image.hpp>
 #include <strata/render/multi_device_renderer.hpp>
 #include "render_report.hpp"
@@ -15,13 +13,6 @@
 
 namespace strata::app {
 
-// The same on every rank: computed from the partition and the camera, never from pixels, so every
-// rank agrees on who takes part without a message. Per eye: a split plane between the eyes orders
-// the bricks differently for each.
-CompositeOrder composite_order(const MultiDeviceRenderer& renderer, const MultiDeviceOptions& options,
-                               const Volume& volume, const Scene& scene, const EyeView& view);
-// This rank's partials, moved out of a frame's (indexed by brick id).
-std::vector<PartialImage> own_partials(std::vector<PartialImage>& partials, const MultiDeviceOptions& options);
 // What a rank adds to rank 0's --stats: its medians, the devices it lost and what happened to them.
 struct RankShare {
   RankRecord record;

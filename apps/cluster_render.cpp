@@ -10,8 +10,6 @@
 #include "cluster_time_render.hpp"
 #include "cluster_volume.hpp"
 #include "commands.hpp"
-#include <strata/composite/counting_communicator.hpp>
-#include "eye_views.hpp"
 #include "frame_plan.hpp"
 #include "output_files.hpp"
 #include <strata/mpi/mpi_communicator.hpp>
@@ -63,71 +61,56 @@ RenderReport start_report(const MultiDeviceRenderer& renderer, const Scene& scen
 int render_static(const ClusterRenderRequest& request, const ClusterStart& start, RankAgreement& agreement,
                   MpiCommunicator& mpi) {
   const Scene& scene = start.scene;
-  MultiDeviceOptions options = start.options;
   const int frames = int(start.plan.steps.size());
   const bool talk = !request.quiet && mpi.rank() == 0;
   auto startup = std::chrono::steady_clock::now();
-  ClusterVolume input = load_cluster_volume(scene, options, agreement);
-  const Volume& volume = input.volume;
-  options.reach = input.reach;
+  ClusterVolume input = load_cluster_volume(scene, start.options, agreement);
   if (talk)
     for (const std::string& warning : input.warnings) std::cerr << "strata: warning: " << warning << "\n";
 
+  RendererOptions options = cluster_renderer_options(request, start, mpi);
+  options.residency = Residency::automatic;  // one step: nothing to stream
+  options.partition = Partition::bricks;
   std::optional<vk::Instance> instance;
-  std::optional<MultiDeviceRenderer> renderer;
+  std::optional<Renderer> renderer;
   RenderReport report;
-  std::vector<CameraRays> rays;
-  std::vector<CompositeOrder> orders;
-  const std::vector<EyeView> views = agreement.step([&] {
+  agreement.step([&] {
     instance.emplace();
     if (input.partition)
-      renderer.emplace(*instance, volume, scene.transfer_function, std::move(*input.partition), options);
+      renderer.emplace(*instance, input.volume, scene.transfer_function, std::move(*input.partition), options);
     else
-      renderer.emplace(*instance, volume, scene.transfer_function, options);
-    report = start_report(*renderer, scene, input, request.devices * mpi.size());
-    std::vector<EyeView> eyes = eye_views(scene);
-    for (const EyeView& view : eyes) {
-      rays.push_back(view.rays);
-      orders.push_back(composite_order(*renderer, options, volume, scene, view));
-    }
-    return eyes;
+      renderer.emplace(*instance, input.volume, scene.transfer_function, options);
+    report = start_report(renderer->devices(), scene, input, request.devices * mpi.size());
   });
   report.startup_ms = ms_since(startup);
 
-  StrategySelector selector(start.choice);
-  CountingCommunicator counted(mpi);
+  const View view = view_of(scene);
   RankFrames mine;
   std::vector<std::string> events;
-  RenderedViews images;
-  images.eyes.resize(views.size());
+  Frame frame;  // reused frame after frame: a fresh image would fault its pages in again
   for (int i = 0; i < frames; ++i) {
-    MultiDeviceFrame frame =
-        agreement.step([&] { return renderer->render(rays, scene.width, scene.height, scene.render); });
-    counted.reset();
-    auto composite_start = std::chrono::steady_clock::now();
-    for (std::size_t eye = 0; eye < views.size(); ++eye) {
-      std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
-      // Into last frame's image: a fresh one would fault its pages in again.
-      selector.composite(counted, own_partials(partials, options), orders[eye], scene.width, scene.height,
-                         images.eyes[eye]);
-    }
-    mine.composite_ms.push_back(ms_since(composite_start));
-    mine.render_ms.push_back(frame.render_ms);
-    mine.bytes.push_back(double(counted.bytes_sent()));
-    report.frames.push_back({frame.render_ms, frame.readback_ms, mine.composite_ms.back(), frame.samples});
-    for (const std::string& event : frame.events) {
+    MultiDeviceFrame partials = agreement.step([&] { return renderer->render_partials(view); });
+    renderer->composite(partials, view, frame);
+    mine.composite_ms.push_back(frame.stats.composite_ms);
+    mine.render_ms.push_back(frame.stats.render_ms);
+    mine.bytes.push_back(double(frame.stats.bytes_sent));
+    report.frames.push_back({frame.stats.render_ms, frame.stats.readback_ms, frame.stats.composite_ms,
+                             frame.stats.samples});
+    for (const std::string& event : frame.stats.events) {
       events.push_back(event);
       if (!request.quiet) std::cerr << "strata: rank " << mpi.rank() << ": " << event << "\n";
     }
-    if (i == 0 && talk && !selector.decision().empty()) std::cerr << "strata: " << selector.decision() << "\n";
+    if (i == 0 && talk && !renderer->strategy()->decision().empty())
+      std::cerr << "strata: " << renderer->strategy()->decision() << "\n";
   }
-  report.composite_strategy = to_string(*selector.kind());
-  report.uploads = renderer->uploads();
-  gather_rank_shares(mpi, {summary_of(mpi.rank(), mine, input), renderer->devices_lost(), events}, report);
+  report.composite_strategy = to_string(*renderer->strategy()->kind());
+  report.uploads = renderer->devices().uploads();
+  gather_rank_shares(mpi, {summary_of(mpi.rank(), mine, input), renderer->devices().devices_lost(), events}, report);
   agreement.step([&] {  // rank 0 writes, all or nothing; a failure there is every rank's exit code
     if (mpi.rank() != 0) return;
     OutputSet outputs;
-    std::vector<std::string> written = write_views(outputs, images, scene.stereo.mode, scene.render.background,
+    std::vector<std::string> written = write_views(outputs, RenderedViews{frame.eyes}, scene.stereo.mode,
+                                                   scene.render.background,
                                                    frame_outputs(request.outputs, first_step_number(scene)));
     if (!request.stats.empty()) write_stats_json(outputs, report, request.stats);
     outputs.commit();

@@ -47,4 +47,20 @@ ClusterStart start_cluster_render(const ClusterRenderRequest& request, RankAgree
   return start;
 }
 
+RendererOptions cluster_renderer_options(const ClusterRenderRequest& request, const ClusterStart& start,
+                                         Communicator& communicator) {
+  RendererOptions options;
+  options.devices = start.options.devices;
+  options.bricks_per_device = start.options.bricks_per_device;
+  options.fault = start.options.fault;
+  options.residency = request.residency;
+  options.prefetch = request.prefetch;
+  options.partition = request.partition;
+  options.device_memory = request.device_memory;
+  options.settings = start.scene.render;
+  options.communicator = &communicator;
+  options.strategy = start.choice;
+  return options;
+}
+
 }  // namespace strata::app

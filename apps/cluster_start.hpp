@@ -6,6 +6,7 @@
 #include "cluster_render.hpp"
 #include "frame_plan.hpp"
 #include <strata/render/multi_device_renderer.hpp>
+#include <strata/render/renderer.hpp>
 #include <strata/core/scene.hpp>
 #include <strata/composite/strategy_selector.hpp>
 
@@ -21,5 +22,10 @@ struct ClusterStart {
 
 // Called by every rank; throws AgreedFailure on every rank when any rank's input is bad or differs.
 ClusterStart start_cluster_render(const ClusterRenderRequest& request, RankAgreement& agreement);
+
+// The renderer's options on this rank: the request's devices and residency, the scene's settings,
+// and sort-last across `communicator` with the chosen strategy.
+RendererOptions cluster_renderer_options(const ClusterRenderRequest& request, const ClusterStart& start,
+                                         Communicator& communicator);
 
 }  // namespace strata::app

@@ -30,9 +30,8 @@ struct TimeRun {
   RankAgreement& agreement;
   const VolumeSequence& sequence;
   const FramePlan& plan;
-  MultiDeviceOptions options;
-  std::vector<EyeView> views;
-  std::vector<CameraRays> rays;
+  RendererOptions options;
+  View view;
   RenderReport report;
   std::vector<double> render_ms, composite_ms, bytes;
   std::vector<std::string> events;
@@ -46,11 +45,12 @@ struct TimeRun {
                   frame_outputs(request.outputs, sequence.step_number(frame.step)));
     if (frame.frame + 1 == int(plan.steps.size()) || !plan.per_frame_outputs) last = std::move(v);
   }
-  void record(const MultiDeviceFrame& frame, double composite) {
-    render_ms.push_back(frame.render_ms);
-    report.frames.push_back({frame.render_ms, frame.readback_ms, composite, frame.samples, frame.upload_wait_ms,
-                             double(frame.uploaded_bytes), frame.step});
-    for (const std::string& event : frame.events) {
+  void record(const Frame& frame, double composite) {
+    const FrameStats& stats = frame.stats;
+    render_ms.push_back(stats.render_ms);
+    report.frames.push_back({stats.render_ms, stats.readback_ms, composite, stats.samples, stats.upload_wait_ms,
+                             double(stats.uploaded_bytes), frame.step});
+    for (const std::string& event : stats.events) {
       events.push_back(event);
       if (!request.quiet) std::cerr << "strata: rank " << mpi.rank() << ": " << event << "\n";
     }
@@ -59,33 +59,18 @@ struct TimeRun {
 
 // --partition bricks: each step composited across ranks like a static volume. Rank 0's writes are
 // deferred to the next frame's step, so the others do not wait for them.
-void play_bricks(TimeRun& run, MultiDeviceRenderer& renderer, StrategySelector& selector) {
-  std::vector<CompositeOrder> orders = run.agreement.step([&] {
-    std::vector<CompositeOrder> all;
-    for (const EyeView& view : run.views)
-      all.push_back(composite_order(renderer, run.options, run.sequence.description(), run.scene, view));
-    return all;
-  });
-  CountingCommunicator counted(run.mpi);
-  // Reused step after step: a fresh image would fault its pages in again.
-  FrameImages images{0, 0, std::vector<Image>(run.views.size())};
+void play_bricks(TimeRun& run, Renderer& renderer) {
+  Frame frame;  // reused step after step: a fresh image would fault its pages in again
   for (std::size_t i = 0; i < run.plan.steps.size(); ++i) {
-    MultiDeviceFrame frame = run.agreement.step([&] {
-      return renderer.render_step(run.plan.steps[i], run.rays, run.scene.width, run.scene.height, run.scene.render);
-    });
-    counted.reset();
-    auto start = std::chrono::steady_clock::now();
-    images.frame = int(i);
-    images.step = frame.step;
-    for (std::size_t eye = 0; eye < run.views.size(); ++eye) {
-      std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
-      selector.composite(counted, own_partials(partials, run.options), orders[eye], run.scene.width,
-                         run.scene.height, images.eyes[eye]);
-    }
-    run.composite_ms.push_back(ms_since(start));
-    run.bytes.push_back(double(counted.bytes_sent()));
-    run.record(frame, run.composite_ms.back());
-    if (run.mpi.rank() == 0) run.agreement.defer([&] { run.write(images); });
+    View view = run.view;
+    view.step = run.plan.steps[i];
+    MultiDeviceFrame partials = run.agreement.step([&] { return renderer.render_partials(view); });
+    renderer.composite(partials, view, frame);
+    frame.index = int(i);
+    run.composite_ms.push_back(frame.stats.composite_ms);
+    run.bytes.push_back(double(frame.stats.bytes_sent));
+    run.record(frame, frame.stats.composite_ms);
+    if (run.mpi.rank() == 0) run.agreement.defer([&] { run.write(FrameImages{frame.index, frame.step, frame.eyes}); });
   }
 }
 
@@ -93,7 +78,7 @@ void play_bricks(TimeRun& run, MultiDeviceRenderer& renderer, StrategySelector& 
 // its frames of the round to rank 0 in one message. The frame lists follow from the plan and the step
 // ranges alone, so every rank knows how many rounds there are. A round's render is a step: a bad
 // time step in one rank's range stops every rank before any waits for that rank's frames.
-void play_time(TimeRun& run, MultiDeviceRenderer& renderer) {
+void play_time(TimeRun& run, Renderer& renderer) {
   const int steps = run.sequence.steps(), ranks = run.mpi.size(), devices = run.options.devices;
   auto owner = [&](int step) {  // rank * devices + device, by the renderer's own division
     for (int r = 0; r < ranks; ++r)
@@ -115,18 +100,10 @@ void play_time(TimeRun& run, MultiDeviceRenderer& renderer) {
     }
     std::vector<FrameImages> mine;
     run.agreement.step([&] {
-      renderer.render_steps(steps_of_batch, run.rays, run.scene.width, run.scene.height, run.scene.render,
-                            [&](std::size_t k, MultiDeviceFrame&& frame) {
-                              FrameImages images{batch[k], frame.step, {}};
-                              for (auto* partials : {&frame.partials, &frame.second_eye_partials}) {
-                                if (partials->empty()) continue;
-                                std::vector<const PartialImage*> one{&partials->front()};
-                                images.eyes.push_back(
-                                    composite_front_to_back(one, run.scene.width, run.scene.height));
-                              }
-                              run.record(frame, 0.0);
-                              mine.push_back(std::move(images));
-                            });
+      renderer.render_steps(steps_of_batch, run.view, [&](Frame& frame) {
+        run.record(frame, 0.0);
+        mine.push_back(FrameImages{batch[std::size_t(frame.index)], frame.step, frame.eyes});
+      });
     });
     if (run.mpi.rank() != 0) {
       std::vector<std::byte> message = encode_frames(mine);
@@ -159,51 +136,44 @@ int render_time_varying_on_rank(const ClusterRenderRequest& request, const Clust
   });
   agree_on_settings(agreement, shape);
   const FramePlan& plan = start.plan;
-  MultiDeviceOptions options = start.options;
-  options.residency = request.residency;
-  options.prefetch = request.prefetch;
-  options.partition = request.partition;
-  options.device_memory = request.device_memory;
-  options.reach = sample_reach(scene.render, sequence->description().spacing);
+  RendererOptions options = cluster_renderer_options(request, start, mpi);
   std::optional<vk::Instance> instance;
-  std::optional<MultiDeviceRenderer> built;
-  std::vector<EyeView> views = agreement.step([&] {
+  std::optional<Renderer> built;
+  agreement.step([&] {
     instance.emplace();
     built.emplace(*instance, *sequence, scene.transfer_function, options);
-    return eye_views(scene);
   });
-  MultiDeviceRenderer& renderer = *built;
-  TimeRun run{request, scene, mpi, agreement, *sequence, plan, options, std::move(views), {}, {}, {}, {}, {}, {}, {}, {}};
-  for (const EyeView& view : run.views) run.rays.push_back(view.rays);
+  Renderer& renderer = *built;
+  const MultiDeviceRenderer& devices = renderer.devices();
+  TimeRun run{request, scene, mpi, agreement, *sequence, plan, options, view_of(scene), {}, {}, {}, {}, {}, {}, {}};
   RenderReport& report = run.report;
   report.renderer = "gpu";
-  report.device = renderer.device_name();
+  report.device = devices.device_name();
   report.devices = request.devices * mpi.size();
   report.width = scene.width;
   report.height = scene.height;
   report.step = scene.render.step;
-  report.bricks = int(renderer.partition().bricks().size());
+  report.bricks = int(devices.partition().bricks().size());
   report.time_steps = sequence->steps();
-  report.residency = to_string(renderer.residency().mode);
-  report.slots_per_brick = renderer.residency().slots;
+  report.residency = to_string(devices.residency().mode);
+  report.slots_per_brick = devices.residency().slots;
   report.partition = to_string(options.partition);
-  report.transfer_queues = renderer.transfer_queue_descriptions();
+  report.transfer_queues = devices.transfer_queue_descriptions();
   report.startup_ms = ms_since(startup);
 
   if (options.partition == Partition::time) {
     play_time(run, renderer);
     report.composite_strategy = "gather on rank 0";
   } else {
-    StrategySelector selector(start.choice);
-    play_bricks(run, renderer, selector);
-    report.composite_strategy = to_string(*selector.kind());
+    play_bricks(run, renderer);
+    report.composite_strategy = to_string(*renderer.strategy()->kind());
   }
   agreement.step([] {});  // the last frame's writes on rank 0, before the others take part in more
   RankRecord mine{mpi.rank(), median(run.render_ms), median(run.composite_ms), median(run.bytes), 0.0,
                   double(sequence->description().voxel_count())};
-  report.uploads = renderer.uploads();
+  report.uploads = devices.uploads();
   report.volume_voxels = double(sequence->description().voxel_count());
-  gather_rank_shares(mpi, {mine, renderer.devices_lost(), run.events}, report);
+  gather_rank_shares(mpi, {mine, devices.devices_lost(), run.events}, report);
   agreement.step([&] {
     if (mpi.rank() != 0) return;
     if (!plan.per_frame_outputs)

@@ -6,12 +6,10 @@
 #include <optional>
 #include <stdexcept>
 
-#include <strata/composite/composite.hpp>
-#include "eye_views.hpp"
-#include <strata/render/gpu_compositor.hpp>
 #include <strata/render/multi_device_renderer.hpp>
 #include <strata/io/partial_files.hpp>
 #include <strata/partition/visibility_order.hpp>
+#include <strata/render/renderer.hpp>
 
 namespace strata::app {
 namespace {
@@ -70,6 +68,20 @@ void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, 
 
 }  // namespace
 
+RendererOptions renderer_options(const SortLastOptions& options) {
+  RendererOptions renderer;
+  renderer.devices = options.devices;
+  renderer.bricks_per_device = options.bricks_per_device;
+  renderer.fault = fault_from_environment();
+  renderer.residency = options.residency;
+  renderer.prefetch = options.prefetch;
+  renderer.partition = options.partition;
+  renderer.device_memory = options.device_memory;
+  renderer.blend = options.composite == CompositePath::gpu ? Blend::gpu : Blend::cpu;
+  renderer.keep_partials = !options.partials_dir.empty();
+  return renderer;
+}
+
 MultiDeviceOptions multi_device_options(const SortLastOptions& options) {
   MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
   devices.residency = options.residency;
@@ -84,63 +96,47 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
   if (!options.partials_dir.empty() && options.outputs == nullptr)
     throw std::logic_error("render_sort_last: --partials needs an output set");
   auto start = std::chrono::steady_clock::now();
-  MultiDeviceOptions devices = multi_device_options(options);
-  devices.reach = sample_reach(scene.render, sequence.description().spacing);
-  MultiDeviceRenderer renderer(instance, sequence, scene.transfer_function, devices);
+  RendererOptions renderer_settings = renderer_options(options);
+  renderer_settings.settings = scene.render;
+  Renderer renderer(instance, sequence, scene.transfer_function, renderer_settings);
   report.startup_ms = ms_since(start);
-  describe_renderer(renderer, scene, options, report);
-  const Volume& volume = sequence.description();
-
-  std::vector<EyeView> views = eye_views(scene);
-  std::vector<CameraRays> rays;
-  std::vector<std::vector<int>> orders;  // per eye: with a split plane between the eyes they differ
-  for (const EyeView& view : views) {
-    rays.push_back(view.rays);
-    orders.push_back(visibility_order(renderer.partition(), volume, view.camera));
-  }
-  int dispatches_before = renderer.dispatches();
-  std::optional<GpuCompositor> gpu_compositor;
-  if (options.composite == CompositePath::gpu) gpu_compositor.emplace(renderer.final_image_device());
+  describe_renderer(renderer.devices(), scene, options, report);
+  const View view = view_of(scene);
+  int dispatches_before = renderer.devices().dispatches();
   RenderedViews images;
-  images.eyes.resize(views.size());
   const int frames = int(options.frame_steps.size());
   Progress progress(frames > 1 && sequence.steps() > 1 ? "time step" : "frame", frames, options.quiet);
   int completed = 0;
   const std::string render_id = options.partials_dir.empty() ? "" : new_render_id();
-  auto on_frame = [&](std::size_t index, MultiDeviceFrame&& frame) {
-    auto composite_start = std::chrono::steady_clock::now();
-    // The final-image device was dropped this frame: composite on the survivor that took its place.
-    if (gpu_compositor && &gpu_compositor->device() != &renderer.final_image_device())
-      gpu_compositor.emplace(renderer.final_image_device());
-    for (std::size_t eye = 0; eye < views.size(); ++eye) {
-      const std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
-      std::vector<const PartialImage*> ordered;
-      for (int brick : orders[eye]) ordered.push_back(&partials[std::size_t(brick)]);
-      if (gpu_compositor)
-        images.eyes[eye] = gpu_compositor->composite(ordered, scene.width, scene.height);
-      else
-        composite_front_to_back(ordered, images.eyes[eye], scene.width, scene.height);
-    }
-    report.frames.push_back({frame.render_ms, frame.readback_ms, ms_since(composite_start), frame.samples,
-                             frame.upload_wait_ms, double(frame.uploaded_bytes), frame.step});
-    for (const std::string& event : frame.events) {
+  renderer.render_steps(options.frame_steps, view, [&](Frame& frame) {
+    const FrameStats& stats = frame.stats;
+    report.frames.push_back({stats.render_ms, stats.readback_ms, stats.composite_ms, stats.samples,
+                             stats.upload_wait_ms, double(stats.uploaded_bytes), frame.step});
+    for (const std::string& event : stats.events) {
       report.events.push_back(event);
       if (!options.quiet) std::cerr << "strata: " << event << "\n";
     }
-    if (index + 1 == std::size_t(frames) && !options.partials_dir.empty())
-      for (std::size_t eye = 0; eye < views.size(); ++eye) {
+    if (frame.index + 1 == frames && !options.partials_dir.empty()) {
+      const std::vector<EyeView> eyes = eye_views(view);
+      for (std::size_t eye = 0; eye < eyes.size(); ++eye) {
         Scene eye_scene = scene;
-        eye_scene.camera = views[eye].camera;
-        write_partials(*options.outputs, renderer, eye == 0 ? frame.partials : frame.second_eye_partials, eye_scene,
-                       volume, options.partials_dir, render_id, views[eye].suffix);
+        eye_scene.camera = eyes[eye].camera;
+        write_partials(*options.outputs, renderer.devices(), frame.partials[eye], eye_scene, renderer.volume(),
+                       options.partials_dir, render_id, eyes[eye].suffix);
       }
-    if (sink) sink(int(index), frame.step, images);
-    progress.update(++completed, std::to_string(int(report.frames.back().frame_ms())) + " ms");
-  };
-  renderer.render_steps(options.frame_steps, rays, scene.width, scene.height, scene.render, on_frame);
-  report.dispatches = renderer.dispatches() - dispatches_before;
-  report.uploads = renderer.uploads();  // bricks moved to surviving devices upload again
-  report.devices_lost = renderer.devices_lost();
+    }
+    if (sink) {  // the frame's own images, lent and taken back: the next frame reuses their pages
+      RenderedViews shown;
+      shown.eyes.swap(frame.eyes);
+      sink(frame.index, frame.step, shown);
+      shown.eyes.swap(frame.eyes);
+    }
+    if (++completed == frames) images.eyes = frame.eyes;
+    progress.update(completed, std::to_string(int(report.frames.back().frame_ms())) + " ms");
+  });
+  report.dispatches = renderer.devices().dispatches() - dispatches_before;
+  report.uploads = renderer.devices().uploads();  // bricks moved to surviving devices upload again
+  report.devices_lost = renderer.devices().devices_lost();
   return images;
 }
 

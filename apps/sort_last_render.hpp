@@ -9,6 +9,7 @@
 
 #include <strata/core/image.hpp>
 #include <strata/render/multi_device_renderer.hpp>
+#include <strata/render/renderer.hpp>
 #include "output_files.hpp"
 #include "render_report.hpp"
 #include <strata/core/scene.hpp>
@@ -45,6 +46,7 @@ struct RenderedViews {
 using FrameSink = std::function<void(int frame, int step, const RenderedViews& views)>;
 
 // The renderer's options for `options` (STRATA_FAULT read from the environment).
+RendererOptions renderer_options(const SortLastOptions& options);
 MultiDeviceOptions multi_device_options(const SortLastOptions& options);
 
 // Renders options.frame_steps of `sequence`; returns the last frame's views.

@@ -58,6 +58,7 @@ add_subdirectory(strata/shaders)
 
 strata_library(render
   SOURCES brick_texels.cpp device_fit.cpp gpu_compositor.cpp multi_device_renderer.cpp preflight.cpp ray_caster.cpp
+          renderer.cpp views.cpp
   PUBLIC strata_io strata_reference strata_vk
   PRIVATE strata_shaders)
 

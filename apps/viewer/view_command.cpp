@@ -75,7 +75,10 @@ void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& 
   vk::Surface surface = window.create_surface(instance);
   vk::Device device(instance, 0, {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
   viewer::Presenter presenter(device, surface.get(), window.framebuffer_size());
-  MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
+  RendererOptions devices;
+  devices.devices = options.devices;
+  devices.bricks_per_device = options.bricks_per_device;
+  devices.fault = fault_from_environment();
   viewer::ViewRenderer renderer(instance, scene, sequence, devices);
   viewer::LoopOptions loop{options.frames, options.orbit, !options.screenshot.empty(), options.play};
   viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop);

@@ -1,13 +1,13 @@
 #pragma once
-// What the viewer shows for a camera: the same MultiDeviceRenderer and CPU compositor as `strata
-// render` (bricks on --devices logical devices, each eye composited in its own visibility order),
-// laid out for the stereo mode. Mono and anaglyph eyes are the window's size; side by side, each eye
+// What the viewer shows for a camera: a frame of the engine's Renderer, as `strata render` draws it
+// (bricks on --devices logical devices, each eye composited in its own visibility order), laid out
+// for the stereo mode. Mono and anaglyph eyes are the window's size; side by side, each eye
 // is half the window's width with its own aspect, so the window keeps its size.
 #include <memory>
 #include <vector>
 
 #include <strata/core/image.hpp>
-#include <strata/render/multi_device_renderer.hpp>
+#include <strata/render/renderer.hpp>
 #include <strata/core/scene.hpp>
 #include <strata/core/stereo.hpp>
 #include <strata/io/volume_sequence.hpp>
@@ -31,7 +31,7 @@ class ViewRenderer {
  public:
   // The sequence must outlive the renderer; a static volume is a sequence of one step.
   ViewRenderer(const vk::Instance& instance, const Scene& scene, const VolumeSequence& sequence,
-               MultiDeviceOptions options);
+               RendererOptions options);
   int steps() const { return sequence_.steps(); }
 
   const Volume& volume() const { return volume_; }
@@ -43,22 +43,19 @@ class ViewRenderer {
   // The step the last render() used, and whether it was the smallest its eyes allow.
   double step_shown() const { return step_shown_; }
   bool step_shown_is_smallest() const { return step_shown_is_smallest_; }
-  // The next transfer-function preset: the renderer is made anew, because the bricks' emptiness and
-  // every device's lookup table depend on it.
+  // The next transfer-function preset (the renderer sets its devices up again: the bricks' emptiness
+  // and every device's lookup table depend on it).
   void next_transfer_function();
   const std::string& transfer_function_name() const { return presets_[preset_].name; }
 
  private:
-  void rebuild();  // the devices and bricks again, for another preset or a wider reach
-  const vk::Instance& instance_;
   const Scene& scene_;
   const VolumeSequence& sequence_;
   const Volume& volume_;  // the steps' description
-  MultiDeviceOptions options_;
-  std::vector<TransferPreset> presets_;  // never resized: the renderer holds a reference into it
+  std::vector<TransferPreset> presets_;
   std::size_t preset_ = 0;
-  std::unique_ptr<MultiDeviceRenderer> renderer_;
-  std::vector<Image> eyes_;  // reused across frames: the compositor writes into them
+  Renderer renderer_;
+  Frame frame_;  // reused across frames: the compositor writes into its images
   Image shown_;
   double step_shown_ = 0.0;
   bool step_shown_is_smallest_ = false;

@@ -1,0 +1,169 @@
+#pragma once
+// strata::Renderer, the engine's frame: a volume's bricks ray cast on N logical devices
+// (MultiDeviceRenderer), each eye's partial images put in visibility order and composited, on the
+// host, on a device, or across ranks through a Communicator. It is Strata's one frame loop: the
+// `strata` command, the viewer, the cluster renderer and the examples all render through it.
+//
+// Owns: the MultiDeviceRenderer (devices, bricks, pipelines, upload threads), a copy of the transfer
+// function, the GPU compositor when options.blend is gpu, and the compositing strategy's buffers.
+// Borrows, for its whole life: the vk::Instance, the Volume or VolumeSequence (and the voxel memory a
+// borrowed volume points to), and options.communicator.
+//
+// Threads: one thread at a time calls everything but cancel(), which any thread may call while a
+// frame renders. render_steps calls on_frame from one thread at a time; with Partition::time that is
+// whichever device thread finished the frame. options.progress is called likewise.
+//
+// Throws: InputError for a request the volume or devices cannot do (a step below the smallest the
+// eyes allow, steps out of range, data that does not fit the budget); Cancelled after cancel();
+// vk::VulkanError from Vulkan, with vk::DeviceLostError or vk::OutOfDeviceMemoryError only when no
+// device is left (a device that fails mid-frame is dropped and its bricks move to the survivors, so
+// the frame still completes with the same image: Frame::stats.events says so).
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "strata/composite/communicator.hpp"
+#include "strata/composite/strategy_selector.hpp"
+#include "strata/core/image.hpp"
+#include "strata/core/partial_image.hpp"
+#include "strata/core/transfer_function.hpp"
+#include "strata/core/volume.hpp"
+#include "strata/io/volume_sequence.hpp"
+#include "strata/render/multi_device_renderer.hpp"
+#include "strata/render/views.hpp"
+#include "strata/vk/instance.hpp"
+
+namespace strata {
+
+enum class Blend { cpu, gpu };  // where one process blends its partials: host threads, or a compute shader
+
+// Long work, as it goes: `what` is "upload" (bricks or steps to the devices) or "frame".
+struct ProgressEvent {
+  const char* what = "";
+  int done = 0, total = 0;
+};
+using ProgressCallback = std::function<void(const ProgressEvent&)>;
+
+struct RendererOptions {
+  int devices = 1;  // logical devices on this process
+  int bricks_per_device = 1;
+  Residency residency = Residency::automatic;  // time-varying volumes (residency.hpp)
+  int prefetch = 2;
+  Partition partition = Partition::bricks;
+  std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
+  Blend blend = Blend::cpu;
+  // The settings the frames will use, for the ghost layers each brick holds (sample_reach); a frame
+  // whose settings reach further makes the bricks again, once.
+  RenderSettings settings;
+  // Sort-last across processes: every rank constructs a Renderer over the same communicator, with
+  // the same options and view; rank 0's frames hold the image. Partition::bricks composites each
+  // frame across the ranks with `strategy`; Partition::time renders each rank's own steps, composited
+  // on the rank, for the caller to gather.
+  Communicator* communicator = nullptr;
+  StrategyChoice strategy{StrategyKind::direct, 4};
+  bool keep_partials = false;  // Frame::partials: each brick's image, for partial files
+  bool tint_bricks = false;    // `--debug bricks`: each brick's partial tinted by its id
+  std::optional<FaultInjection> fault;  // tests: devices that fail at a given frame
+  ProgressCallback progress;
+};
+
+struct FrameStats {
+  double render_ms = 0.0;       // until every device has its partials in host memory
+  double readback_ms = 0.0;     // of which copies out of mapped memory, summed over bricks
+  double composite_ms = 0.0;    // this process's blend, and the exchange across ranks
+  double upload_wait_ms = 0.0;  // the longest any device waited for this step's uploads
+  std::uint64_t uploaded_bytes = 0;  // texels uploaded since the previous frame
+  std::uint64_t samples = 0;         // volume samples taken, all devices
+  std::uint64_t bytes_sent = 0;      // by this rank's compositing exchange
+  std::vector<std::string> events;   // devices dropped, bricks moved
+};
+
+struct Frame {
+  int index = 0;  // in the steps asked for
+  int step = 0;   // the time step shown
+  // Linear premultiplied RGBA32F, one per eye (mono; or left, right), view.width x view.height. Across
+  // ranks with Partition::bricks, on rank 0 only (empty elsewhere).
+  std::vector<Image> eyes;
+  // keep_partials: per eye, every brick's partial (indexed by brick id; other ranks' and empty bricks'
+  // have an empty rect).
+  std::vector<std::vector<PartialImage>> partials;
+  FrameStats stats;
+};
+
+class Renderer {
+ public:
+  // A static volume. Uploads its non-empty bricks before returning.
+  Renderer(const vk::Instance& instance, const Volume& volume, const TransferFunction& transfer_function,
+           RendererOptions options = {});
+  // A time-varying volume (a static one is a sequence of one step).
+  Renderer(const vk::Instance& instance, const VolumeSequence& sequence, const TransferFunction& transfer_function,
+           RendererOptions options = {});
+  // Across ranks, a volume that holds only this rank's bricks and their ghosts (Volume::data_lo), with
+  // the partition every rank built the same (BrickPartition::build from a coarse cost grid).
+  Renderer(const vk::Instance& instance, const Volume& volume, const TransferFunction& transfer_function,
+           BrickPartition partition, RendererOptions options);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // One frame of view.step.
+  Frame render(const View& view);
+  // The same into `frame`, whose images are reused (no new pages for every frame).
+  void render(const View& view, Frame& frame);
+  // Several steps (with Partition::time each by the device that owns it, in parallel); each frame
+  // goes to on_frame as soon as it is done.
+  using FrameCallback = std::function<void(Frame& frame)>;
+  void render_steps(std::span<const int> steps, const View& view, const FrameCallback& on_frame);
+
+  // The two halves of render() across ranks, for a caller that must agree with the other ranks in
+  // between (a failure on one rank must stop all before any waits in the compositing exchange).
+  MultiDeviceFrame render_partials(const View& view);
+  void composite(MultiDeviceFrame& partials, const View& view, Frame& frame);
+
+  // Another transfer function: the bricks' emptiness and every device's tables depend on it, so the
+  // devices are set up again (the old ones are released first).
+  void set_transfer_function(const TransferFunction& transfer_function);
+  // Stops the frame in progress at its next brick or upload (it throws Cancelled); the renderer stays
+  // usable. Any thread. A cancel with no frame in progress applies to the next one.
+  void cancel() { cancel_ = true; }
+
+  // The bricks, devices and counts of what renders (partition, notes, uploads, dispatches).
+  const MultiDeviceRenderer& devices() const { return *devices_; }
+  const Volume& volume() const { return sequence_.description(); }
+  int steps() const { return sequence_.steps(); }
+  const TransferFunction& transfer_function() const { return *transfer_function_; }
+  // The strategy chosen across ranks (after the first frame for auto), and what auto timed.
+  const StrategySelector* strategy() const { return selector_.get(); }
+  // The bound on what early termination changed in each channel, for `settings` (render_error.hpp).
+  double ert_error_bound(const RenderSettings& settings) const;
+
+ private:
+  Renderer(const vk::Instance& instance, std::unique_ptr<VolumeSequence> owned, const VolumeSequence* sequence,
+           const TransferFunction& transfer_function, std::optional<BrickPartition> partition,
+           RendererOptions options);
+  MultiDeviceOptions device_options() const;
+  void build_devices();
+  void hold_reach_of(const RenderSettings& settings);
+  void composite_eye(MultiDeviceFrame& partials, const EyeView& eye, int index, const View& view,
+                     Communicator* across, Image& into);
+
+  const vk::Instance& instance_;
+  std::unique_ptr<VolumeSequence> owned_sequence_;  // a static volume wrapped as one step
+  const VolumeSequence& sequence_;
+  std::unique_ptr<TransferFunction> transfer_function_;  // stable address: the devices refer to it
+  std::optional<BrickPartition> given_partition_;
+  RendererOptions options_;
+  SampleReach reach_;
+  std::atomic<bool> cancel_ = false;
+  std::unique_ptr<MultiDeviceRenderer> devices_;
+  struct Blender;  // the GPU compositor, on whichever device holds the final image
+  std::unique_ptr<Blender> gpu_;
+  std::unique_ptr<StrategySelector> selector_;  // across ranks
+};
+
+}  // namespace strata
