@@ -153,3 +153,9 @@ target_link_libraries(strata_output_file_tests PRIVATE strata_engine GTest::gtes
 gtest_discover_tests(strata_output_file_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME output_files_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_files_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(output_files_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
+
+# The installed package: cmake --install into a temporary prefix, the examples built against it from
+# outside the tree and run (the compositor example must link no Vulkan).
+add_test(NAME install_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_tests.sh ${CMAKE_BINARY_DIR}
+         ${PROJECT_SOURCE_DIR} $<TARGET_FILE:strata>)
+set_tests_properties(install_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 900)

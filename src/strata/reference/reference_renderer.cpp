@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "strata/core/preintegration.hpp"
 #include "strata/shaders/shading.h"
 #include "strata/shaders/rays.h"
+#include "strata/core/errors.hpp"
 #include "strata/core/ray_cast_setup.hpp"
 
 namespace strata {
@@ -135,7 +137,7 @@ struct RayMarcher {
 
 template <class T>
 Image render_typed(const Volume& volume, const TransferFunction& tf, const CameraRays& rays, int width, int height,
-                   const RenderSettings& settings, uint64_t& total_samples) {
+                   const RenderSettings& settings, const WorkControl& control, uint64_t& total_samples) {
   // Also checks the lattice's range exactly as the GPU path does.
   make_ray_cast_params(volume, whole_volume_region(volume), rays, width, height, Rect{0, 0, width, height}, settings);
   int max_samples = int(std::ceil(glm::length(volume.extent()) / settings.step)) + 2;
@@ -147,16 +149,24 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
   Image image(width, height);
   std::atomic<int> next_row{0};
   std::atomic<uint64_t> samples{0};
+  std::mutex progress_mutex;  // one call of control.progress at a time
+  int rows_done = 0;
   auto worker = [&] {
     uint64_t local = 0;
-    for (int y = next_row++; y < height; y = next_row++)
+    for (int y = next_row++; y < height && !control.cancelled(); y = next_row++) {
       for (int x = 0; x < width; ++x)
         image.at(x, y) = glm::vec4(marcher.march(pixel_ray(rays, x, y, width, height), local));
+      if (control.progress) {
+        std::lock_guard lock(progress_mutex);
+        control.progress({"reference rows", ++rows_done, height});
+      }
+    }
     samples += local;
   };
   std::vector<std::jthread> threads(std::max(1u, std::thread::hardware_concurrency()));
   for (auto& thread : threads) thread = std::jthread(worker);
   threads.clear();
+  if (control.cancelled()) throw Cancelled();
   total_samples = samples;
   return image;
 }
@@ -164,15 +174,16 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
 }  // namespace
 
 Image render_reference(const Volume& volume, const TransferFunction& transfer_function, const CameraRays& rays,
-                       int width, int height, const RenderSettings& settings, ReferenceStats* stats) {
+                       int width, int height, const RenderSettings& settings, ReferenceStats* stats,
+                       const WorkControl& control) {
   auto start = std::chrono::steady_clock::now();
   uint64_t samples = 0;
   Image image;
   switch (volume.type) {
-    case VoxelType::uint8: image = render_typed<uint8_t>(volume, transfer_function, rays, width, height, settings, samples); break;
-    case VoxelType::uint16: image = render_typed<uint16_t>(volume, transfer_function, rays, width, height, settings, samples); break;
-    case VoxelType::int16: image = render_typed<int16_t>(volume, transfer_function, rays, width, height, settings, samples); break;
-    case VoxelType::float32: image = render_typed<float>(volume, transfer_function, rays, width, height, settings, samples); break;
+    case VoxelType::uint8: image = render_typed<uint8_t>(volume, transfer_function, rays, width, height, settings, control, samples); break;
+    case VoxelType::uint16: image = render_typed<uint16_t>(volume, transfer_function, rays, width, height, settings, control, samples); break;
+    case VoxelType::int16: image = render_typed<int16_t>(volume, transfer_function, rays, width, height, settings, control, samples); break;
+    case VoxelType::float32: image = render_typed<float>(volume, transfer_function, rays, width, height, settings, control, samples); break;
   }
   if (stats != nullptr)
     *stats = {samples, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()};

@@ -6,6 +6,7 @@
 
 #include "strata/core/camera.hpp"
 #include "strata/core/image.hpp"
+#include "strata/core/progress.hpp"
 #include "strata/core/scene.hpp"
 #include "strata/core/transfer_function.hpp"
 #include "strata/core/volume.hpp"
@@ -18,8 +19,11 @@ struct ReferenceStats {
 };
 
 // Renders on the lattice and with the early termination that `settings` asks for.
+// Rows are shared among the host's threads; control.progress hears of them as they finish ("reference
+// rows"), and control.cancel stops the render within a row per thread (it throws Cancelled).
 Image render_reference(const Volume& volume, const TransferFunction& transfer_function, const CameraRays& rays,
-                       int width, int height, const RenderSettings& settings, ReferenceStats* stats = nullptr);
+                       int width, int height, const RenderSettings& settings, ReferenceStats* stats = nullptr,
+                       const WorkControl& control = {});
 
 // Settings for ground truth: the step refined to at most an eighth of the smallest voxel spacing (the
 // midpoint rule's error falls as step^2, so this is converged to about 1e-4 of the scene-step error on

@@ -31,6 +31,7 @@
 #include "strata/composite/strategy_selector.hpp"
 #include "strata/core/image.hpp"
 #include "strata/core/partial_image.hpp"
+#include "strata/core/progress.hpp"
 #include "strata/core/transfer_function.hpp"
 #include "strata/core/volume.hpp"
 #include "strata/io/volume_sequence.hpp"
@@ -41,13 +42,6 @@
 namespace strata {
 
 enum class Blend { cpu, gpu };  // where one process blends its partials: host threads, or a compute shader
-
-// Long work, as it goes: `what` is "upload" (bricks or steps to the devices) or "frame".
-struct ProgressEvent {
-  const char* what = "";
-  int done = 0, total = 0;
-};
-using ProgressCallback = std::function<void(const ProgressEvent&)>;
 
 struct RendererOptions {
   int devices = 1;  // logical devices on this process

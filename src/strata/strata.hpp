@@ -1,0 +1,35 @@
+#pragma once
+// Strata's engine API (docs/api.md), all of it: link strata::strata.
+//
+//   strata::Volume, VolumeSequence       the data: a file's, generated, or the application's memory
+//   strata::TransferFunction, Camera,    what a frame shows (View: camera, stereo, size, settings)
+//   StereoSettings, RenderSettings
+//   strata::vk::Instance                 the Vulkan instance the devices come from
+//   strata::Renderer                     a frame on N logical devices, composited in visibility order
+//                                        on the host, on a device, or across ranks (Communicator)
+//   strata::render_reference             the CPU double-precision reference
+//   load_scene_file, write_exr, ...      scene and image files
+//
+// Errors: strata::InputError (bad input), strata::Cancelled, strata::vk::VulkanError and its
+// DeviceLostError and OutOfDeviceMemoryError. Compositing alone, with no Vulkan: <strata/compositor.hpp>
+// and strata::compositor. The MPI Communicator: <strata/mpi.hpp> and strata::mpi.
+#include "strata/compositor.hpp"
+#include "strata/core/camera.hpp"
+#include "strata/core/errors.hpp"
+#include "strata/core/image.hpp"
+#include "strata/core/image_difference.hpp"
+#include "strata/core/scene.hpp"
+#include "strata/core/stereo.hpp"
+#include "strata/core/transfer_function.hpp"
+#include "strata/core/version.hpp"
+#include "strata/core/volume.hpp"
+#include "strata/core/volume_generators.hpp"
+#include "strata/io/image_files.hpp"
+#include "strata/io/scene_file.hpp"
+#include "strata/io/stereo_images.hpp"
+#include "strata/io/volume_sequence.hpp"
+#include "strata/reference/reference_renderer.hpp"
+#include "strata/render/renderer.hpp"
+#include "strata/render/views.hpp"
+#include "strata/vk/instance.hpp"
+#include "strata/vk/vk_check.hpp"
