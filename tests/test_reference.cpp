@@ -1,9 +1,13 @@
 // The CPU reference renderer: exact on the analytic box, converging on Marschner-Lobb, and its
 // trilinear interpolation.
+#include <atomic>
+
 #include <gtest/gtest.h>
 
 #include <strata/reference/reference_renderer.hpp>
 #include <strata/io/scene_file.hpp>
+#include <strata/core/errors.hpp>
+#include <strata/core/image_difference.hpp>
 #include "test_scenes.hpp"
 
 namespace strata {
@@ -70,6 +74,41 @@ TEST(ReferenceRenderer, TrilinearHitsVoxelCentresAndClampsAtTheEdge) {
   // Between the box face and the outermost voxel centre the value is that voxel's (clamp to edge).
   EXPECT_DOUBLE_EQ(sample_trilinear(volume, glm::dvec3(lo.x, centre(0, 2, 2).y, centre(0, 2, 2).z)),
                    volume.normalized(0, 2, 2));
+}
+
+TEST(ReferenceRenderer, ReportsEveryRowAndStopsWhenCancelled) {
+  Scene scene = default_scene();
+  scene.width = 24;
+  scene.height = 20;
+  Volume volume = make_volume(scene);
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  int last = 0, calls = 0;
+  WorkControl control;
+  control.progress = [&](const ProgressEvent& event) {
+    EXPECT_EQ(event.total, scene.height);
+    EXPECT_EQ(event.done, last + 1);  // one call at a time, in order
+    last = event.done;
+    ++calls;
+  };
+  const Image whole = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
+                                       scene.render, nullptr, control);
+  EXPECT_EQ(calls, scene.height);
+
+  // Cancelled from the progress callback (another thread in an application) after a few rows.
+  std::atomic<bool> cancel = false;
+  control.cancel = &cancel;
+  control.progress = [&](const ProgressEvent& event) {
+    if (event.done == 3) cancel = true;
+  };
+  EXPECT_THROW(render_reference(volume, scene.transfer_function, rays, scene.width, scene.height, scene.render,
+                                nullptr, control),
+               Cancelled);
+  // The next render, not cancelled, is the same image.
+  cancel = false;
+  control.progress = nullptr;
+  const Image again = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
+                                       scene.render, nullptr, control);
+  EXPECT_TRUE(bit_identical(whole, again));
 }
 
 }  // namespace
