@@ -47,6 +47,7 @@ struct RenderOptions {
   std::string shading;   // on|off: overrides the scene's lighting (on without it: default coefficients)
   std::string preintegration;  // on|off: overrides render.preintegration
   std::string filter;          // linear|cubic: overrides render.filter
+  std::string debug;           // bricks: each brick's partial tinted by its colour
 };
 
 Scene prepared_scene(const RenderOptions& options) {
@@ -136,6 +137,7 @@ SortLastOptions sort_last_options(const RenderOptions& options, const FramePlan&
     throw InputError(std::string("--residency/--partition: ") + e.what());
   }
   if (options.device_memory_mb) sort_last.device_memory = std::uint64_t(*options.device_memory_mb) << 20;
+  if (options.debug == "bricks") sort_last.debug = DebugImage::bricks;
   if (sort_last.partition == Partition::time && sort_last.bricks_per_device != 1)
     throw InputError("--partition time: each device renders whole time steps; --bricks-per-device must be 1");
   return sort_last;
@@ -147,6 +149,9 @@ ClusterRenderRequest cluster_request(const RenderOptions& options) {
   if (!options.sort_last.partials_dir.empty()) throw InputError("--partials: not supported with --mpi");
   if (options.reference) throw InputError("--reference: not supported with --mpi");
   if (options.error_estimate) throw InputError("--error-estimate: not supported with --mpi");
+  if (!options.debug.empty())
+    throw InputError("--debug " + options.debug +
+                     ": not supported with --mpi (ranks composite their layers among themselves)");
   SortLastOptions sort_last = sort_last_options(options, FramePlan{});
   ClusterRenderRequest request{options.outputs, options.stats, options.frames, options.quiet, options.sort_last.devices,
                                options.sort_last.bricks_per_device, options.composite, options.radix_k};
@@ -195,8 +200,20 @@ void print_written(const RenderReport& report, const std::vector<std::string>& w
     for (const std::string& out : written) std::cout << "wrote " << out << "\n";
 }
 
+// --debug tints the sort-last bricks: the reference has none, and the step-error estimate would
+// compare the tinted image with a plain one.
+void check_debug(const RenderOptions& options) {
+  if (options.debug.empty()) return;
+  if (options.reference)
+    throw InputError("--debug " + options.debug + ": not supported with --reference (it renders no bricks)");
+  if (options.error_estimate)
+    throw InputError("--debug " + options.debug +
+                     ": not supported with --error-estimate (the estimate needs the plain image)");
+}
+
 int run_render(const RenderOptions& options) {
   if (options.mpi) return run_cluster_render(cluster_request(options));
+  check_debug(options);
   Scene scene = prepared_scene(options);
   check_run_outputs(options, scene);
   std::optional<vk::Instance> instance;
@@ -301,6 +318,10 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"cpu", "gpu"}));
   sub->add_option("--partials", options->sort_last.partials_dir,
                   "Also write each brick's partial image (EXR with metadata) into this folder");
+  sub->add_option("--debug", options->debug,
+                  "A debug image instead of the plain one: bricks (each brick's partial tinted by a colour of its "
+                  "own before compositing, to show the kd partition over --devices)")
+      ->check(CLI::IsMember({"bricks"}));
   sub->add_option("--stereo", options->stereo,
                   "Stereo output: mono, separate (x_left, x_right), side-by-side, top-bottom, anaglyph, multiview "
                   "(one EXR with views left and right)")

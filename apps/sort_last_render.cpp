@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include <strata/composite/brick_tint.hpp>
 #include <strata/composite/composite.hpp>
 #include "eye_views.hpp"
 #include <strata/render/gpu_compositor.hpp>
@@ -44,6 +45,13 @@ void write_partials(OutputSet& outputs, const MultiDeviceRenderer& renderer, con
     outputs.write(std::filesystem::path(folder) / name,
                   [&](const std::filesystem::path& file) { write_partial_exr(partial, metadata, file); });
   }
+}
+
+// --debug bricks, on both eyes' partials before they are composited, and before --partials writes
+// them, so that the files still composite to the image.
+void tint_bricks(MultiDeviceFrame& frame) {
+  for (std::vector<PartialImage>* partials : {&frame.partials, &frame.second_eye_partials})
+    for (PartialImage& partial : *partials) tint_partial(partial, brick_colour(partial.brick));
 }
 
 }  // namespace
@@ -112,6 +120,7 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
     // The final-image device was dropped this frame: composite on the survivor that took its place.
     if (gpu_compositor && &gpu_compositor->device() != &renderer.final_image_device())
       gpu_compositor.emplace(renderer.final_image_device());
+    if (options.debug == DebugImage::bricks) tint_bricks(frame);
     for (std::size_t eye = 0; eye < views.size(); ++eye) {
       const std::vector<PartialImage>& partials = eye == 0 ? frame.partials : frame.second_eye_partials;
       std::vector<const PartialImage*> ordered;

@@ -21,6 +21,10 @@ namespace strata::app {
 
 enum class CompositePath { cpu, gpu };
 
+// What a debug image shows instead of the plain render: `bricks` tints each brick's partial image by
+// its brick's colour before compositing (composite/brick_tint.hpp).
+enum class DebugImage { none, bricks };
+
 struct SortLastOptions {
   int devices = 1;
   int bricks_per_device = 1;
@@ -32,6 +36,7 @@ struct SortLastOptions {
   CompositePath composite = CompositePath::cpu;
   std::string partials_dir;  // empty: no partial files
   OutputSet* outputs = nullptr;  // where the partial files are written (needed with partials_dir)
+  DebugImage debug = DebugImage::none;
   bool quiet = false;
 };
 

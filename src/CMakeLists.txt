@@ -32,7 +32,7 @@ strata_library(partition
 # strata::compositor: blending in visibility order and the sort-last strategies over a Communicator,
 # for any renderer's partial images. No Vulkan, no file formats.
 strata_library(composite
-  SOURCES all_gather.cpp communicator.cpp composite.cpp in_process_communicator.cpp over.cpp
+  SOURCES all_gather.cpp brick_tint.cpp communicator.cpp composite.cpp in_process_communicator.cpp over.cpp
           run_length_codec.cpp strategy_selector.cpp synthetic_layer.cpp
           strategies/exchange.cpp strategies/direct_send.cpp strategies/binary_swap.cpp strategies/radix_k.cpp
           strategies/tree.cpp strategies/select.cpp

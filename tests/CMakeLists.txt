@@ -10,6 +10,7 @@ add_executable(strata_unit_tests
   test_image_files.cpp
   test_reference.cpp
   test_over.cpp
+  test_brick_tint.cpp
   test_brick_partition.cpp
   test_visibility_order.cpp
   test_degenerate_eyes.cpp

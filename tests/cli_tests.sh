@@ -57,6 +57,21 @@ check "the survivors' image equals one device's" "$strata" compare "$work/one.ex
 check "stats report the lost device" grep -q '"devices_lost": 1' "$work/lost.json"
 check "four devices, GPU compositing" "$strata" render "${small[@]}" --devices 4 --blend gpu --out "$work/gpu.exr"
 check "GPU compositing equals CPU compositing" "$strata" compare "$work/four.exr" "$work/gpu.exr" --tolerance 1e-6
+# --debug bricks: each brick tinted before compositing. compare fails on any NaN or Inf, so the first
+# check also says that the tinted image has none; its partial files composite to it exactly.
+check "four devices, bricks tinted" "$strata" render "${small[@]}" --devices 4 --bricks-per-device 2 --debug bricks \
+  --out "$work/tinted.exr" --partials "$work/tinted_partials"
+check "the tinted image differs from the plain one, and is finite" "$strata" compare "$work/four.exr" \
+  "$work/tinted.exr" --min-difference 0.05
+check "the tinted partials composite to the tinted image" bash -c "'$strata' composite --quiet \
+  '$work'/tinted_partials/*.exr --out '$work/tinted_composited.exr' && '$strata' compare '$work/tinted.exr' \
+  '$work/tinted_composited.exr' --tolerance 0"
+expect_error "DebugTakesOnlyKnownImages" 2 'debug' render --width 8 --height 8 --quiet --debug nonsense \
+  --out "$work/nonsense.exr"
+expect_error "DebugBricksRefusedWithTheReference" 2 'debug bricks: not supported with --reference' render \
+  --width 8 --height 8 --quiet --reference --debug bricks --out "$work/debug_ref.exr"
+expect_error "DebugBricksRefusedWithMpi" 2 'debug bricks: not supported with --mpi' render --mpi --debug bricks
+check "refused debug renders write nothing" test ! -e "$work/nonsense.exr" -a ! -e "$work/debug_ref.exr"
 # Stereo outputs.
 check "stereo separate writes _left and _right" "$strata" render --width 32 --height 24 --quiet --stereo separate \
   --out "$work/st.exr"
