@@ -72,6 +72,12 @@ expect_error "DebugBricksRefusedWithTheReference" 2 'debug bricks: not supported
   --width 8 --height 8 --quiet --reference --debug bricks --out "$work/debug_ref.exr"
 expect_error "DebugBricksRefusedWithMpi" 2 'debug bricks: not supported with --mpi' render --mpi --debug bricks
 check "refused debug renders write nothing" test ! -e "$work/nonsense.exr" -a ! -e "$work/debug_ref.exr"
+check "compare writes a difference image" "$strata" compare "$work/four.exr" "$work/tinted.exr" \
+  --difference "$work/tint_difference.png" --difference-gain 4
+check "the difference image exists" test -s "$work/tint_difference.png"
+expect_error "DifferenceImageOfAnUnknownFormat" 2 '--difference .*tint_difference.jpg: unknown image format' compare \
+  "$work/four.exr" "$work/tinted.exr" --difference "$work/tint_difference.jpg"
+check "no difference image after the refusal" test ! -e "$work/tint_difference.jpg"
 # Stereo outputs.
 check "stereo separate writes _left and _right" "$strata" render --width 32 --height 24 --quiet --stereo separate \
   --out "$work/st.exr"

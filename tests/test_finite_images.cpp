@@ -75,6 +75,22 @@ TEST(ImageDifference, ANaNImageIsNotBitIdenticalEvenToItself) {
   EXPECT_FALSE(bit_identical(flat(0.5f), flat(0.25f)));
 }
 
+// strata compare --difference: the largest channel's difference times the gain, saturating at white;
+// a NaN pixel is white, never black (std::max would pass over it).
+TEST(ImageDifference, TheDifferenceImageShowsTheLargestChannelAndNaNAsWhite) {
+  Image a = flat(0.5f), b = with_pixel(with_pixel(flat(0.5f), 1, 1, glm::vec4(0.25f, 0.125f, 0.5f, 0.52f)), 2, 2,
+                                       glm::vec4(0.25f, kNaN, 0.5f, 0.5f));
+  b = with_pixel(b, 3, 3, glm::vec4(0.25f, 0.125f, 0.5f, 0.9f));
+  Image d = difference_image(a, b, 10.0);
+  EXPECT_EQ(d.at(0, 0), glm::vec4(0, 0, 0, 1));
+  EXPECT_NEAR(d.at(1, 1).r, 0.2f, 1e-6f);
+  EXPECT_EQ(d.at(1, 1).a, 1.0f);
+  EXPECT_EQ(d.at(2, 2), glm::vec4(1.0f));
+  EXPECT_EQ(d.at(3, 3), glm::vec4(1.0f));  // 0.4 * 10 saturates
+  EXPECT_THROW(difference_image(a, flat(0.5f, 4, 6), 1.0), std::invalid_argument);
+  EXPECT_THROW(difference_image(a, a, 0.0), std::invalid_argument);
+}
+
 // The tests' own helpers (test_scenes.hpp) go through the same rule.
 TEST(ImageDifference, TheTestHelpersFailOnNaN) {
   Image nan = with_pixel(flat(0.5f), 0, 0, glm::vec4(kNaN));

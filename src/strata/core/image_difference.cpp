@@ -64,6 +64,22 @@ ImageDifference image_difference(const Image& a, const Image& b) {
   return {sum.max_abs(), sum.rmse(), sum.non_finite()};
 }
 
+Image difference_image(const Image& a, const Image& b, double gain) {
+  if (a.width != b.width || a.height != b.height || a.pixels.size() != b.pixels.size())
+    throw std::invalid_argument("difference_image: images of " + size_text(a) + " and " + size_text(b));
+  if (!(std::isfinite(gain) && gain > 0.0)) throw std::invalid_argument("difference_image: gain must be finite, > 0");
+  Image out(a.width, a.height);
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    double largest = 0.0;
+    for (int c = 0; c < 4; ++c) largest = std::max(largest, std::abs(double(a.pixels[i][c]) - double(b.pixels[i][c])));
+    // Checked apart: std::max passes over a NaN difference, which would show as no difference at all.
+    const bool finite = finite_pixel(a.pixels[i]) && finite_pixel(b.pixels[i]);
+    const float grey = finite ? float(std::min(1.0, largest * gain)) : 1.0f;
+    out.pixels[i] = {grey, grey, grey, 1.0f};
+  }
+  return out;
+}
+
 bool bit_identical(const Image& a, const Image& b) {
   if (a.width != b.width || a.height != b.height || a.pixels.size() != b.pixels.size()) return false;
   if (a.pixels.empty()) return true;

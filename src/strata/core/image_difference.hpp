@@ -46,6 +46,12 @@ struct ImageDifference {
 // Throws std::invalid_argument when the images differ in size.
 ImageDifference image_difference(const Image& a, const Image& b);
 
+// Where two images differ, for people: per pixel the largest absolute difference over the four channels
+// times `gain`, at most 1, as opaque linear grey (a pixel NaN or Inf in either image is white, the
+// largest difference). Throws std::invalid_argument when the images differ in size or `gain` is not a
+// finite number > 0.
+Image difference_image(const Image& a, const Image& b, double gain);
+
 // Every value finite and equal bit for bit (a NaN image is never identical, even to itself).
 bool bit_identical(const Image& a, const Image& b);
 
