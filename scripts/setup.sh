@@ -1,4 +1,4 @@
-# Shared by scripts/demo and scripts/test: install the Debian packages that are missing, then
+# Shared by scripts/demo, scripts/test and scripts/make-images: install the Debian packages that are missing, then
 # configure and build into build/. Sourced, not run.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -13,6 +13,8 @@ packages=(
   zlib1g-dev libnifti2-dev libnetcdf-dev netcdf-bin
   clang libclang-rt-14-dev
 )
+# A script that sources this one may name more packages first (scripts/make-images: its converters).
+packages+=(${setup_extra_packages[@]+"${setup_extra_packages[@]}"})
 
 missing=()
 for p in "${packages[@]}"; do

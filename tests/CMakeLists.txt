@@ -140,6 +140,11 @@ add_test(NAME viewer_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_tests.sh $
          $<TARGET_FILE:png_diff>)
 set_tests_properties(viewer_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
 
+# The pictures of docs/images/, which CI does not remake (that takes the real datasets and minutes):
+# scripts/make-images parses, and every picture it makes is there, within its size budget, alone.
+add_test(NAME make_images_parses COMMAND bash -n ${PROJECT_SOURCE_DIR}/scripts/make-images)
+add_test(NAME make_images_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/make-images --check --quiet)
+
 # The real datasets with --devices 4 against one device.
 add_test(NAME real_data_devices COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/real_data_devices.sh $<TARGET_FILE:strata>
          ${PROJECT_SOURCE_DIR}/scenes)
