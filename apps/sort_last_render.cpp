@@ -79,6 +79,7 @@ RendererOptions renderer_options(const SortLastOptions& options) {
   renderer.device_memory = options.device_memory;
   renderer.blend = options.composite == CompositePath::gpu ? Blend::gpu : Blend::cpu;
   renderer.keep_partials = !options.partials_dir.empty();
+  renderer.tint_bricks = options.debug == DebugImage::bricks;
   return renderer;
 }
 

@@ -10,6 +10,7 @@ add_executable(strata_unit_tests
   test_image_files.cpp
   test_reference.cpp
   test_over.cpp
+  test_brick_tint.cpp
   test_brick_partition.cpp
   test_visibility_order.cpp
   test_degenerate_eyes.cpp
@@ -138,6 +139,11 @@ target_link_libraries(png_diff PRIVATE strata_engine)
 add_test(NAME viewer_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_tests.sh $<TARGET_FILE:strata>
          $<TARGET_FILE:png_diff>)
 set_tests_properties(viewer_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)
+
+# The pictures of docs/images/, which CI does not remake (that takes the real datasets and minutes):
+# scripts/make-images parses, and every picture it makes is there, within its size budget, alone.
+add_test(NAME make_images_parses COMMAND bash -n ${PROJECT_SOURCE_DIR}/scripts/make-images)
+add_test(NAME make_images_check COMMAND ${PROJECT_SOURCE_DIR}/scripts/make-images --check --quiet)
 
 # The real datasets with --devices 4 against one device.
 add_test(NAME real_data_devices COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/real_data_devices.sh $<TARGET_FILE:strata>

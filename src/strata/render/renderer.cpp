@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "strata/composite/brick_tint.hpp"
 #include "strata/composite/composite.hpp"
 #include "strata/composite/counting_communicator.hpp"
 #include "strata/core/errors.hpp"
@@ -184,6 +185,10 @@ void Renderer::composite(MultiDeviceFrame& partials, const View& view, Frame& fr
   const std::vector<EyeView> eyes = eye_views(view);
   frame.eyes.resize(eyes.size());
   copy_stats(partials, frame);
+  // --debug bricks: before the partial files are kept, so that they composite to the tinted image.
+  if (options_.tint_bricks)
+    for (std::size_t e = 0; e < eyes.size(); ++e)
+      for (PartialImage& partial : partials_of(partials, int(e))) tint_partial(partial, brick_colour(partial.brick));
   if (options_.keep_partials) frame.partials = {partials.partials, partials.second_eye_partials};
   frame.partials.resize(options_.keep_partials ? eyes.size() : 0);
   // Across ranks with bricks split among them; a time partition's frames are each one rank's.
