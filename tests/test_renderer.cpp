@@ -1,0 +1,128 @@
+// strata::Renderer, the library's frame: what each of its paths must equal (the bricks composited by
+// hand, a renderer made for the settings from the start, one process), and that a cancelled frame
+// leaves it able to render the same image.
+#include <atomic>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include <strata/composite/composite.hpp>
+#include <strata/composite/in_process_communicator.hpp>
+#include <strata/core/errors.hpp>
+#include <strata/core/image_difference.hpp>
+#include <strata/io/scene_file.hpp>
+#include <strata/partition/visibility_order.hpp>
+#include <strata/render/renderer.hpp>
+#include "test_scenes.hpp"
+#include "vulkan_test_support.hpp"
+
+namespace strata {
+namespace {
+
+class RendererTest : public testing::VulkanTest {};
+
+Scene scene_for_tests() {
+  Scene scene = testing::marschner_lobb_scene(24, 40);
+  scene.render.ert_transmittance = 0.0;  // N bricks equal one only without termination
+  return scene;
+}
+
+RendererOptions options_for(const Scene& scene, int devices) {
+  RendererOptions options;
+  options.devices = devices;
+  options.settings = scene.render;
+  return options;
+}
+
+TEST_F(RendererTest, AFrameIsTheBricksCompositedInVisibilityOrder) {
+  const Scene scene = scene_for_tests();
+  const Volume volume = make_volume(scene);
+  Renderer renderer(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 3));
+  const Frame frame = renderer.render(view_of(scene));
+  ASSERT_EQ(frame.eyes.size(), 1u);
+
+  MultiDeviceOptions devices{3, 1, std::nullopt};
+  devices.reach = sample_reach(scene.render, volume.spacing);
+  MultiDeviceRenderer by_hand(testing::test_instance(), volume, scene.transfer_function, devices);
+  MultiDeviceFrame partials =
+      by_hand.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
+  std::vector<const PartialImage*> ordered;
+  for (int brick : visibility_order(by_hand.partition(), volume, scene.camera))
+    ordered.push_back(&partials.partials[std::size_t(brick)]);
+  EXPECT_TRUE(bit_identical(frame.eyes[0], composite_front_to_back(ordered, scene.width, scene.height)));
+  EXPECT_GT(frame.stats.samples, 0u);
+}
+
+TEST_F(RendererTest, SettingsThatReachFurtherEqualARendererMadeForThem) {
+  Scene scene = scene_for_tests();
+  const Volume volume = make_volume(scene);
+  Renderer grown(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 2));
+  grown.render(view_of(scene));  // linear: one ghost layer
+  scene.render.filter = Filter::cubic;  // reads further past each brick: the bricks are made again
+  scene.render.shading = true;
+  Renderer made(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 2));
+  EXPECT_TRUE(bit_identical(grown.render(view_of(scene)).eyes[0], made.render(view_of(scene)).eyes[0]));
+}
+
+TEST_F(RendererTest, ANewTransferFunctionEqualsARendererMadeWithIt) {
+  const Scene scene = scene_for_tests();
+  const Volume volume = make_volume(scene);
+  const TransferFunction other({{0.0, glm::dvec3(0.0), 0.0}, {0.6, glm::dvec3(0.0), 0.0}, {1.0, {0.2, 0.9, 0.4}, 9.0}});
+  Renderer changed(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 4));
+  const Image before = changed.render(view_of(scene)).eyes[0];
+  changed.set_transfer_function(other);
+  Renderer made(testing::test_instance(), volume, other, options_for(scene, 4));
+  const Image after = changed.render(view_of(scene)).eyes[0];
+  EXPECT_TRUE(bit_identical(after, made.render(view_of(scene)).eyes[0]));
+  EXPECT_FALSE(bit_identical(after, before));  // the check can fail
+}
+
+TEST_F(RendererTest, ACancelledFrameThrowsAndTheNextRendersTheSameImage) {
+  const Scene scene = scene_for_tests();
+  const Volume volume = make_volume(scene);
+  Renderer renderer(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 2));
+  const Image whole = renderer.render(view_of(scene)).eyes[0];
+  renderer.cancel();
+  EXPECT_THROW(renderer.render(view_of(scene)), Cancelled);
+  EXPECT_TRUE(bit_identical(renderer.render(view_of(scene)).eyes[0], whole));
+}
+
+TEST_F(RendererTest, StereoEyesAreOrderedEachFromItsOwnEye) {
+  Scene scene = scene_for_tests();
+  scene.stereo.mode = StereoMode::separate;
+  scene.stereo.eye_separation = 0.4;
+  const Volume volume = make_volume(scene);
+  Renderer many(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 5));
+  Renderer one(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 1));
+  const Frame a = many.render(view_of(scene)), b = one.render(view_of(scene));
+  ASSERT_EQ(a.eyes.size(), 2u);
+  for (int eye = 0; eye < 2; ++eye) EXPECT_LT(image_difference(a.eyes[eye], b.eyes[eye]).max_abs, 1e-6) << eye;
+  EXPECT_FALSE(bit_identical(a.eyes[0], a.eyes[1]));
+}
+
+// Ranks on threads, each with its own renderer over an InProcessHub: rank 0's image equals one process
+// with as many devices, bit for bit (every strategy composites exactly as composite_front_to_back).
+TEST_F(RendererTest, AcrossRanksEqualsOneProcess) {
+  const Scene scene = scene_for_tests();
+  const Volume volume = make_volume(scene);
+  Renderer alone(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 3));
+  const Image expected = alone.render(view_of(scene)).eyes[0];
+  for (StrategyKind kind : {StrategyKind::direct, StrategyKind::binary_swap, StrategyKind::tree}) {
+    InProcessHub hub(3);
+    std::vector<Image> images(3);
+    std::vector<std::jthread> ranks;
+    for (int r = 0; r < 3; ++r)
+      ranks.emplace_back([&, r] {
+        RendererOptions options = options_for(scene, 1);
+        options.communicator = &hub.rank(r);
+        options.strategy = {kind, 4};
+        Renderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+        images[std::size_t(r)] = renderer.render(view_of(scene)).eyes[0];
+      });
+    ranks.clear();
+    EXPECT_TRUE(bit_identical(images[0], expected)) << to_string(kind);
+  }
+}
+
+}  // namespace
+}  // namespace strata
