@@ -57,7 +57,9 @@ strata_library(vk
 add_subdirectory(strata/shaders)
 
 strata_library(render
-  SOURCES brick_texels.cpp device_fit.cpp gpu_compositor.cpp multi_device_renderer.cpp preflight.cpp ray_caster.cpp
+  SOURCES brick_dispatch.cpp brick_storage.cpp brick_texels.cpp device_fit.cpp gpu_compositor.cpp
+          multi_device_renderer.cpp occupancy_classifier.cpp pipeline_cache.cpp preflight.cpp ray_caster.cpp
+          slot_bindings.cpp transfer_tables.cpp
   PUBLIC strata_io strata_reference strata_vk
   PRIVATE strata_shaders)
 

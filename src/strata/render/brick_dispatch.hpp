@@ -1,0 +1,75 @@
+#pragma once
+// Dispatch and read-back on one device: the frame's output image, parameter blocks, sample counts and
+// read-back buffer, and one command buffer that records every brick of a frame. A device's bricks go in
+// one submission and the host waits once for them all, then copies each brick's pixels out: dispatch
+// i writes the shared output image, copies its rectangles to its own range of the read-back buffer,
+// and the next dispatch overwrites the image after that copy (a barrier between them).
+// Used from one host thread at a time.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "strata/core/partial_image.hpp"
+#include "strata/render/slot_bindings.hpp"
+#include "strata/shaders/ray_cast_params.h"
+#include "strata/vk/device.hpp"
+#include "strata/vk/gpu_resources.hpp"
+
+namespace strata {
+
+// One brick's dispatch: both eyes of a stereo pair (or one eye), the eyes' rectangles stored one
+// below the other in the output image.
+struct DispatchJob {
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  shared::RayCastParams params{};
+  std::span<const Rect> footprints;  // one per eye, 1 or 2
+  // Images the compute queue takes ownership of first (uploaded on another queue family), or null.
+  std::array<VkImage, 2> acquire{VK_NULL_HANDLE, VK_NULL_HANDLE};
+};
+
+struct DispatchResult {
+  std::vector<std::vector<glm::vec4>> pixels;  // per eye, its rectangle's pixels, row-major
+  uint64_t samples = 0;
+};
+
+class BrickDispatch {
+ public:
+  BrickDispatch(vk::Device& device, VkPipelineLayout layout);
+  // Waits for the last submission, so that nothing it reads is destroyed under it.
+  ~BrickDispatch();
+  BrickDispatch(const BrickDispatch&) = delete;
+  BrickDispatch& operator=(const BrickDispatch&) = delete;
+
+  // Makes room for these jobs; true when the buffers or output changed, so every slot's set must be
+  // written again (bindings()) before submit.
+  bool reserve(std::span<const DispatchJob> jobs);
+  FrameBindings bindings() const;
+  // Records every job and submits them once, after the points of `after`. Returns the frame's point.
+  vk::SyncPoint submit(std::span<const DispatchJob> jobs, std::span<const vk::SyncPoint> after);
+  // Once submit's point is reached (the caller waits): each job's pixels and sample count.
+  std::vector<DispatchResult> read_back(std::span<const DispatchJob> jobs) const;
+
+ private:
+  void record(std::span<const DispatchJob> jobs);
+  void record_one(VkCommandBuffer cb, const DispatchJob& job, std::size_t index, VkDeviceSize readback_offset);
+
+  vk::Device& device_;
+  VkPipelineLayout layout_;
+  VkDeviceSize params_stride_ = 0;  // sizeof(RayCastParams) rounded up to the device's offset alignment
+  std::size_t job_capacity_ = 0;    // parameter blocks and sample-count ranges
+  // Sized for the largest image rendered so far; a footprint uses its top-left corner.
+  int output_width_ = 0, output_height_ = 0;
+  VkDeviceSize counts_range_ = 0, counts_stride_ = 0;
+  vk::Image output_image_;
+  vk::Buffer params_;
+  vk::Buffer sample_counts_;
+  vk::Buffer readback_;
+  vk::CommandBuffer commands_;
+  vk::SyncPoint last_submitted_;
+};
+
+}  // namespace strata
