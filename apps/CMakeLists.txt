@@ -29,6 +29,7 @@ add_executable(strata
   bench_sweep_outputs.cpp
   bench_sweep_plot.cpp
   error_estimate.cpp
+  fault_injection.cpp
 )
 add_subdirectory(viewer)
 target_link_libraries(strata PRIVATE strata_viewer strata_mpi strata_compositor strata_engine CLI11::CLI11)

@@ -1,6 +1,7 @@
 #include "cluster_start.hpp"
 
 #include "cluster_settings.hpp"
+#include "fault_injection.hpp"
 #include "output_files.hpp"
 #include "view_outputs.hpp"
 #include <strata/io/volume_sequence.hpp>

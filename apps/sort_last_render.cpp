@@ -9,6 +9,7 @@
 #include <strata/composite/composite.hpp>
 #include "eye_views.hpp"
 #include <strata/render/gpu_compositor.hpp>
+#include "fault_injection.hpp"
 #include <strata/render/multi_device_renderer.hpp>
 #include <strata/io/partial_files.hpp>
 #include <strata/partition/visibility_order.hpp>

@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "commands.hpp"
+#include "fault_injection.hpp"
 #include <strata/io/image_files.hpp>
 #include "number_flags.hpp"
 #include "output_files.hpp"

@@ -38,16 +38,13 @@ namespace strata {
 enum class FaultKind { device_lost, out_of_memory };
 
 // Failures injected for tests: each listed device (an index on this rank) fails when it starts
-// rendering frame `frame` (counted from 0).
+// rendering frame `frame` (counted from 0). The command line reads them from STRATA_FAULT
+// (apps/fault_injection.hpp); the engine reads no environment.
 struct FaultInjection {
   FaultKind kind = FaultKind::device_lost;
   std::vector<int> devices;
   int frame = 0;
 };
-
-// STRATA_FAULT=device-lost:K[,K...] or out-of-memory:K[,K...]; nothing when unset. Throws InputError
-// naming the variable when malformed. The renderer checks the indices against its device count.
-std::optional<FaultInjection> fault_from_environment();
 
 struct MultiDeviceOptions {
   int devices = 1;  // on this rank
