@@ -57,9 +57,11 @@ strata_library(vk
 add_subdirectory(strata/shaders)
 
 strata_library(render
-  SOURCES brick_dispatch.cpp brick_storage.cpp brick_texels.cpp device_fit.cpp gpu_compositor.cpp
+  SOURCES brick_assignment.cpp brick_dispatch.cpp brick_layout.cpp brick_scheduler.cpp brick_storage.cpp
+          brick_texels.cpp device_fit.cpp device_lane.cpp device_pool.cpp gpu_compositor.cpp
           multi_device_renderer.cpp occupancy_classifier.cpp pipeline_cache.cpp preflight.cpp ray_caster.cpp
-          slot_bindings.cpp transfer_tables.cpp
+          slot_bindings.cpp step_ring.cpp time_scheduler.cpp transfer_tables.cpp upload_progress.cpp
+          worker_thread.cpp
   PUBLIC strata_io strata_reference strata_vk
   PRIVATE strata_shaders)
 

@@ -12,7 +12,15 @@
 // which it renders whole. Residency (residency.hpp) decides how many steps of a brick a device holds;
 // in async mode an uploader thread per device fills the next steps on the transfer queue while the
 // current one renders.
-#include <cstdint>
+//
+// Parts (each its own file): DevicePool (the devices, a persistent worker thread each, failover),
+// DeviceLane (a device's ray caster and bricks), assign_bricks (which device holds which brick),
+// StepRing (the time steps resident in a device's slots, and its async uploader), BrickLayout (the
+// bricks' regions and emptiness), and the two schedulers (schedulers.hpp). This class composes them.
+//
+// Threads: one worker per device, created with the renderer and fed each frame; in async residency
+// one uploader per device besides. No frame creates a thread. The renderer itself is used from one
+// thread at a time; MultiDeviceOptions::cancel may be set from any thread.
 #include <functional>
 #include <memory>
 #include <optional>
@@ -20,66 +28,23 @@
 #include <string>
 #include <vector>
 
-#include "strata/partition/brick_partition.hpp"
 #include "strata/core/camera.hpp"
-#include "strata/core/partial_image.hpp"
-#include "strata/core/ray_cast_setup.hpp"
-#include "strata/partition/residency.hpp"
 #include "strata/core/scene.hpp"
 #include "strata/core/transfer_function.hpp"
-#include "strata/partition/transparency.hpp"
 #include "strata/core/volume.hpp"
 #include "strata/io/volume_sequence.hpp"
+#include "strata/partition/brick_partition.hpp"
+#include "strata/partition/residency.hpp"
+#include "strata/render/multi_device_frame.hpp"
+#include "strata/render/multi_device_options.hpp"
 #include "strata/vk/device.hpp"
 #include "strata/vk/instance.hpp"
 
 namespace strata {
 
-enum class FaultKind { device_lost, out_of_memory };
-
-// Failures injected for tests: each listed device (an index on this rank) fails when it starts
-// rendering frame `frame` (counted from 0). The command line reads them from STRATA_FAULT
-// (apps/fault_injection.hpp); the engine reads no environment.
-struct FaultInjection {
-  FaultKind kind = FaultKind::device_lost;
-  std::vector<int> devices;
-  int frame = 0;
-};
-
-struct MultiDeviceOptions {
-  int devices = 1;  // on this rank
-  int bricks_per_device = 1;
-  std::optional<FaultInjection> fault;  // device indices on this rank
-  // Sort-last across processes: one kd-tree of ranks * devices * bricks_per_device bricks, built the
-  // same on every rank, with each rank's bricks one subtree (BrickPartition's group_size): rank r
-  // renders bricks [r * devices * bricks_per_device, (r + 1) * devices * bricks_per_device) only.
-  int rank = 0;
-  int ranks = 1;
-  Residency residency = Residency::automatic;
-  int prefetch = 2;  // async: steps uploaded ahead of the one rendering
-  Partition partition = Partition::bricks;
-  std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
-  std::uint64_t staging_slot_bytes = 4u << 20;  // each slot of a device's staging ring (transfer_queue.hpp)
-  // How far past its box each brick is read and held (ghost layers): at least what the settings of
-  // every render need, sample_reach(settings, spacing); render throws std::invalid_argument otherwise.
-  SampleReach reach;
-};
-
-// The bricks a rank renders under `options`: [first, last).
-std::pair<int, int> rank_bricks(const MultiDeviceOptions& options, int rank);
-
-struct MultiDeviceFrame {
-  int step = 0;                        // the time step rendered
-  int device = -1;                     // --partition time: the device that rendered it
-  std::vector<PartialImage> partials;  // indexed by brick id; empty bricks and other ranks' have an empty rect
-  std::vector<PartialImage> second_eye_partials;  // stereo: the right eye's, indexed likewise
-  double render_ms = 0.0;              // wall time until every device finished its bricks
-  double readback_ms = 0.0;            // summed over bricks
-  double upload_wait_ms = 0.0;         // the longest any device waited for this step's uploads
-  uint64_t uploaded_bytes = 0;         // texels uploaded since the previous frame, all devices
-  uint64_t samples = 0;
-  std::vector<std::string> events;     // what happened (devices dropped, bricks moved)
-};
+class BrickLayout;
+class DevicePool;
+class UploadProgress;
 
 class MultiDeviceRenderer {
  public:
@@ -109,7 +74,9 @@ class MultiDeviceRenderer {
   using FrameCallback = std::function<void(std::size_t index, MultiDeviceFrame&& frame)>;
   void render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width, int height,
                     const RenderSettings& settings, const FrameCallback& on_frame);
-  // The same, frames returned in the order of `steps`.
+  // The same, frames returned in the order of `steps`. Every render throws Cancelled once it sees the
+  // options' cancel flag (frames already given to on_frame stay given); the next render, with the flag
+  // cleared, works as if the cancelled one had not been asked for.
   std::vector<MultiDeviceFrame> render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width,
                                              int height, const RenderSettings& settings);
   int steps() const { return sequence_.steps(); }
@@ -119,7 +86,7 @@ class MultiDeviceRenderer {
   // How each device uploads (its transfer queue), one line per device.
   std::vector<std::string> transfer_queue_descriptions() const;
 
-  const BrickPartition& partition() const { return partition_; }
+  const BrickPartition& partition() const;
   // Whether a brick of a static volume is empty for the transfer function within the options' reach:
   // neither uploaded nor dispatched, its partial always empty. False for time-varying volumes, whose
   // bricks are judged step by step.
@@ -136,44 +103,22 @@ class MultiDeviceRenderer {
   vk::Device& final_image_device() const;
 
  private:
-  struct Worker;
   MultiDeviceRenderer(const vk::Instance& instance, std::unique_ptr<VolumeSequence> owned,
                       const VolumeSequence* sequence, const TransferFunction& transfer_function,
                       std::optional<BrickPartition> partition, MultiDeviceOptions options);
-  void assign(int brick, Worker& worker);
-  void reassign_bricks_of(Worker& failed, std::vector<std::string>& events);
-  void retire(Worker& failed);
-  void plan_slots(const MultiDeviceOptions& options);
-  void judge_static_emptiness(const MultiDeviceOptions& options);
+  void create_lanes(const TransferFunction& transfer_function, const MultiDeviceOptions& options);
+  void assign_initial_bricks(const MultiDeviceOptions& options);
   void fill_initial_slots();
-  int slot_of(const Worker& worker, int step) const;
-  std::vector<int> steps_after(const Worker& worker, int step) const;
-  bool brick_empty_at(int brick_id, const Volume& volume) const;
-  void upload_step(Worker& worker, int step);
-  void start_prefetch(Worker& worker, int step);
-  void render_on(Worker& worker, int step, std::span<const CameraRays> eyes, int width, int height,
-                 const RenderSettings& settings, MultiDeviceFrame& frame, std::mutex& mutex);
-  MultiDeviceFrame render_bricks(int step, std::span<const CameraRays> eyes, int width, int height,
-                                 const RenderSettings& settings);
-  void render_time_ranges(std::span<const int> steps, std::span<const CameraRays> eyes, int width, int height,
-                          const RenderSettings& settings, const FrameCallback& on_frame);
-  Worker& owner_of(int step);
+  void check_request(std::span<const int> steps, const RenderSettings& settings) const;
 
   std::unique_ptr<VolumeSequence> owned_sequence_;  // a static volume wrapped as one step
   const VolumeSequence& sequence_;
-  const Volume& volume_;  // description of every step: dims, spacing, type; no voxels
-  const TransferFunction& transfer_function_;
-  const Transparency transparency_;  // judges each step's bricks (read-only: uploader threads share it)
-  SampleReach reach_;
-  BrickPartition partition_;
-  std::vector<bool> empty_;  // static volumes: brick_empty, by brick id
   Partition partition_mode_ = Partition::bricks;
-  std::vector<std::unique_ptr<Worker>> workers_;
-  std::optional<FaultInjection> fault_;
+  std::unique_ptr<BrickLayout> layout_;
   ResidencyPlan plan_;
-  int prefetch_ = 0;
   std::vector<std::string> notes_;
-  int frames_rendered_ = 0;
+  std::unique_ptr<UploadProgress> progress_;
+  std::unique_ptr<DevicePool> pool_;  // declared last: its threads and lanes use everything above
 };
 
 }  // namespace strata

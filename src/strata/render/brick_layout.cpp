@@ -1,0 +1,40 @@
+#include "strata/render/brick_layout.hpp"
+
+#include "strata/partition/brick_emptiness.hpp"
+
+namespace strata {
+
+BrickLayout::BrickLayout(const VolumeSequence& sequence, const TransferFunction& transfer_function,
+                         BrickPartition partition, SampleReach reach, std::pair<int, int> judged)
+    : volume_(sequence.description()),
+      time_varying_(sequence.steps() > 1),
+      transparency_(transfer_function),
+      partition_(std::move(partition)),
+      reach_(reach) {
+  for (const Brick& brick : partition_.bricks()) empty_.push_back(brick.empty);
+  if (!time_varying_ && reach_.values > 1 && judged.first < judged.second) judge_again(*sequence.load(0), judged);
+}
+
+// The partition's judgement is exact for samples that read the trilinear cell past a face; settings
+// that read further (cubic, pre-integration) are judged again on the values within their reach,
+// which can only turn empty bricks into non-empty ones.
+void BrickLayout::judge_again(const Volume& volume, std::pair<int, int> bricks) {
+  for (int id = bricks.first; id < bricks.second; ++id) {
+    const Brick& brick = partition_.bricks()[std::size_t(id)];
+    if (brick.empty)
+      empty_[std::size_t(id)] =
+          step_brick_empty(volume, transparency_, brick_region(volume_, brick.lo, brick.hi, reach_.values));
+  }
+}
+
+BrickRegion BrickLayout::region(int id) const {
+  const Brick& brick = partition_.bricks()[std::size_t(id)];
+  return brick_region(volume_, brick.lo, brick.hi, reach_.ghosts);
+}
+
+bool BrickLayout::empty_at(int brick, const Volume& step) const {
+  if (!time_varying_) return empty(brick);
+  return step_brick_empty(step, transparency_, region(brick));
+}
+
+}  // namespace strata
