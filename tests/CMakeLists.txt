@@ -41,6 +41,7 @@ add_executable(strata_vulkan_tests
   test_preintegration.cpp
   test_cubic_filter.cpp
   test_optics_gpu.cpp
+  test_render_control.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
