@@ -285,5 +285,21 @@ TEST_F(MultiDevice, ABrickAddedAfterAFrameRendersLikeOneAddedBefore) {
   EXPECT_EQ(got.pixels, expected.pixels);
 }
 
+// Regression: a static volume under --partition time failed on its emptiness table, never filled
+// for that partition; the device whose range holds the one step renders the whole volume.
+TEST_F(MultiDevice, AStaticVolumeUnderTheTimePartitionEqualsOneDevice) {
+  Scene scene = testing::marschner_lobb_scene(24, 32);
+  Volume volume = make_volume(scene);
+  MultiDeviceOptions options{2, 1, {}};
+  options.partition = Partition::time;
+  MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+  MultiDeviceFrame frame =
+      renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
+  EXPECT_GE(frame.device, 0);
+  const PartialImage* whole = &frame.partials.at(0);
+  Image image = composite_front_to_back(std::span(&whole, 1), scene.width, scene.height);
+  EXPECT_EQ(image.pixels, single_device(scene, volume).pixels);
+}
+
 }  // namespace
 }  // namespace strata
