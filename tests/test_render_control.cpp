@@ -193,7 +193,6 @@ TEST_F(MultiDeviceCancel, CancelledMidPlaybackThenPlayedAgainIsBitIdentical) {
 TEST_F(MultiDeviceCancel, APrefetchCancelledAfterItsFrameIsNoFailureOfTheNext) {
   Scene scene = blobs_scene(8);
   VolumeSequence sequence(scene);
-  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
   MultiDeviceOptions options = with(1, 2, Partition::bricks, Residency::async);
   MultiDeviceRenderer uncancelled(testing::test_instance(), sequence, scene.transfer_function, options);
   std::vector<Image> expected = play(uncancelled, scene, sequence.description(), all_steps(sequence.steps()));

@@ -39,8 +39,7 @@ JobExtent extent_of(std::span<const Rect> footprints) {
 BrickDispatch::BrickDispatch(vk::Device& device, VkPipelineLayout layout)
     : device_(device),
       layout_(layout),
-      params_stride_(align_up(sizeof(shared::RayCastParams), device.limits().minUniformBufferOffsetAlignment)),
-      commands_(device.allocate_command_buffer()) {}
+      params_stride_(align_up(sizeof(shared::RayCastParams), device.limits().minUniformBufferOffsetAlignment)) {}
 
 BrickDispatch::~BrickDispatch() {
   try {
@@ -77,6 +76,7 @@ bool BrickDispatch::reserve(std::span<const DispatchJob> jobs) {
                                 vk::MemoryAccess::host_mapped);
     params_ = vk::Buffer(device_, params_stride_ * job_capacity_, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
                          vk::MemoryAccess::host_mapped);
+    while (commands_.size() < job_capacity_) commands_.push_back(device_.allocate_command_buffer());
     changed = true;
   }
   const VkDeviceSize readback_bytes = std::max<VkDeviceSize>(VkDeviceSize(pixels) * sizeof(glm::vec4), sizeof(glm::vec4));
@@ -89,31 +89,21 @@ FrameBindings BrickDispatch::bindings() const {
   return {params_.get(), sizeof(shared::RayCastParams), output_image_.view(), sample_counts_.get(), counts_range_};
 }
 
-vk::SyncPoint BrickDispatch::submit(std::span<const DispatchJob> jobs, std::span<const vk::SyncPoint> after) {
-  for (std::size_t i = 0; i < jobs.size(); ++i)
+vk::SyncPoint BrickDispatch::submit(std::span<const DispatchJob> jobs) {
+  VkDeviceSize readback_offset = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
     std::memcpy(params_.mapped() + i * params_stride_, &jobs[i].params, sizeof(shared::RayCastParams));
-  record(jobs);
-  last_submitted_ = device_.submit(commands_, after);
+    record(commands_[i], jobs[i], i, readback_offset);
+    readback_offset += VkDeviceSize(extent_of(jobs[i].footprints).area) * sizeof(glm::vec4);
+    last_submitted_ = device_.submit(commands_[i], std::span(&jobs[i].uploaded, 1));
+  }
   return last_submitted_;
 }
 
-void BrickDispatch::record(std::span<const DispatchJob> jobs) {
-  VkCommandBuffer cb = commands_.get();
-  commands_.begin();
-  VkDeviceSize offset = 0;
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    record_one(cb, jobs[i], i, offset);
-    offset += VkDeviceSize(extent_of(jobs[i].footprints).area) * sizeof(glm::vec4);
-  }
-  // Both the copied pixels and the shader's sample counts are read by the host after the wait.
-  vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                     VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-  commands_.end();
-}
-
-void BrickDispatch::record_one(VkCommandBuffer cb, const DispatchJob& job, std::size_t index,
-                               VkDeviceSize readback_offset) {
+void BrickDispatch::record(vk::CommandBuffer& commands, const DispatchJob& job, std::size_t index,
+                           VkDeviceSize readback_offset) {
+  VkCommandBuffer cb = commands.get();
+  commands.begin();
   for (VkImage image : job.acquire)
     if (image != VK_NULL_HANDLE) vk::acquire_uploaded_image(cb, device_, image);
   // The image's contents before are discarded: UNDEFINED -> GENERAL, after the last copy read it (the
@@ -148,6 +138,11 @@ void BrickDispatch::record_one(VkCommandBuffer cb, const DispatchJob& job, std::
   if (count > 0)
     vkCmdCopyImageToBuffer(cb, output_image_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), count,
                            regions);
+  // Both the copied pixels and the shader's sample counts are read by the host after the wait.
+  vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                     VK_ACCESS_2_TRANSFER_WRITE_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+  commands.end();
 }
 
 std::vector<DispatchResult> BrickDispatch::read_back(std::span<const DispatchJob> jobs) const {

@@ -1,10 +1,12 @@
 #pragma once
 // Dispatch and read-back on one device: the frame's output image, parameter blocks, sample counts and
-// read-back buffer, and one command buffer that records every brick of a frame. A device's bricks go in
-// one submission and the host waits once for them all, then copies each brick's pixels out: dispatch
-// i writes the shared output image, copies its rectangles to its own range of the read-back buffer,
-// and the next dispatch overwrites the image after that copy (a barrier between them).
-// Used from one host thread at a time.
+// read-back buffer, and a command buffer per brick of a frame. Every brick is submitted at once, each
+// waiting on the device for its own slot's upload (so a brick renders while the next ones are still on
+// the transfer queue), and the host waits once, for the last, then copies each brick's pixels out.
+// Dispatch i writes the shared output image and copies its rectangles to its own range of the
+// read-back buffer; the next dispatch overwrites the image after that copy (a barrier at its start,
+// whose scope reaches back over the earlier submissions on the queue). Used from one host thread at a
+// time.
 #include <array>
 #include <cstdint>
 #include <span>
@@ -29,6 +31,7 @@ struct DispatchJob {
   std::span<const Rect> footprints;  // one per eye, 1 or 2
   // Images the compute queue takes ownership of first (uploaded on another queue family), or null.
   std::array<VkImage, 2> acquire{VK_NULL_HANDLE, VK_NULL_HANDLE};
+  vk::SyncPoint uploaded;  // the dispatch waits for it on the device
 };
 
 struct DispatchResult {
@@ -48,14 +51,15 @@ class BrickDispatch {
   // written again (bindings()) before submit.
   bool reserve(std::span<const DispatchJob> jobs);
   FrameBindings bindings() const;
-  // Records every job and submits them once, after the points of `after`. Returns the frame's point.
-  vk::SyncPoint submit(std::span<const DispatchJob> jobs, std::span<const vk::SyncPoint> after);
+  // Records and submits every job, each after its upload. Returns the last one's point: once it is
+  // reached, so are the others' (one queue, in submission order).
+  vk::SyncPoint submit(std::span<const DispatchJob> jobs);
   // Once submit's point is reached (the caller waits): each job's pixels and sample count.
   std::vector<DispatchResult> read_back(std::span<const DispatchJob> jobs) const;
 
  private:
-  void record(std::span<const DispatchJob> jobs);
-  void record_one(VkCommandBuffer cb, const DispatchJob& job, std::size_t index, VkDeviceSize readback_offset);
+  void record(vk::CommandBuffer& commands, const DispatchJob& job, std::size_t index,
+              VkDeviceSize readback_offset);
 
   vk::Device& device_;
   VkPipelineLayout layout_;
@@ -68,7 +72,7 @@ class BrickDispatch {
   vk::Buffer params_;
   vk::Buffer sample_counts_;
   vk::Buffer readback_;
-  vk::CommandBuffer commands_;
+  std::vector<vk::CommandBuffer> commands_;  // one per job, grown with job_capacity_
   vk::SyncPoint last_submitted_;
 };
 

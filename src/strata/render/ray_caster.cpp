@@ -82,23 +82,22 @@ DispatchJob RayCaster::dispatch_job(const BrickJob& job, std::span<const CameraR
   d.set = bindings_.set(job.brick, job.slot);
   d.params = make_ray_cast_params(info, brick.region, eyes, width, height, job.footprints, settings);
   d.footprints = job.footprints;
+  d.uploaded = state.uploaded;
   return d;
 }
 
-// The device waits for the uploads by itself; waiting here as well only measures how long the render
-// could not start (an upload that was not done in time), which the residency benchmarks report. The
-// points are of one timeline, so the latest covers them all.
-vk::SyncPoint RayCaster::wait_for_uploads(std::span<const BrickJob> jobs, double* wait_ms) const {
+// The device waits for each brick's upload by itself; waiting here as well, once the renders are
+// submitted, only measures how long they could not all start (an upload not done in time), which the
+// residency benchmarks report. The points are of one timeline, so the latest covers them all.
+double RayCaster::wait_for_uploads(std::span<const DispatchJob> jobs) const {
   vk::SyncPoint latest{0, vk::QueueRole::transfer};
-  for (const BrickJob& job : jobs) {
-    vk::SyncPoint uploaded = storage_.state(job.brick, job.slot).uploaded;
-    if (uploaded.queue != latest.queue) throw std::logic_error("RayCaster: uploads on two timelines");
-    latest.value = std::max(latest.value, uploaded.value);
+  for (const DispatchJob& job : jobs) {
+    if (job.uploaded.queue != latest.queue) throw std::logic_error("RayCaster: uploads on two timelines");
+    latest.value = std::max(latest.value, job.uploaded.value);
   }
   auto start = std::chrono::steady_clock::now();
   device_.wait(latest);
-  *wait_ms = elapsed_ms(start);
-  return latest;
+  return elapsed_ms(start);
 }
 
 std::vector<std::vector<PartialImage>> RayCaster::render_bricks(std::span<const BrickJob> jobs,
@@ -120,14 +119,14 @@ std::vector<std::vector<PartialImage>> RayCaster::render_bricks(std::span<const 
   }
   if (timings != nullptr) *timings = {};
   if (dispatched.empty()) return partials;
-  FrameTimings t;
-  vk::SyncPoint uploaded = wait_for_uploads(rendered, &t.upload_wait_ms);
   if (dispatch_.reserve(dispatched)) bindings_.write_frame(dispatch_.bindings());
   for (std::size_t i = 0; i < dispatched.size(); ++i) take_ownership(rendered[i], dispatched[i]);
 
+  FrameTimings t;
   auto start = std::chrono::steady_clock::now();
-  vk::SyncPoint done = dispatch_.submit(dispatched, std::span(&uploaded, 1));
+  vk::SyncPoint done = dispatch_.submit(dispatched);
   for (const BrickJob& job : rendered) storage_.mark_read(job.brick, job.slot, done);
+  t.upload_wait_ms = wait_for_uploads(dispatched);
   device_.wait(done);
   dispatches_ += int(dispatched.size());
   t.render_ms = elapsed_ms(start);

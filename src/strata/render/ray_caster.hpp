@@ -7,9 +7,10 @@
 //   TransferTables       the transfer function's tables and sampler;
 //   PipelineCache        the descriptor set layout and a pipeline per variant, compiled at first use;
 //   SlotBindings         a descriptor set per slot;
-//   BrickDispatch        the frame's outputs, one submission for every brick of a frame, read-back.
+//   BrickDispatch        the frame's outputs, a device's bricks submitted at once, read-back.
 //
-// render_bricks renders several bricks with one submission and one host wait. upload() may run on an
+// render_bricks submits several bricks at once, each waiting on the device for its own upload, and
+// waits on the host once. upload() may run on an
 // uploader thread while another thread renders; everything else is used from one host thread at a
 // time.
 #include <cstdint>
@@ -80,7 +81,7 @@ class RayCaster {
   // The same for the pipeline variant that `settings` select (skipping, ...).
   void warm_up(int brick, int slot, const RenderSettings& settings);
 
-  // Every job's brick in one submission, the host waiting once: per job, a partial per eye, in the
+  // Every job's brick submitted at once, the host waiting once: per job, a partial per eye, in the
   // eyes' order (a job whose rectangles are all empty is not dispatched).
   std::vector<std::vector<PartialImage>> render_bricks(std::span<const BrickJob> jobs,
                                                        std::span<const CameraRays> eyes, int width, int height,
@@ -102,7 +103,7 @@ class RayCaster {
  private:
   DispatchJob dispatch_job(const BrickJob& job, std::span<const CameraRays> eyes, int width, int height,
                            const RenderSettings& settings);
-  vk::SyncPoint wait_for_uploads(std::span<const BrickJob> jobs, double* wait_ms) const;
+  double wait_for_uploads(std::span<const DispatchJob> jobs) const;
   void take_ownership(const BrickJob& job, DispatchJob& dispatched);
 
   vk::Device& device_;
