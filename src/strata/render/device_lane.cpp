@@ -50,17 +50,21 @@ void DeviceLane::throw_if_cancelled() const {
   if (cancel_ != nullptr && cancel_->load()) throw Cancelled();
 }
 
-void DeviceLane::render(int step, const FrameRequest& request, MultiDeviceFrame& frame, std::mutex& frame_mutex) {
-  auto wait_start = std::chrono::steady_clock::now();
+// The frame's own uploads (waiting for the ring's prefetch first), then the next steps' prefetch.
+// Returns how long the frame waited.
+double DeviceLane::make_resident(int step) {
+  auto start = std::chrono::steady_clock::now();
   ring_.finish_prefetch();
   ring_.upload_step(step);
-  double upload_wait_ms = ms_since(wait_start);
+  double waited_ms = ms_since(start);
   ring_.prefetch_after(step);
-  const int slot = ring_.slot_of(step);
-  std::vector<int> ids;
-  std::vector<std::array<Rect, 2>> footprints;
-  footprints.reserve(ring_.bricks().size());  // the jobs' spans point into it
-  std::vector<BrickJob> jobs;
+  return waited_ms;
+}
+
+DeviceLane::Jobs DeviceLane::jobs_of(int step, const FrameRequest& request, const MultiDeviceFrame& frame,
+                                     std::mutex& frame_mutex) const {
+  Jobs jobs;
+  jobs.footprints.reserve(ring_.bricks().size());  // the jobs' spans point into it
   for (const auto& [id, handle] : ring_.bricks()) {
     {
       std::lock_guard lock(frame_mutex);
@@ -69,21 +73,27 @@ void DeviceLane::render(int step, const FrameRequest& request, MultiDeviceFrame&
     if (ring_.resident(id, step).empty) continue;
     throw_if_cancelled();
     auto [lo, hi] = layout_.bounds(id);
-    std::array<Rect, 2>& rects = footprints.emplace_back();
+    std::array<Rect, 2>& rects = jobs.footprints.emplace_back();
     for (std::size_t eye = 0; eye < request.eyes.size(); ++eye)
       rects[eye] = screen_footprint(request.eyes[eye], request.width, request.height, lo, hi);
-    jobs.push_back({handle, slot, std::span(rects.data(), request.eyes.size())});
-    ids.push_back(id);
+    jobs.bricks.push_back({handle, ring_.slot_of(step), std::span(rects.data(), request.eyes.size())});
+    jobs.ids.push_back(id);
   }
+  return jobs;
+}
+
+void DeviceLane::render(int step, const FrameRequest& request, MultiDeviceFrame& frame, std::mutex& frame_mutex) {
+  const double upload_wait_ms = make_resident(step);
+  const Jobs jobs = jobs_of(step, request, frame, frame_mutex);
   FrameTimings timings;
   std::vector<std::vector<PartialImage>> partials =
-      caster_.render_bricks(jobs, request.eyes, request.width, request.height, request.settings, &timings);
+      caster_.render_bricks(jobs.bricks, request.eyes, request.width, request.height, request.settings, &timings);
   uint64_t uploaded = caster_.upload_stats().bytes;
   std::lock_guard lock(frame_mutex);
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    const std::size_t id = std::size_t(ids[i]);
+  for (std::size_t i = 0; i < jobs.ids.size(); ++i) {
+    const std::size_t id = std::size_t(jobs.ids[i]);
     frame.partials[id] = std::move(partials[i][0]);
-    frame.partials[id].brick = ids[i];  // the caster numbers by its handles
+    frame.partials[id].brick = jobs.ids[i];  // the caster numbers by its handles
     if (partials[i].size() > 1) frame.second_eye_partials[id] = std::move(partials[i][1]);
   }
   frame.readback_ms += timings.readback_ms;

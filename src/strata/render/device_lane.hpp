@@ -53,6 +53,15 @@ class DeviceLane {
   const RayCaster& caster() const { return caster_; }
 
  private:
+  // A frame's bricks for the caster: their ids, a rectangle per eye each, and the jobs (spans into
+  // the rectangles).
+  struct Jobs {
+    std::vector<int> ids;
+    std::vector<std::array<Rect, 2>> footprints;
+    std::vector<BrickJob> bricks;
+  };
+  double make_resident(int step);
+  Jobs jobs_of(int step, const FrameRequest& request, const MultiDeviceFrame& frame, std::mutex& frame_mutex) const;
   void throw_if_cancelled() const;
 
   int index_;

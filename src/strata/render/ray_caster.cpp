@@ -117,30 +117,35 @@ std::vector<std::vector<PartialImage>> RayCaster::render_bricks(std::span<const 
     dispatched.push_back(dispatch_job(jobs[i], eyes, width, height, settings));
     rendered.push_back(jobs[i]);
   }
-  if (timings != nullptr) *timings = {};
-  if (dispatched.empty()) return partials;
-  if (dispatch_.reserve(dispatched)) bindings_.write_frame(dispatch_.bindings());
-  for (std::size_t i = 0; i < dispatched.size(); ++i) take_ownership(rendered[i], dispatched[i]);
-
   FrameTimings t;
-  auto start = std::chrono::steady_clock::now();
-  vk::SyncPoint done = dispatch_.submit(dispatched);
-  for (const BrickJob& job : rendered) storage_.mark_read(job.brick, job.slot, done);
-  t.upload_wait_ms = wait_for_uploads(dispatched);
-  device_.wait(done);
-  dispatches_ += int(dispatched.size());
-  t.render_ms = elapsed_ms(start);
-
-  start = std::chrono::steady_clock::now();
-  std::vector<DispatchResult> results = dispatch_.read_back(dispatched);
-  for (std::size_t i = 0, d = 0; i < jobs.size(); ++i) {
-    if (nothing_to_render(jobs[i].footprints)) continue;
-    for (std::size_t eye = 0; eye < partials[i].size(); ++eye) partials[i][eye].pixels = std::move(results[d].pixels[eye]);
-    t.samples += results[d++].samples;
+  if (!dispatched.empty()) {
+    std::vector<DispatchResult> results = run(rendered, dispatched, t);
+    for (std::size_t i = 0, d = 0; i < jobs.size(); ++i) {
+      if (nothing_to_render(jobs[i].footprints)) continue;
+      for (std::size_t eye = 0; eye < partials[i].size(); ++eye) partials[i][eye].pixels = std::move(results[d].pixels[eye]);
+      t.samples += results[d++].samples;
+    }
   }
-  t.readback_ms = elapsed_ms(start);
   if (timings != nullptr) *timings = t;
   return partials;
+}
+
+// Submits the dispatches, each after its own upload, and waits once for them all.
+std::vector<DispatchResult> RayCaster::run(std::span<const BrickJob> jobs, std::span<DispatchJob> dispatched,
+                                           FrameTimings& timings) {
+  if (dispatch_.reserve(dispatched)) bindings_.write_frame(dispatch_.bindings());
+  for (std::size_t i = 0; i < dispatched.size(); ++i) take_ownership(jobs[i], dispatched[i]);
+  auto start = std::chrono::steady_clock::now();
+  vk::SyncPoint done = dispatch_.submit(dispatched);
+  for (const BrickJob& job : jobs) storage_.mark_read(job.brick, job.slot, done);
+  timings.upload_wait_ms = wait_for_uploads(dispatched);
+  device_.wait(done);
+  dispatches_ += int(dispatched.size());
+  timings.render_ms = elapsed_ms(start);
+  start = std::chrono::steady_clock::now();
+  std::vector<DispatchResult> results = dispatch_.read_back(dispatched);
+  timings.readback_ms = elapsed_ms(start);
+  return results;
 }
 
 // An upload on another queue family ends with a release: the first render after it acquires.

@@ -103,6 +103,8 @@ class RayCaster {
  private:
   DispatchJob dispatch_job(const BrickJob& job, std::span<const CameraRays> eyes, int width, int height,
                            const RenderSettings& settings);
+  std::vector<DispatchResult> run(std::span<const BrickJob> jobs, std::span<DispatchJob> dispatched,
+                                  FrameTimings& timings);
   double wait_for_uploads(std::span<const DispatchJob> jobs) const;
   void take_ownership(const BrickJob& job, DispatchJob& dispatched);
 
