@@ -25,21 +25,7 @@
 namespace strata {
 namespace {
 
-Scene blobs_scene(int steps) {
-  Scene scene;
-  scene.volume.generator = Generator::blobs;
-  scene.volume.dims = {40, 36, 32};
-  scene.volume.steps = steps;
-  scene.spacing = glm::dvec3(2.0 / 40);
-  scene.transfer_function = TransferFunction({{0.0, glm::dvec3(0.0), 0.0},
-                                              {0.15, glm::dvec3(0.2, 0.4, 1.0), 0.0},
-                                              {1.0, glm::dvec3(1.0, 0.9, 0.6), 14.0}});
-  scene.camera.eye = {3.2, -2.4, 2.0};
-  scene.width = 40;
-  scene.height = 32;
-  scene.render.step = 0.5 * scene.spacing.x;
-  return scene;
-}
+using testing::blobs_scene;
 
 MultiDeviceOptions with(int devices, int bricks_per_device, Partition partition, Residency residency) {
   MultiDeviceOptions options;

@@ -23,6 +23,25 @@ inline Scene constant_box_scene(glm::dvec3 color, double sigma, int dims = 16) {
   return scene;
 }
 
+// Blobs moving over `steps` time steps: each step differs from the others, so a stale or torn step
+// shows.
+inline Scene blobs_scene(int steps, glm::ivec3 dims = {40, 36, 32}) {
+  Scene scene;
+  scene.volume.generator = Generator::blobs;
+  scene.volume.dims = dims;
+  scene.volume.steps = steps;
+  scene.spacing = glm::dvec3(2.0 / dims.x);
+  scene.transfer_function = TransferFunction({{0.0, glm::dvec3(0.0), 0.0},
+                                              {0.15, glm::dvec3(0.2, 0.4, 1.0), 0.0},
+                                              {1.0, glm::dvec3(1.0, 0.9, 0.6), 14.0}});
+  scene.camera.eye = {3.2, -2.4, 2.0};
+  scene.width = 40;
+  scene.height = 32;
+  scene.render.step = 0.5 * scene.spacing.x;
+  scene.render.ert_transmittance = 0.0;
+  return scene;
+}
+
 // Marschner-Lobb on [-1, 1]^3 with a ramp transfer function much like ../shared/scenes/ml256.json.
 inline Scene marschner_lobb_scene(int dims, int image_size) {
   Scene scene;

@@ -19,24 +19,8 @@
 namespace strata {
 namespace {
 
+using testing::blobs_scene;
 using testing::compare;
-
-Scene blobs_scene(int steps, glm::ivec3 dims = {40, 36, 32}) {
-  Scene scene;
-  scene.volume.generator = Generator::blobs;
-  scene.volume.dims = dims;
-  scene.volume.steps = steps;
-  scene.spacing = glm::dvec3(2.0 / dims.x);
-  scene.transfer_function = TransferFunction({{0.0, glm::dvec3(0.0), 0.0},
-                                              {0.15, glm::dvec3(0.2, 0.4, 1.0), 0.0},
-                                              {1.0, glm::dvec3(1.0, 0.9, 0.6), 14.0}});
-  scene.camera.eye = {3.2, -2.4, 2.0};
-  scene.width = 40;
-  scene.height = 32;
-  scene.render.step = 0.5 * scene.spacing.x;
-  scene.render.ert_transmittance = 0.0;
-  return scene;
-}
 
 // Every step of the sequence rendered under `options`, composited in visibility order.
 std::vector<Image> play(const Scene& scene, const VolumeSequence& sequence, MultiDeviceOptions options,
