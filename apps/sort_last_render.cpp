@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "fault_injection.hpp"
 #include <strata/render/multi_device_renderer.hpp>
 #include <strata/io/partial_files.hpp>
 #include <strata/partition/visibility_order.hpp>

@@ -2,6 +2,7 @@
 // hand, a renderer made for the settings from the start, one process), and that a cancelled frame
 // leaves it able to render the same image.
 #include <atomic>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -85,6 +86,31 @@ TEST_F(RendererTest, ACancelledFrameThrowsAndTheNextRendersTheSameImage) {
   renderer.cancel();
   EXPECT_THROW(renderer.render(view_of(scene)), Cancelled);
   EXPECT_TRUE(bit_identical(renderer.render(view_of(scene)).eyes[0], whole));
+}
+
+// Progress of the start-up uploads and of each frame; a cancel from another thread stops the playback
+// (MultiDeviceCancel in test_render_control.cpp cancels mid-frame), and the next frame is whole.
+TEST_F(RendererTest, ReportsProgressAndCancelsFromAnotherThread) {
+  const Scene scene = scene_for_tests();
+  const Volume volume = make_volume(scene);
+  RendererOptions options = options_for(scene, 2);
+  options.bricks_per_device = 4;
+  int uploads_done = 0, uploads_total = 0, frames_done = 0;
+  options.progress = [&](const ProgressEvent& event) {
+    if (std::string(event.what) == "upload") uploads_done = event.done, uploads_total = event.total;
+    if (std::string(event.what) == "frame") ++frames_done;
+  };
+  Renderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+  EXPECT_GT(uploads_total, 0);
+  EXPECT_EQ(uploads_done, uploads_total);  // start-up reports every brick
+  const std::vector<int> steps{0, 0, 0};
+  std::vector<Image> whole;
+  renderer.render_steps(steps, view_of(scene), [&](Frame& frame) { whole.push_back(frame.eyes[0]); });
+  EXPECT_EQ(frames_done, 3);
+  std::jthread canceller([&] { renderer.cancel(); });
+  canceller.join();
+  EXPECT_THROW(renderer.render_steps(steps, view_of(scene), [](Frame&) {}), Cancelled);
+  EXPECT_TRUE(bit_identical(renderer.render(view_of(scene)).eyes[0], whole.back()));
 }
 
 TEST_F(RendererTest, StereoEyesAreOrderedEachFromItsOwnEye) {

@@ -121,6 +121,9 @@ MultiDeviceOptions Renderer::device_options() const {
   devices.partition = options_.partition;
   devices.device_memory = options_.device_memory;
   devices.reach = reach_;
+  devices.cancel = &cancel_;
+  if (options_.progress)
+    devices.on_upload = [progress = options_.progress](int done, int total) { progress({"upload", done, total}); };
   return devices;
 }
 
@@ -156,9 +159,14 @@ double Renderer::ert_error_bound(const RenderSettings& settings) const {
 }
 
 MultiDeviceFrame Renderer::render_partials(const View& view) {
-  if (cancel_.exchange(false)) throw Cancelled();
-  hold_reach_of(view.settings);
-  return devices_->render_step(view.step, rays_of(eye_views(view)), view.width, view.height, view.settings);
+  try {
+    if (cancel_) throw Cancelled();
+    hold_reach_of(view.settings);
+    return devices_->render_step(view.step, rays_of(eye_views(view)), view.width, view.height, view.settings);
+  } catch (const Cancelled&) {
+    cancel_ = false;  // said once: the next frame renders
+    throw;
+  }
 }
 
 void Renderer::composite_eye(MultiDeviceFrame& partials, const EyeView& eye, int index, const View& view,
@@ -213,8 +221,17 @@ void Renderer::render(const View& view, Frame& frame) {
 }
 
 void Renderer::render_steps(std::span<const int> steps, const View& view, const FrameCallback& on_frame) {
-  if (cancel_.exchange(false)) throw Cancelled();
-  hold_reach_of(view.settings);
+  try {
+    if (cancel_) throw Cancelled();
+    hold_reach_of(view.settings);
+    play(steps, view, on_frame);
+  } catch (const Cancelled&) {
+    cancel_ = false;
+    throw;
+  }
+}
+
+void Renderer::play(std::span<const int> steps, const View& view, const FrameCallback& on_frame) {
   Frame frame;
   int done = 0;
   devices_->render_steps(steps, rays_of(eye_views(view)), view.width, view.height, view.settings,

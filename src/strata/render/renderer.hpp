@@ -143,6 +143,7 @@ class Renderer {
   MultiDeviceOptions device_options() const;
   void build_devices();
   void hold_reach_of(const RenderSettings& settings);
+  void play(std::span<const int> steps, const View& view, const FrameCallback& on_frame);
   void composite_eye(MultiDeviceFrame& partials, const EyeView& eye, int index, const View& view,
                      Communicator* across, Image& into);
 
