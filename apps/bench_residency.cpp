@@ -60,8 +60,8 @@ void write_steps(const ResidencyBenchOptions& options, const Scene& scene) {
     if (std::filesystem::exists(file) && std::filesystem::file_size(file) == volume_bytes(blobs.dims, VoxelType::uint8))
       continue;
     Volume volume = generate_volume(blobs, scene.spacing, t);
-    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(volume.data.data()),
-                                                std::streamsize(volume.data.size()));
+    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(volume.voxels().data()),
+                                                std::streamsize(volume.voxels().size()));
   }
 }
 

@@ -39,7 +39,7 @@ RankRecord summary_of(int rank, const RankFrames& frames, const ClusterVolume& i
           median(frames.composite_ms),
           median(frames.bytes),
           double(input.bytes_read),
-          double(input.volume.data.size() / voxel_size(input.volume.type))};
+          double(input.volume.voxels().size() / voxel_size(input.volume.type))};
 }
 
 RenderReport start_report(const MultiDeviceRenderer& renderer, const Scene& scene, const ClusterVolume& input,

@@ -77,7 +77,7 @@ ClusterVolume read_by_offset(const Scene& scene, const VolumeFileInfo& info, con
 ClusterVolume whole_volume(const Scene& scene, const std::optional<VolumeFileInfo>& info) {
   ClusterVolume out;
   out.volume = make_volume(scene);
-  out.volume_bytes = out.volume.data.size();
+  out.volume_bytes = out.volume.voxels().size();
   out.reach = sample_reach(scene.render, out.volume.spacing);
   if (!info) return out;
   out.volume_bytes = out.bytes_read = info->step_bytes();

@@ -18,6 +18,7 @@ add_executable(strata_unit_tests
   test_region_reader.cpp
   test_macro_cells.cpp
   test_transparency.cpp
+  test_borrowed_volume.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -41,6 +42,7 @@ add_executable(strata_vulkan_tests
   test_preintegration.cpp
   test_cubic_filter.cpp
   test_optics_gpu.cpp
+  test_borrowed_volume_gpu.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,14 +7,15 @@
 #include <stdexcept>
 
 #include "strata/core/errors.hpp"
+#include "strata/core/number_text.hpp"
 
 namespace strata {
 
 namespace {
 
 template <class T>
-T load(const std::vector<std::byte>& data, std::size_t index) {
-  // memcpy, not a cast: the byte vector gives no alignment guarantee for T.
+T load(std::span<const std::byte> data, std::size_t index) {
+  // memcpy, not a cast: a span of bytes gives no alignment guarantee for T.
   T value;
   std::memcpy(&value, data.data() + index * sizeof(T), sizeof(T));
   return value;
@@ -64,6 +65,23 @@ std::uint64_t volume_bytes(glm::ivec3 dims, VoxelType type) {
   return std::uint64_t(dims.x) * std::uint64_t(dims.y) * std::uint64_t(dims.z) * voxel_size(type);
 }
 
+std::string dims_problem(glm::ivec3 dims, VoxelType type) {
+  const std::string text = "dims " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z);
+  const std::uint64_t bytes = volume_bytes(dims, type);
+  if (bytes == 0) return text + " must each be in [1, 65536]";
+  if (bytes > max_volume_bytes)
+    return text + " of " + to_string(type) + " need " + std::to_string(bytes) + " bytes, more than the 16 GiB limit";
+  return {};
+}
+
+InputError unrenderable_voxel(const std::string& where, glm::ivec3 position, double value) {
+  const std::string voxel = where + ": voxel (" + std::to_string(position.x) + ", " + std::to_string(position.y) +
+                            ", " + std::to_string(position.z) + ") is ";
+  if (std::isnan(value)) return InputError(voxel + "NaN; Strata rejects non-finite voxels");
+  if (std::isinf(value)) return InputError(voxel + (value > 0 ? "+Inf" : "-Inf") + "; Strata rejects non-finite voxels");
+  return InputError(voxel + number_text(value) + ", beyond the float32 range Strata renders");
+}
+
 std::size_t Volume::voxel_count() const {
   if (dims.x <= 0 || dims.y <= 0 || dims.z <= 0) return 0;
   return std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z);
@@ -90,10 +108,10 @@ ValueMap value_map(VoxelType type, glm::dvec2 value_range) {
 double Volume::normalized(std::size_t index) const {
   const ValueMap map = value_map();
   switch (type) {
-    case VoxelType::uint8: return map(load<std::uint8_t>(data, index));
-    case VoxelType::uint16: return map(load<std::uint16_t>(data, index));
-    case VoxelType::int16: return map(load<std::int16_t>(data, index));
-    case VoxelType::float32: return map(load<float>(data, index));
+    case VoxelType::uint8: return map(load<std::uint8_t>(voxels(), index));
+    case VoxelType::uint16: return map(load<std::uint16_t>(voxels(), index));
+    case VoxelType::int16: return map(load<std::int16_t>(voxels(), index));
+    case VoxelType::float32: return map(load<float>(voxels(), index));
   }
   throw std::invalid_argument("Volume::normalized: unknown VoxelType");
 }
@@ -111,6 +129,61 @@ glm::dvec2 Volume::texture_value_scale_offset() const {
                      "): give a range whose width and offset a float can hold");
   }
   return map;
+}
+
+void check_volume_shape(const Volume& volume, const std::string& where) {
+  if (std::string problem = dims_problem(volume.dims, volume.type); !problem.empty())
+    throw InputError(where + ": " + problem);
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(volume.spacing[a]) || !(volume.spacing[a] > 0.0))
+      throw InputError(where + ": spacing " + vector_text(volume.spacing) + ": each must be a finite number > 0");
+  const glm::dvec2 range = volume.value_range;
+  if (volume.type != VoxelType::float32) {
+    if (range != glm::dvec2(0.0, 1.0))
+      throw InputError(where + ": value range " + range_text(range) + " given for " + to_string(volume.type) +
+                       " voxels, which map their type's full range to [0, 1]; only float32 takes a range");
+    return;
+  }
+  // texture_value_scale_offset lets an infinite bound through whose scale rounds to 0.
+  if (!std::isfinite(range.x) || !std::isfinite(range.y) || !(range.y > range.x))
+    throw InputError(where + ": value range " + range_text(range) + " needs finite lo < hi");
+  Volume named;  // the shape alone, so that the message names `where`
+  named.type = volume.type;
+  named.value_range = range;
+  named.file = where;
+  named.texture_value_scale_offset();
+}
+
+void check_voxel_values(const Volume& volume, const std::string& where) {
+  if (volume.type != VoxelType::float32) return;
+  const std::span<const std::byte> voxels = volume.voxels();
+  const std::size_t count = voxels.size() / sizeof(float);
+  for (std::size_t i = 0; i < count; ++i) {
+    const float value = load<float>(voxels, i);
+    if (renderable_voxel(double(value))) continue;
+    const glm::ivec3 held = volume.held_dims();
+    const glm::ivec3 at(int(i % std::size_t(held.x)), int(i / std::size_t(held.x) % std::size_t(held.y)),
+                        int(i / (std::size_t(held.x) * std::size_t(held.y))));
+    throw unrenderable_voxel(where, volume.data_lo + at, double(value));
+  }
+}
+
+Volume borrow_volume(const void* voxels, glm::ivec3 dims, VoxelType type, glm::dvec3 spacing, glm::dvec2 value_range) {
+  const std::string where = "borrow_volume";
+  if (voxels == nullptr) throw InputError(where + ": the voxel pointer is null");
+  // The reference renderer reads voxels as T, which needs T's alignment.
+  if (reinterpret_cast<std::uintptr_t>(voxels) % voxel_size(type) != 0)
+    throw InputError(where + ": the voxel pointer is not aligned to " + std::to_string(voxel_size(type)) +
+                     " bytes, as " + to_string(type) + " voxels need");
+  Volume volume;
+  volume.dims = dims;
+  volume.spacing = spacing;
+  volume.type = type;
+  volume.value_range = value_range;
+  check_volume_shape(volume, where);
+  volume.borrowed = {static_cast<const std::byte*>(voxels), std::size_t(volume_bytes(dims, type))};
+  check_voxel_values(volume, where);
+  return volume;
 }
 
 }  // namespace strata

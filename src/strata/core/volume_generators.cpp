@@ -65,15 +65,11 @@ double ml_radial(double x, double y) {
 double ml_combine(double axial, double radial) { return (axial + radial) / (2.0 * (1.0 + ml_alpha)); }
 
 void check_size(const VolumeSource& source) {
-  std::uint64_t bytes = volume_bytes(source.dims, source.type);
+  if (std::string problem = dims_problem(source.dims, source.type); !problem.empty())
+    throw InputError("generated volume: " + problem);
   const glm::ivec3& d = source.dims;
   std::string dims = std::to_string(d.x) + "x" + std::to_string(d.y) + "x" + std::to_string(d.z);
-  if (bytes == 0) throw InputError("generated volume: dims " + dims + " must each be in [1, 65536]");
-  if (bytes > max_volume_bytes) {
-    throw InputError("generated volume: dims " + dims + " of " + to_string(source.type) + " need " +
-                     std::to_string(bytes) + " bytes, more than the 16 GiB limit");
-  }
-  require_host_memory(bytes, "volume.dims", dims + " voxels of " + to_string(source.type));
+  require_host_memory(volume_bytes(d, source.type), "volume.dims", dims + " voxels of " + to_string(source.type));
 }
 
 Volume empty_volume(const VolumeSource& source, glm::dvec3 spacing) {

@@ -9,7 +9,6 @@
 #include <type_traits>
 
 #include "strata/core/errors.hpp"
-#include "strata/core/number_text.hpp"
 #include "strata/io/reader_support.hpp"
 #include "strata/io/region_reader.hpp"
 #include "strata/io/voxel_decode.hpp"
@@ -24,10 +23,6 @@ T load(const std::byte* data, std::size_t index) {
   T value;
   std::memcpy(&value, data + index * sizeof(T), sizeof(T));
   return value;
-}
-
-std::string position_text(int x, int y, int z) {
-  return "(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) + ")";
 }
 
 // The stored values of a slab, checked and fill-handled as decode_voxels does, into the accumulator.
@@ -52,13 +47,7 @@ void scan_slab(const VolumeFileInfo& info, const std::vector<std::byte>& bytes, 
         cells.at(x, y, z, [&](std::size_t c) { cells.rows().fill[c] = 1; });
         continue;
       }
-      if (!std::isfinite(value))
-        throw InputError(info.file.string() + ": voxel " + position_text(x, y, z) + " is " +
-                         (std::isnan(value) ? "NaN" : (value > 0 ? "+Inf" : "-Inf")) +
-                         "; Strata rejects non-finite voxels");
-      if (std::abs(double(value)) > double(std::numeric_limits<float>::max()))
-        throw InputError(info.file.string() + ": voxel " + position_text(x, y, z) + " is " +
-                         number_text(double(value)) + ", beyond the float32 range Strata renders");
+      if (!renderable_voxel(double(value))) throw unrenderable_voxel(info.file.string(), {x, y, z}, double(value));
       // The GPU samples the float32 the volume holds, so the range is over those.
       const double v = double(float(value));
       cells.at(x, y, z, [&](std::size_t c) { cells.widen(c, v, v); });

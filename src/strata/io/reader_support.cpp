@@ -106,10 +106,7 @@ void set_dims(VolumeFileInfo& info, const std::string& name, const std::vector<s
     if (s < 1 || s > 65536) throw InputError(name + ": sizes " + sizes_text(sizes) + " must each be in [1, 65536]");
   glm::ivec3 dims(1);
   for (std::size_t i = 0; i < std::min<std::size_t>(3, sizes.size()); ++i) dims[int(i)] = int(sizes[i]);
-  std::uint64_t bytes = volume_bytes(dims, info.type);
-  if (bytes > max_volume_bytes)
-    throw InputError(name + ": dims " + dims_text(dims) + " of " + to_string(info.type) + " need " +
-                     std::to_string(bytes) + " bytes, more than the 16 GiB limit");
+  if (std::string problem = dims_problem(dims, info.type); !problem.empty()) throw InputError(name + ": " + problem);
   info.dims = dims;
   info.time_steps = sizes.size() == 4 ? int(sizes[3]) : 1;
   info.time_step_bytes = info.step_bytes();

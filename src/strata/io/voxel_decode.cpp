@@ -17,10 +17,9 @@ namespace {
 
 ByteOrder native_order() { return std::endian::native == std::endian::big ? ByteOrder::big : ByteOrder::little; }
 
-std::string voxel_position(std::size_t index, glm::ivec3 dims) {
+glm::ivec3 voxel_position(std::size_t index, glm::ivec3 dims) {
   std::size_t nx = std::size_t(dims.x), ny = std::size_t(dims.y);
-  return std::string("(") + std::to_string(index % nx) + ", " + std::to_string(index / nx % ny) + ", " +
-         std::to_string(index / (nx * ny)) + ")";
+  return {int(index % nx), int(index / nx % ny), int(index / (nx * ny))};
 }
 
 struct FloatScan {
@@ -42,8 +41,7 @@ bool is_fill(T value, const std::optional<double>& fill) {
   return std::isnan(*fill) ? std::isnan(value) : value == T(*fill);
 }
 
-// A NaN or Inf has no place on the transfer function's axis and would poison every ray through it, so
-// such files are rejected rather than silently clamped; a declared fill value is empty space instead.
+// Voxels that fail renderable_voxel (volume.hpp) are refused; a declared fill value is empty space instead.
 template <class T>
 FloatScan scan_floats(const VolumeFileInfo& info, const std::vector<std::byte>& data) {
   FloatScan scan;
@@ -54,14 +52,8 @@ FloatScan scan_floats(const VolumeFileInfo& info, const std::vector<std::byte>& 
       ++scan.fills;
       continue;
     }
-    if (!std::isfinite(value)) {
-      std::string what = std::isnan(value) ? "NaN" : (value > 0 ? "+Inf" : "-Inf");
-      throw InputError(info.file.string() + ": voxel " + voxel_position(i, info.dims) + " is " + what +
-                       "; Strata rejects non-finite voxels");
-    }
-    if (std::abs(double(value)) > double(std::numeric_limits<float>::max()))
-      throw InputError(info.file.string() + ": voxel " + voxel_position(i, info.dims) + " is " +
-                       number_text(double(value)) + ", beyond the float32 range Strata renders");
+    if (!renderable_voxel(double(value)))
+      throw unrenderable_voxel(info.file.string(), voxel_position(i, info.dims), double(value));
     scan.lo = std::min(scan.lo, double(value));
     scan.hi = std::max(scan.hi, double(value));
   }

@@ -19,7 +19,7 @@ bool raw_range(const Volume& volume, const BrickRegion& region, double& lo, doub
   bool finite = true;
   for (int z = region.resident_lo.z; z < region.resident_hi.z; ++z)
     for (int y = region.resident_lo.y; y < region.resident_hi.y; ++y) {
-      const std::byte* src = volume.data.data() +
+      const std::byte* src = volume.voxels().data() +
                              volume.index(std::size_t(region.resident_lo.x), std::size_t(y), std::size_t(z)) * sizeof(T);
       for (int x = 0; x < row; ++x) {
         T v;

@@ -225,7 +225,7 @@ std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return (a + b - 1) / b; 
 
 void check_volume(const Volume& volume, int brick_count) {
   const std::uint64_t bytes = volume_bytes(volume.dims, volume.type);
-  if (bytes == 0 || volume.data.size() != bytes)
+  if (bytes == 0 || volume.voxels().size() != bytes)
     throw std::invalid_argument("BrickPartition::build: volume dims and data size disagree");
   if (brick_count < 1 || std::uint64_t(brick_count) > volume.voxel_count())
     throw std::invalid_argument("BrickPartition::build: brick_count must be in [1, voxel count], got " +

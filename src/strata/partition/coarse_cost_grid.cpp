@@ -61,7 +61,7 @@ std::pair<int, int> coarse_cell_voxels(int cell, int voxels, int cell_size) {
 
 CoarseCostGrid coarse_cost_grid(const Volume& volume, int cell_size) {
   if (cell_size < 1) throw std::invalid_argument("coarse_cost_grid: cell_size must be >= 1");
-  if (volume.held_dims() != volume.dims || volume.data.size() != volume_bytes(volume.dims, volume.type))
+  if (volume.held_dims() != volume.dims || volume.voxels().size() != volume_bytes(volume.dims, volume.type))
     throw std::invalid_argument("coarse_cost_grid: the volume must hold all its voxels");
   const glm::ivec3 d = volume.dims;
   CoarseRowAccumulator cells(d, cell_size, 0, coarse_cells(d.z, cell_size));

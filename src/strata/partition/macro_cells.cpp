@@ -65,7 +65,7 @@ Ranges<T> reduce_x(const Volume& volume, const BrickRegion& region) {
   for (int z = region.resident_lo.z; z < region.resident_hi.z; ++z)
     for (int y = region.resident_lo.y; y < region.resident_hi.y; ++y) {
       std::size_t index = volume.index(std::size_t(region.resident_lo.x), std::size_t(y), std::size_t(z));
-      std::memcpy(row.data(), volume.data.data() + index * sizeof(T), row.size() * sizeof(T));
+      std::memcpy(row.data(), volume.voxels().data() + index * sizeof(T), row.size() * sizeof(T));
       for (int c = 0; c < cells_x; ++c, ++o) {
         auto [first, last] = cell_voxels(c, size.x);
         T lo = std::numeric_limits<T>::max(), hi = std::numeric_limits<T>::lowest();

@@ -75,7 +75,7 @@ struct VoxelGrid {
 template <class T>
 VoxelGrid<T> grid_of(const Volume& volume) {
   const ValueMap map = volume.value_map();
-  return {reinterpret_cast<const T*>(volume.data.data()), volume.dims, map.scale, map.offset};
+  return {reinterpret_cast<const T*>(volume.voxels().data()), volume.dims, map.scale, map.offset};
 }
 
 template <class T>

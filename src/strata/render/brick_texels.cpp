@@ -66,7 +66,7 @@ void write_resident_texels(const Volume& volume, const BrickRegion& region, Volu
   for (int z = region.resident_lo.z + z_lo; z < region.resident_lo.z + z_hi; ++z)
     for (int y = region.resident_lo.y; y < region.resident_hi.y; ++y, dst += row) {
       std::size_t index = volume.index(std::size_t(region.resident_lo.x), std::size_t(y), std::size_t(z));
-      write_row(volume.data.data() + index * voxel, std::size_t(size.x), volume.type, storage, dst);
+      write_row(volume.voxels().data() + index * voxel, std::size_t(size.x), volume.type, storage, dst);
     }
 }
 
