@@ -82,7 +82,8 @@ TEST(BorrowedVolume, RefusesBadArgumentsInOneLineNamingTheProblem) {
   EXPECT_NE(f32(p, {4, 0, 4}).find("dims 4x0x4 must each be in [1, 65536]"), std::string::npos);
   EXPECT_NE(f32(p, {65537, 1, 1}).find("must each be in [1, 65536]"), std::string::npos);
   EXPECT_NE(f32(p, {4096, 4096, 512}).find("more than the 16 GiB limit"), std::string::npos);
-  EXPECT_NE(f32(reinterpret_cast<const std::byte*>(p) + 2, {2, 2, 2}).find("not aligned to 4 bytes"), std::string::npos);
+  const std::byte* misaligned = reinterpret_cast<const std::byte*>(p) + 2;
+  EXPECT_NE(f32(misaligned, {2, 2, 2}).find("not aligned to 4 bytes"), std::string::npos);
   EXPECT_NE(f32(p, {4, 4, 4}, {1.0, 0.0, 1.0}).find("spacing [1, 0, 1]"), std::string::npos);
   EXPECT_NE(f32(p, {4, 4, 4}, {1.0, NAN, 1.0}).find("spacing [1, nan, 1]"), std::string::npos);
   EXPECT_NE(f32(p, {4, 4, 4}, glm::dvec3(1.0), {2.0, 2.0}).find("value range [2, 2] needs finite lo < hi"),

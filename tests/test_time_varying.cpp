@@ -3,12 +3,18 @@
 // smaller than the sequence never shows a torn or stale step, and memory budgets fail clearly.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <set>
+#include <thread>
 
 #include <strata/composite/composite.hpp>
 #include <strata/render/multi_device_renderer.hpp>
 #include <strata/reference/reference_renderer.hpp>
+#include "test_files.hpp"
 #include "test_scenes.hpp"
 #include <strata/partition/visibility_order.hpp>
 #include <strata/core/volume_generators.hpp>
@@ -216,6 +222,102 @@ TEST_F(TimeVarying, DeviceMemoryBudgetTooSmallForOneStepIsAClearError) {
   }
   options.devices = 2;  // more devices, smaller bricks: still refused, never a crash
   EXPECT_THROW(MultiDeviceRenderer(testing::test_instance(), sequence, scene.transfer_function, options), InputError);
+}
+
+// The application's step t, in memory of its own that the volume handed out borrows; the pointer owns
+// that memory, so it lives as long as the sequence or a renderer holds the step.
+std::shared_ptr<const Volume> borrowed_step(const Scene& scene, int t) {
+  struct Step {
+    Volume memory, borrowed;
+  };
+  auto step = std::make_shared<Step>();
+  step->memory = generate_volume(scene.volume, scene.spacing, t);  // stands in for the application's array
+  const Volume& m = step->memory;
+  step->borrowed = borrow_volume(m.data.data(), m.dims, m.type, m.spacing, m.value_range);
+  return std::shared_ptr<const Volume>(step, &step->borrowed);
+}
+
+VolumeSequence callback_sequence(const Scene& scene, VolumeSequence::StepSource source) {
+  return VolumeSequence(generate_volume(scene.volume, scene.spacing, 0), scene.volume.steps, std::move(source));
+}
+
+TEST_F(TimeVarying, ACallbackSequenceRendersTheFramesOfTheSameStepsGenerated) {
+  for (VoxelType type : {VoxelType::uint8, VoxelType::float32}) {
+    Scene scene = blobs_scene(5);
+    scene.volume.type = type;
+    VolumeSequence generated(scene);
+    VolumeSequence callback = callback_sequence(scene, [&](int t) { return borrowed_step(scene, t); });
+    EXPECT_EQ(callback.steps(), 5);
+    for (MultiDeviceOptions options :
+         {with(Residency::cache), with(Residency::async, 3), with(Residency::stream, 2, Partition::time)}) {
+      std::vector<Image> expected = play(scene, generated, options);
+      EXPECT_GT(compare(expected[0], expected[2]).max_abs, 0.05);
+      std::vector<Image> frames = play(scene, callback, options);
+      for (std::size_t t = 0; t < frames.size(); ++t)
+        EXPECT_TRUE(bit_identical(frames[t], expected[t])) << to_string(type) << ", step " << t;
+    }
+  }
+}
+
+TEST_F(TimeVarying, ACallbackStepOfOtherDimsIsRefusedNamingTheStep) {
+  Scene scene = blobs_scene(4);
+  Scene flat = blobs_scene(4, {40, 36, 16});
+  VolumeSequence sequence = callback_sequence(scene, [&](int t) { return borrowed_step(t == 2 ? flat : scene, t); });
+  EXPECT_NO_THROW(sequence.load(1));
+  EXPECT_EQ(testing::error_of([&] { sequence.load(2); }),
+            "VolumeSequence: time step 2 from the callback is 40x36x16 uint8, but the sequence is 40x36x32 uint8");
+  EXPECT_THROW(play(scene, sequence, with(Residency::async)), InputError);
+}
+
+TEST(TimeVaryingCallback, StepsThatDoNotMatchTheDescriptionAreRefusedNamingTheStep) {
+  Scene scene = blobs_scene(3, {6, 5, 4});
+  scene.volume.type = VoxelType::float32;
+  auto nan_at = [&](int t) {
+    Volume v = generate_volume(scene.volume, scene.spacing, t);
+    float nan = std::numeric_limits<float>::quiet_NaN();
+    std::memcpy(v.data.data() + 4 * v.index(1, 2, 3), &nan, 4);
+    return std::make_shared<const Volume>(std::move(v));
+  };
+  EXPECT_EQ(testing::error_of([&] { callback_sequence(scene, nan_at).load(1); }),
+            "VolumeSequence: time step 1 from the callback: voxel (1, 2, 3) is NaN; Strata rejects non-finite voxels");
+  auto null = [](int) { return std::shared_ptr<const Volume>(); };
+  EXPECT_EQ(testing::error_of([&] { callback_sequence(scene, null).load(2); }),
+            "VolumeSequence: time step 2 from the callback is null");
+  auto stretched = [&](int t) {
+    Volume v = generate_volume(scene.volume, scene.spacing, t);
+    v.spacing.z *= 2.0;
+    return std::make_shared<const Volume>(std::move(v));
+  };
+  std::string spacing = testing::error_of([&] { callback_sequence(scene, stretched).load(0); });
+  EXPECT_EQ(spacing.rfind("VolumeSequence: time step 0 from the callback has spacing [", 0), 0u) << spacing;
+  // The description itself: as borrow_volume checks a shape.
+  Volume bad = generate_volume(scene.volume, scene.spacing, 0);
+  bad.value_range = {1.0, 1.0};
+  EXPECT_NE(testing::error_of([&] { VolumeSequence(bad, 3, null); }).find("VolumeSequence: value range [1, 1]"),
+            std::string::npos);
+  EXPECT_EQ(testing::error_of([&] { VolumeSequence(generate_volume(scene.volume, scene.spacing, 0), 0, null); }),
+            "VolumeSequence: 0 time steps; it needs at least 1");
+}
+
+// load()'s cache holds for a callback as for files: a step asked for by many threads at once is
+// provided once, and a step kept is not provided again.
+TEST(TimeVaryingCallback, EachStepIsProvidedOnceWhileKept) {
+  Scene scene = blobs_scene(8, {6, 5, 4});
+  std::vector<std::atomic<int>> calls(8);
+  VolumeSequence sequence = callback_sequence(scene, [&](int t) {
+    ++calls[std::size_t(t)];
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // long enough for the threads to meet
+    return borrowed_step(scene, t);
+  });
+  std::vector<std::thread> threads;
+  std::vector<const std::byte*> seen(8);
+  for (std::size_t i = 0; i < seen.size(); ++i)
+    threads.emplace_back([&, i] { seen[i] = sequence.load(3)->voxels().data(); });
+  for (std::thread& thread : threads) thread.join();
+  EXPECT_EQ(calls[3], 1);
+  for (const std::byte* p : seen) EXPECT_EQ(p, seen[0]);
+  for (int t : {4, 5, 3, 4}) sequence.load(t);
+  EXPECT_EQ(calls[3] + calls[4] + calls[5], 3);
 }
 
 TEST(StepPattern, FormatsOneIntegerConversion) {

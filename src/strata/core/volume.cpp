@@ -66,7 +66,8 @@ std::uint64_t volume_bytes(glm::ivec3 dims, VoxelType type) {
 }
 
 std::string dims_problem(glm::ivec3 dims, VoxelType type) {
-  const std::string text = "dims " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z);
+  const std::string text =
+      "dims " + std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z);
   const std::uint64_t bytes = volume_bytes(dims, type);
   if (bytes == 0) return text + " must each be in [1, 65536]";
   if (bytes > max_volume_bytes)
@@ -78,7 +79,8 @@ InputError unrenderable_voxel(const std::string& where, glm::ivec3 position, dou
   const std::string voxel = where + ": voxel (" + std::to_string(position.x) + ", " + std::to_string(position.y) +
                             ", " + std::to_string(position.z) + ") is ";
   if (std::isnan(value)) return InputError(voxel + "NaN; Strata rejects non-finite voxels");
-  if (std::isinf(value)) return InputError(voxel + (value > 0 ? "+Inf" : "-Inf") + "; Strata rejects non-finite voxels");
+  if (std::isinf(value))
+    return InputError(voxel + (value > 0 ? "+Inf" : "-Inf") + "; Strata rejects non-finite voxels");
   return InputError(voxel + number_text(value) + ", beyond the float32 range Strata renders");
 }
 

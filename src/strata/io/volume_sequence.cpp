@@ -4,6 +4,7 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "strata/core/number_text.hpp"
 #include "strata/io/volume_file.hpp"
 #include "strata/io/voxel_stream.hpp"
 #include "strata/core/volume_generators.hpp"
@@ -86,6 +87,26 @@ std::string dims_text(glm::ivec3 dims, VoxelType type) {
 
 std::string dims_text(const Volume& v) { return dims_text(v.dims, v.type); }
 
+// What every step of a sequence shares: the volume without voxels, warnings or file.
+Volume shape_of(const Volume& v) { return Volume{v.dims, v.spacing, v.type, v.value_range, {}}; }
+
+// A callback's step checked against the sequence's description, as a file's step is against step 0.
+std::shared_ptr<const Volume> checked_step(std::shared_ptr<const Volume> volume, const Volume& description, int step) {
+  const std::string name = "VolumeSequence: time step " + std::to_string(step) + " from the callback";
+  if (!volume) throw InputError(name + " is null");
+  if (volume->dims != description.dims || volume->type != description.type)
+    throw InputError(name + " is " + dims_text(*volume) + ", but the sequence is " + dims_text(description));
+  if (volume->spacing != description.spacing || volume->value_range != description.value_range)
+    throw InputError(name + " has spacing " + vector_text(volume->spacing) + " and value range " +
+                     vector_text(volume->value_range) + ", but the sequence has " + vector_text(description.spacing) +
+                     " and " + vector_text(description.value_range));
+  if (volume->held_dims() != volume->dims || volume->voxels().size() != volume_bytes(volume->dims, volume->type))
+    throw InputError(name + " holds " + std::to_string(volume->voxels().size()) + " bytes of voxels, not the " +
+                     std::to_string(volume_bytes(volume->dims, volume->type)) + " of all of them");
+  check_voxel_values(*volume, name);
+  return volume;
+}
+
 // The headers of steps 1.. of a file volume, where each step has a file of its own (a "files" pattern
 // or a series); empty where one file holds every step (its one header was read with step 0, and step
 // 0's read checked the whole file's size).
@@ -115,7 +136,7 @@ VolumeSequence::VolumeSequence(const Scene& scene) : scene_(scene) {
   steps_ = steps;
   first_number_ = first;
   std::shared_ptr<const Volume> step0 = load(0);
-  description_ = Volume{step0->dims, step0->spacing, step0->type, step0->value_range, {}};
+  description_ = shape_of(*step0);
   warnings_ = step0->warnings;
   // Float steps without a declared range would each map their own min and max to [0, 1], and the
   // same value would change colour from frame to frame: step 0's range maps them all.
@@ -139,12 +160,20 @@ void VolumeSequence::check_later_steps() const {
 }
 
 VolumeSequence::VolumeSequence(const Volume& volume) : borrowed_(&volume) {
-  description_ = Volume{volume.dims, volume.spacing, volume.type, volume.value_range, {}};
+  description_ = shape_of(volume);
   warnings_ = volume.warnings;
+}
+
+VolumeSequence::VolumeSequence(const Volume& description, int steps, StepSource source)
+    : source_(std::move(source)), steps_(steps), description_(shape_of(description)) {
+  check_volume_shape(description_, "VolumeSequence");
+  if (steps < 1) throw InputError("VolumeSequence: " + std::to_string(steps) + " time steps; it needs at least 1");
+  if (!source_) throw std::invalid_argument("VolumeSequence: no step source");
 }
 
 std::shared_ptr<const Volume> VolumeSequence::load_now(int step) const {
   if (borrowed_ != nullptr) return std::shared_ptr<const Volume>(std::shared_ptr<const Volume>{}, borrowed_);
+  if (source_) return checked_step(source_(step), description_, step);
   Scene scene = *scene_;
   VolumeSource& source = scene.volume;
   if (!source.time_step_given) source.time_step = step;
