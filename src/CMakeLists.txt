@@ -26,7 +26,7 @@ target_compile_definitions(strata_core PRIVATE STRATA_VERSION="${PROJECT_VERSION
 
 strata_library(partition
   SOURCES brick_emptiness.cpp brick_partition.cpp coarse_cost_grid.cpp macro_cells.cpp residency.cpp
-          screen_footprint.cpp transparency.cpp visibility_order.cpp
+          screen_footprint.cpp transparency.cpp value_ranges.cpp visibility_order.cpp
   PUBLIC strata_core)
 
 # strata::compositor: blending in visibility order and the sort-last strategies over a Communicator,

@@ -19,6 +19,7 @@ add_executable(strata_unit_tests
   test_macro_cells.cpp
   test_transparency.cpp
   test_borrowed_volume.cpp
+  test_value_ranges.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

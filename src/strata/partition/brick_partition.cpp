@@ -3,6 +3,7 @@
 #include "strata/partition/coarse_cost_grid.hpp"
 #include "strata/core/ray_cast_setup.hpp"
 #include "strata/partition/transparency.hpp"
+#include "strata/partition/value_ranges.hpp"
 
 #include <algorithm>
 #include <array>
@@ -43,62 +44,38 @@ std::size_t voxel_index(glm::ivec3 dims, int x, int y, int z) {
 int cell_count(int n) { return std::max(n - 1, 1); }
 int upper_corner(int i, int n) { return std::min(i + 1, n - 1); }
 
-// The [min, max] of one z slice over each 2D cell (cx * cy entries). A value that is not finite makes
-// its cells' range everything: the sampler would interpolate it into NaN or infinity, which the
-// transfer function clamps to its first or last point.
-struct CellRange2D {
-  std::vector<double> lo, hi;
-};
-
-CellRange2D slice_cell_ranges(const Volume& volume, int z) {
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  const glm::ivec3 d = volume.dims;
-  const int cx = cell_count(d.x), cy = cell_count(d.y);
-  // First along x, row by row, then along y over those row ranges: 4 corners in 2 + 1 comparisons.
-  std::vector<double> row_lo(std::size_t(cx) * d.y), row_hi(row_lo.size());
-  for (int y = 0; y < d.y; ++y) {
-    double prev = volume.normalized(voxel_index(d, 0, y, z));
-    for (int i = 0; i < cx; ++i) {
-      double next = volume.normalized(voxel_index(d, upper_corner(i, d.x), y, z));
-      double a = std::isfinite(prev) ? prev : -inf, b = std::isfinite(next) ? next : -inf;
-      double c = std::isfinite(prev) ? prev : inf, e = std::isfinite(next) ? next : inf;
-      row_lo[std::size_t(y) * cx + i] = std::min(a, b);
-      row_hi[std::size_t(y) * cx + i] = std::max(c, e);
-      prev = next;
-    }
-  }
-  CellRange2D cells{std::vector<double>(std::size_t(cx) * cy), std::vector<double>(std::size_t(cx) * cy)};
-  for (int j = 0; j < cy; ++j) {
-    const std::size_t r0 = std::size_t(j) * cx, r1 = std::size_t(upper_corner(j, d.y)) * cx;
-    for (int i = 0; i < cx; ++i) {
-      cells.lo[r0 + i] = std::min(row_lo[r0 + i], row_lo[r1 + i]);
-      cells.hi[r0 + i] = std::max(row_hi[r0 + i], row_hi[r1 + i]);
-    }
-  }
-  return cells;
+// The trilinear cells along an axis of n voxels as the voxel spans whose values they interpolate.
+std::vector<VoxelSpan> cell_spans(int n) {
+  std::vector<VoxelSpan> spans;
+  for (int i = 0; i < cell_count(n); ++i) spans.push_back({i, upper_corner(i, n)});
+  return spans;
 }
 
-// 1 for each voxel that some cell touching its box can contribute through, else 0. Each cell slab
-// between voxel slices k and k + 1 is classified once and scattered onto the up to 8 voxels it
-// touches, so only two slices of values are held at a time.
+// 1 for each voxel that some cell touching its box can contribute through, else 0. Each cell is
+// classified once and scattered onto the up to 8 voxels it touches. Cells are scanned a few slabs
+// at a time (a slab lies between voxel slices k and k + 1): slabs share slices, which a chunk scans
+// once, and only a chunk's ranges are held. A value that is not finite makes its cells' range
+// everything (value_ranges): the sampler would interpolate it into NaN or infinity, which the
+// transfer function clamps to its first or last point.
 std::vector<std::uint8_t> counting_voxels(const Volume& volume, const Transparency& transparent) {
+  constexpr int chunk = 8;
   const glm::ivec3 d = volume.dims;
   const int cx = cell_count(d.x), cy = cell_count(d.y), cz = cell_count(d.z);
   std::vector<std::uint8_t> flags(volume.voxel_count(), 0);
-  CellRange2D below = slice_cell_ranges(volume, 0);
-  for (int k = 0; k < cz; ++k) {
-    const int k1 = upper_corner(k, d.z);
-    CellRange2D above = k1 == k ? below : slice_cell_ranges(volume, k1);
-    for (int j = 0; j < cy; ++j) {
-      for (int i = 0; i < cx; ++i) {
-        const std::size_t c = std::size_t(j) * cx + i;
-        if (transparent.transparent(std::min(below.lo[c], above.lo[c]), std::max(below.hi[c], above.hi[c]))) continue;
-        for (int z : {k, k1})
-          for (int y : {j, upper_corner(j, d.y)})
-            for (int x : {i, upper_corner(i, d.x)}) flags[voxel_index(d, x, y, z)] = 1;
-      }
-    }
-    below = std::move(above);
+  std::array<std::vector<VoxelSpan>, 3> spans{cell_spans(d.x), cell_spans(d.y), {}};
+  const std::vector<VoxelSpan> slabs = cell_spans(d.z);
+  for (int k0 = 0; k0 < cz; k0 += chunk) {
+    spans[2].assign(slabs.begin() + k0, slabs.begin() + std::min(k0 + chunk, cz));
+    const BoxValueRanges cells = value_ranges(volume, spans);
+    std::size_t c = 0;
+    for (const VoxelSpan& k : spans[2])
+      for (int j = 0; j < cy; ++j)
+        for (int i = 0; i < cx; ++i, ++c) {
+          if (transparent.transparent(cells.lo[c], cells.hi[c])) continue;
+          for (int z : {k.first, k.last})
+            for (int y : {j, upper_corner(j, d.y)})
+              for (int x : {i, upper_corner(i, d.x)}) flags[voxel_index(d, x, y, z)] = 1;
+        }
   }
   return flags;
 }

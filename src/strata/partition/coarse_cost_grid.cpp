@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 
+#include "strata/partition/value_ranges.hpp"
 
 namespace strata {
 
@@ -64,20 +65,24 @@ CoarseCostGrid coarse_cost_grid(const Volume& volume, int cell_size) {
   if (volume.held_dims() != volume.dims || volume.voxels().size() != volume_bytes(volume.dims, volume.type))
     throw std::invalid_argument("coarse_cost_grid: the volume must hold all its voxels");
   const glm::ivec3 d = volume.dims;
-  CoarseRowAccumulator cells(d, cell_size, 0, coarse_cells(d.z, cell_size));
-  for (int z = 0; z < d.z; ++z)
-    for (int y = 0; y < d.y; ++y)
-      for (int x = 0; x < d.x; ++x) {
-        const double v = volume.normalized(std::size_t(x), std::size_t(y), std::size_t(z));
-        const double lo = std::isfinite(v) ? v : -inf, hi = std::isfinite(v) ? v : inf;
-        cells.at(x, y, z, [&](std::size_t c) { cells.widen(c, lo, hi); });
-      }
   CoarseCostGrid grid;
   grid.volume_dims = d;
   grid.cell_size = cell_size;
   grid.cells = {coarse_cells(d.x, cell_size), coarse_cells(d.y, cell_size), coarse_cells(d.z, cell_size)};
-  grid.lo = std::move(cells.rows().lo);
-  grid.hi = std::move(cells.rows().hi);
+  std::array<std::vector<VoxelSpan>, 3> spans;
+  for (int a = 0; a < 2; ++a)
+    for (int c = 0; c < grid.cells[a]; ++c) {
+      auto [first, last] = coarse_cell_voxels(c, d[a], cell_size);
+      spans[std::size_t(a)].push_back({first, last});
+    }
+  // One row of macro cells at a time: the scan holds that row's slab of voxel rows, not the volume's.
+  for (int row = 0; row < grid.cells.z; ++row) {
+    auto [first, last] = coarse_cell_voxels(row, d.z, cell_size);
+    spans[2] = {{first, last}};
+    const BoxValueRanges cells = value_ranges(volume, spans);
+    grid.lo.insert(grid.lo.end(), cells.lo.begin(), cells.lo.end());
+    grid.hi.insert(grid.hi.end(), cells.hi.begin(), cells.hi.end());
+  }
   return grid;
 }
 

@@ -55,8 +55,9 @@ struct CoarseRows {
 // The rows of `rank` among `ranks`: contiguous z-slabs of about equal size (some empty if ranks > rows).
 std::pair<int, int> coarse_rows_of(int rank, int ranks, int rows);
 
-// Macro-cell ranges over the z-range of cell rows [first_row, last_row), filled voxel by voxel: from a
-// volume in memory (coarse_cost_grid) or from a file read by offset (io/coarse_rows_scan.hpp).
+// Macro-cell ranges over the z-range of cell rows [first_row, last_row), filled voxel by voxel from a
+// file read by offset (io/coarse_rows_scan.hpp), whose fill voxels and checks the scan of a volume in
+// memory (coarse_cost_grid, with value_ranges.hpp) has no use for; the two give the same ranges.
 class CoarseRowAccumulator {
  public:
   CoarseRowAccumulator(glm::ivec3 dims, int cell_size, int first_row, int last_row);
