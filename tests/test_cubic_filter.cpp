@@ -40,7 +40,7 @@ void prefilter_line(std::vector<double>& c) {
 Volume prefiltered(const Volume& samples) {
   glm::ivec3 n = samples.dims;
   std::vector<double> v(samples.voxel_count());
-  const float* in = reinterpret_cast<const float*>(samples.data.data());
+  const float* in = reinterpret_cast<const float*>(samples.voxels().data());
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = in[i];
   glm::ivec3 stride(1, n.x, n.x * n.y);
   for (int axis = 0; axis < 3; ++axis) {

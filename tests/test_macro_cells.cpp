@@ -44,7 +44,7 @@ TEST(MacroCells, RangesCoverEveryVoxelASampleInTheCellReads) {
             for (int x = first.x; x <= last.x; ++x) {
               glm::ivec3 g = region.resident_lo + glm::ivec3(x, y, z);
               uint16_t raw;
-              std::memcpy(&raw, volume.data.data() + 2 * volume.index(g.x, g.y, g.z), 2);
+              std::memcpy(&raw, volume.voxels().data() + 2 * volume.index(g.x, g.y, g.z), 2);
               lo = std::min(lo, volume.value_map()(raw));
               hi = std::max(hi, volume.value_map()(raw));
             }

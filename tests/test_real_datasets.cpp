@@ -60,7 +60,7 @@ std::pair<double, double> min_max(const Volume& v) {
   double lo = INFINITY, hi = -INFINITY;
   for (std::size_t i = 0; i < v.voxel_count(); ++i) {
     T x;
-    std::memcpy(&x, v.data.data() + i * sizeof(T), sizeof(T));
+    std::memcpy(&x, v.voxels().data() + i * sizeof(T), sizeof(T));
     lo = std::min(lo, double(x)), hi = std::max(hi, double(x));
   }
   return {lo, hi};

@@ -73,7 +73,7 @@ template <class T>
 T voxel(const Volume& v, int x, int y, int z) {
   T value;
   std::size_t index = std::size_t(x) + std::size_t(v.dims.x) * (std::size_t(y) + std::size_t(v.dims.y) * std::size_t(z));
-  std::memcpy(&value, v.data.data() + index * sizeof(T), sizeof(T));
+  std::memcpy(&value, v.voxels().data() + index * sizeof(T), sizeof(T));
   return value;
 }
 
