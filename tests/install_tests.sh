@@ -18,8 +18,12 @@ check "version file installed" test -f "$prefix/lib/cmake/Strata/StrataConfigVer
 cp -r "$source/examples" "$work/project"
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
+# The build's own compiler flags (a sanitizer build's libraries need the sanitizer at link time too).
+cache_value() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt"; }
 check "examples configure against the prefix" cmake -S "$work/project" -B "$work/project/build" "${generator[@]}" \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF \
+  -DCMAKE_CXX_COMPILER="$(cache_value CMAKE_CXX_COMPILER)" -DCMAKE_CXX_FLAGS="$(cache_value CMAKE_CXX_FLAGS)" \
+  -DCMAKE_EXE_LINKER_FLAGS="$(cache_value CMAKE_EXE_LINKER_FLAGS)"
 check "examples build" cmake --build "$work/project/build" -j2
 check "the package is the prefix's, not the build tree's" \
   grep -q "Strata_DIR:PATH=$prefix/lib/cmake/Strata" "$work/project/build/CMakeCache.txt"

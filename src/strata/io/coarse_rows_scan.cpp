@@ -18,32 +18,25 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-template <class T>
-T load(const std::byte* data, std::size_t index) {
-  T value;
-  std::memcpy(&value, data + index * sizeof(T), sizeof(T));
-  return value;
-}
-
 // The stored values of a slab, checked and fill-handled as decode_voxels does, into the accumulator.
 template <class T>
 void scan_slab(const VolumeFileInfo& info, const std::vector<std::byte>& bytes, int z0, CoarseRowAccumulator& cells) {
   const glm::ivec3 d = info.dims;
   const std::optional<double>& fill = info.fill_value;
-  // Integer fill voxels become the type's lowest value (v = 0), only for a fill the type can hold.
-  const bool integer_fill = std::is_integral_v<T> && fill && *fill == std::floor(*fill) &&
-                            *fill >= double(std::numeric_limits<T>::lowest()) &&
-                            *fill <= double(std::numeric_limits<T>::max());
+  // The decoder's fill rule (voxel_decode.hpp): integer fill voxels count as the type's lowest value.
+  std::optional<T> integer_fill_value;
+  if constexpr (std::is_integral_v<T>) integer_fill_value = integer_fill<T>(fill);
   const std::size_t count = bytes.size() / sizeof(T);
   for (std::size_t n = 0; n < count; ++n) {
     const int x = int(n % std::size_t(d.x)), y = int(n / std::size_t(d.x) % std::size_t(d.y));
     const int z = z0 + int(n / (std::size_t(d.x) * std::size_t(d.y)));
-    const T value = load<T>(bytes.data(), n);
+    const T value = load_voxel<T>(bytes.data(), n);
     if constexpr (std::is_integral_v<T>) {
-      const double v = integer_fill && value == T(*fill) ? double(std::numeric_limits<T>::lowest()) : double(value);
+      const bool is_fill = integer_fill_value && value == *integer_fill_value;
+      const double v = is_fill ? double(std::numeric_limits<T>::lowest()) : double(value);
       cells.at(x, y, z, [&](std::size_t c) { cells.widen(c, v, v); });
     } else {
-      if (fill && (std::isnan(*fill) ? std::isnan(value) : value == T(*fill))) {
+      if (is_float_fill(value, fill)) {
         cells.at(x, y, z, [&](std::size_t c) { cells.rows().fill[c] = 1; });
         continue;
       }

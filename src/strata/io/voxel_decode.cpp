@@ -28,18 +28,6 @@ struct FloatScan {
   std::size_t fills = 0;
 };
 
-template <class T>
-T load(const std::byte* data, std::size_t index) {
-  T value;
-  std::memcpy(&value, data + index * sizeof(T), sizeof(T));
-  return value;
-}
-
-template <class T>
-bool is_fill(T value, const std::optional<double>& fill) {
-  if (!fill) return false;
-  return std::isnan(*fill) ? std::isnan(value) : value == T(*fill);
-}
 
 // Voxels that fail renderable_voxel (volume.hpp) are refused; a declared fill value is empty space instead.
 template <class T>
@@ -47,8 +35,8 @@ FloatScan scan_floats(const VolumeFileInfo& info, const std::vector<std::byte>& 
   FloatScan scan;
   const std::size_t count = data.size() / sizeof(T);
   for (std::size_t i = 0; i < count; ++i) {
-    T value = load<T>(data.data(), i);
-    if (is_fill(value, info.fill_value)) {
+    T value = load_voxel<T>(data.data(), i);
+    if (is_float_fill(value, info.fill_value)) {
       ++scan.fills;
       continue;
     }
@@ -72,8 +60,8 @@ std::vector<std::byte> to_float32(const VolumeFileInfo& info, std::vector<std::b
   if constexpr (!std::is_same_v<T, float>) converted.resize(count * sizeof(float));
   std::byte* out = std::is_same_v<T, float> ? data.data() : converted.data();
   for (std::size_t i = 0; i < count; ++i) {
-    T value = load<T>(data.data(), i);
-    float f = is_fill(value, info.fill_value) ? empty : float(value);
+    T value = load_voxel<T>(data.data(), i);
+    float f = is_float_fill(value, info.fill_value) ? empty : float(value);
     std::memcpy(out + i * sizeof(float), &f, sizeof(float));
   }
   return std::is_same_v<T, float> ? std::move(data) : std::move(converted);
@@ -81,12 +69,11 @@ std::vector<std::byte> to_float32(const VolumeFileInfo& info, std::vector<std::b
 
 template <class T>
 void fill_integers(const VolumeFileInfo& info, std::vector<std::byte>& data) {
-  if (!info.fill_value || *info.fill_value != std::floor(*info.fill_value)) return;
-  if (*info.fill_value < double(std::numeric_limits<T>::lowest()) || *info.fill_value > double(std::numeric_limits<T>::max()))
-    return;
-  const T fill = T(*info.fill_value), lowest = std::numeric_limits<T>::lowest();
+  const std::optional<T> fill = integer_fill<T>(info.fill_value);
+  if (!fill) return;
+  const T lowest = std::numeric_limits<T>::lowest();
   for (std::size_t i = 0; i < data.size() / sizeof(T); ++i)
-    if (load<T>(data.data(), i) == fill) std::memcpy(data.data() + i * sizeof(T), &lowest, sizeof(T));
+    if (load_voxel<T>(data.data(), i) == *fill) std::memcpy(data.data() + i * sizeof(T), &lowest, sizeof(T));
 }
 
 template <class T>

@@ -1,7 +1,10 @@
 #pragma once
 // From one time step's stored bytes to the voxels a Volume holds: native byte order, float64 as
 // float32, flipped axes put back, fill voxels made empty, and NaN or Inf rejected.
+#include <cmath>
 #include <cstddef>
+#include <cstring>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -22,6 +25,28 @@ Volume decode_voxels(const VolumeFileInfo& info, std::vector<std::byte> bytes, s
 // The host bytes reading and decoding a box of `dims` voxels of `info` holds at its peak: the stored
 // bytes, and the float32 copy of float64 data (the other types are decoded in place).
 std::uint64_t decode_peak_bytes(const VolumeFileInfo& info, glm::ivec3 dims);
+
+// Voxel n of `T`s stored at `data`, read without an alignment assumption.
+template <class T>
+T load_voxel(const std::byte* data, std::size_t n) {
+  T value;
+  std::memcpy(&value, data + n * sizeof(T), sizeof(T));
+  return value;
+}
+// The fill rule of both the decoder and a file's coarse scan (io/coarse_rows_scan.hpp): float voxels
+// equal to the fill value (NaN matching NaN) are fill; an integer type has fill voxels only for a
+// whole fill value it can hold, and they become its lowest value (v = 0).
+template <class T>
+std::optional<T> integer_fill(const std::optional<double>& fill) {
+  if (!fill || *fill != std::floor(*fill) || *fill < double(std::numeric_limits<T>::lowest()) ||
+      *fill > double(std::numeric_limits<T>::max()))
+    return std::nullopt;
+  return T(*fill);
+}
+template <class T>
+bool is_float_fill(T value, const std::optional<double>& fill) {
+  return fill && (std::isnan(*fill) ? std::isnan(value) : value == T(*fill));
+}
 
 // The steps of decode_voxels that a reader of part of a file (region_reader.hpp) repeats on its box.
 void to_native_order(std::vector<std::byte>& data, std::size_t size, ByteOrder order);
