@@ -10,8 +10,8 @@
 //   strata::render_reference             the CPU double-precision reference
 //   load_scene_file, write_exr, ...      scene and image files
 //
-// Errors: strata::InputError (bad input), strata::Cancelled, strata::vk::VulkanError and its
-// DeviceLostError and OutOfDeviceMemoryError. Compositing alone, with no Vulkan: <strata/compositor.hpp>
+// Errors: strata::InputError (bad input), strata::Cancelled, strata::VulkanError and its
+// DeviceLost and OutOfDeviceMemory. Compositing alone, with no Vulkan: <strata/compositor.hpp>
 // and strata::compositor. The MPI Communicator: <strata/mpi.hpp> and strata::mpi.
 #include "strata/compositor.hpp"
 #include "strata/core/camera.hpp"

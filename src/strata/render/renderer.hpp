@@ -15,7 +15,7 @@
 //
 // Throws: InputError for a request the volume or devices cannot do (a step below the smallest the
 // eyes allow, steps out of range, data that does not fit the budget); Cancelled after cancel();
-// vk::VulkanError from Vulkan, with vk::DeviceLostError or vk::OutOfDeviceMemoryError only when no
+// VulkanError from Vulkan, with DeviceLost or OutOfDeviceMemory (vk/vk_check.hpp) only when no
 // device is left (a device that fails mid-frame is dropped and its bricks move to the survivors, so
 // the frame still completes with the same image: Frame::stats.events says so).
 #include <atomic>

@@ -36,4 +36,11 @@ void check(VkResult result, const char* call, std::source_location where = std::
 
 }  // namespace strata::vk
 
+namespace strata {
+// The engine's names for them (api.md): exit code 1 of the command, each.
+using VulkanError = vk::VulkanError;
+using DeviceLost = vk::DeviceLostError;
+using OutOfDeviceMemory = vk::OutOfDeviceMemoryError;
+}  // namespace strata
+
 #define STRATA_VK(call) ::strata::vk::check((call), #call)
