@@ -1,17 +1,28 @@
 #include "strata/render/device_pool.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "strata/core/errors.hpp"
 #include "strata/vk/vk_check.hpp"
 
 namespace strata {
 
-DevicePool::DevicePool(const vk::Instance& instance, int devices, const std::optional<FaultInjection>& fault)
+DevicePool::DevicePool(const vk::Instance& instance, int devices, const std::optional<FaultInjection>& fault,
+                       std::span<vk::Device* const> adopted)
     : fault_(fault) {
+  if (!adopted.empty() && std::size_t(devices) != adopted.size())
+    throw std::invalid_argument(std::to_string(devices) + " devices asked for but " + std::to_string(adopted.size()) +
+                                " adopted devices given");
   for (int i = 0; i < devices; ++i) {
     auto member = std::make_unique<Member>();
-    member->device = std::make_unique<vk::Device>(instance, std::size_t(i));  // round-robin over GPUs
+    if (adopted.empty()) {
+      member->owned = std::make_unique<vk::Device>(instance, std::size_t(i));  // round-robin over GPUs
+      member->device = member->owned.get();
+    } else if ((member->device = adopted[std::size_t(i)]) == nullptr) {
+      throw std::invalid_argument("adopted device " + std::to_string(i) + " is null");
+    }
     if (fault && std::find(fault->devices.begin(), fault->devices.end(), i) != fault->devices.end())
       member->fault = fault->kind;
     member->thread = std::make_unique<WorkerThread>();

@@ -26,8 +26,10 @@ namespace strata {
 
 class DevicePool {
  public:
-  // `devices` logical devices, round-robin over the instance's GPUs. `fault`: indices below `devices`.
-  DevicePool(const vk::Instance& instance, int devices, const std::optional<FaultInjection>& fault);
+  // `devices` logical devices, round-robin over the instance's GPUs; or, when `adopted` is not empty,
+  // those (borrowed, `devices` must be their number). `fault`: indices below `devices`.
+  DevicePool(const vk::Instance& instance, int devices, const std::optional<FaultInjection>& fault,
+             std::span<vk::Device* const> adopted = {});
 
   int size() const { return int(members_.size()); }
   vk::Device& device(int i) const { return *members_.at(std::size_t(i))->device; }
@@ -56,8 +58,9 @@ class DevicePool {
 
  private:
   struct Member {
-    // Destroyed in reverse: the thread is joined, then the lane goes, then the device.
-    std::unique_ptr<vk::Device> device;
+    // Destroyed in reverse: the thread is joined, then the lane goes, then the device (if owned).
+    std::unique_ptr<vk::Device> owned;
+    vk::Device* device = nullptr;  // owned, or one of the caller's
     std::unique_ptr<DeviceLane> lane;
     std::unique_ptr<WorkerThread> thread;
     bool alive = true;

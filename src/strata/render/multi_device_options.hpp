@@ -11,6 +11,10 @@
 #include "strata/core/ray_cast_setup.hpp"
 #include "strata/partition/residency.hpp"
 
+namespace strata::vk {
+class Device;
+}
+
 namespace strata {
 
 enum class FaultKind { device_lost, out_of_memory };
@@ -50,6 +54,10 @@ struct MultiDeviceOptions {
   // the steps a frame uploads, the async prefetch. Called from any of the renderer's threads, one call
   // at a time; it must not call the renderer.
   std::function<void(int done, int total)> on_upload;
+  // The application's devices (vk::Device adopting its VkDevice, device.hpp) to render on instead of
+  // devices Strata creates: when not empty, `devices` must equal their number. Borrowed: each must
+  // outlive the renderer.
+  std::vector<vk::Device*> adopted_devices;
 };
 
 // The bricks a rank renders under `options`: [first, last).

@@ -114,7 +114,7 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
   check_options(options, int(bricks.bricks().size()));
   auto judged = options.partition == Partition::bricks ? rank_bricks(options, options.rank) : std::pair(0, 0);
   layout_ = std::make_unique<BrickLayout>(sequence_, transfer_function, std::move(bricks), options.reach, judged);
-  pool_ = std::make_unique<DevicePool>(instance, options.devices, options.fault);
+  pool_ = std::make_unique<DevicePool>(instance, options.devices, options.fault, options.adopted_devices);
   plan_ = plan_slots(*layout_, sequence_.steps(), options, pool_->device(0).device_local_bytes());
   if (!plan_.note.empty() && sequence_.steps() > 1) notes_.push_back(plan_.note);
   create_lanes(transfer_function, options);

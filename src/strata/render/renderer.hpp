@@ -44,7 +44,11 @@ namespace strata {
 enum class Blend { cpu, gpu };  // where one process blends its partials: host threads, or a compute shader
 
 struct RendererOptions {
-  int devices = 1;  // logical devices on this process
+  int devices = 1;  // logical devices on this process (ignored when adopted_devices is not empty)
+  // Render on the application's devices (vk::Device adopting its VkDevice, vk/device.hpp) instead of
+  // creating `devices` of Strata's own; the device count is then their number. Borrowed: each must
+  // outlive the Renderer.
+  std::vector<vk::Device*> adopted_devices;
   int bricks_per_device = 1;
   Residency residency = Residency::automatic;  // time-varying volumes (residency.hpp)
   int prefetch = 2;

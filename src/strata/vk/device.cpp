@@ -27,6 +27,44 @@ Owned<VkSemaphore> make_timeline(VkDevice device) {
   return Owned<VkSemaphore>(device, handle);
 }
 
+// The queues the application named, checked against its families' flags and counts, and classified
+// as choose_queues would (the kind says whether uploads have a queue, or a family, of their own).
+QueueChoice adopted_queues(std::span<const VkQueueFamilyProperties> families, const DeviceAdoptInfo& adopt) {
+  auto family = [&](uint32_t index, uint32_t queue, const char* role) -> const VkQueueFamilyProperties& {
+    if (index >= families.size())
+      throw std::invalid_argument(std::string("adopted Vulkan device: the ") + role + " queue family " +
+                                  std::to_string(index) + " does not exist (the GPU has " +
+                                  std::to_string(families.size()) + ")");
+    if (queue >= families[index].queueCount)
+      throw std::invalid_argument(std::string("adopted Vulkan device: the ") + role + " queue index " +
+                                  std::to_string(queue) + " is past family " + std::to_string(index) + "'s " +
+                                  std::to_string(families[index].queueCount) + " queues");
+    return families[index];
+  };
+  const VkQueueFamilyProperties& compute = family(adopt.compute_family, adopt.compute_index, "compute");
+  if (!(compute.queueFlags & VK_QUEUE_COMPUTE_BIT))
+    throw std::invalid_argument("adopted Vulkan device: queue family " + std::to_string(adopt.compute_family) +
+                                " has no compute (" + queue_flags_to_string(compute.queueFlags) + ")");
+  QueueChoice choice;
+  choice.compute_family = adopt.compute_family;
+  choice.transfer_family = adopt.transfer_family.value_or(adopt.compute_family);
+  choice.transfer_index = adopt.transfer_family ? adopt.transfer_index : adopt.compute_index;
+  if (!adopt.transfer_family) return choice;  // kind: compute_queue
+  const VkQueueFamilyProperties& transfer = family(choice.transfer_family, choice.transfer_index, "transfer");
+  const VkExtent3D g = transfer.minImageTransferGranularity;
+  if (g.width != 1 || g.height != 1 || g.depth != 1)
+    throw std::invalid_argument("adopted Vulkan device: queue family " + std::to_string(choice.transfer_family) +
+                                " copies images only in blocks of " + std::to_string(g.width) + "x" +
+                                std::to_string(g.height) + "x" + std::to_string(g.depth) +
+                                " texels; uploads need (1, 1, 1)");
+  if (choice.separate_family())
+    choice.kind = transfer.queueFlags & (VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT) ? TransferQueueKind::other_family
+                                                                                     : TransferQueueKind::copy_engine;
+  else if (choice.transfer_index != adopt.compute_index)
+    choice.kind = TransferQueueKind::second_compute_queue;
+  return choice;
+}
+
 }  // namespace
 
 CommandBuffer::CommandBuffer(VkDevice device, VkCommandPool pool) : device_(device), pool_(pool) {
@@ -102,7 +140,32 @@ Device::Device(const Instance& instance, std::size_t physical_device_index, std:
   STRATA_VK(vkCreateDevice(physical_, &create, nullptr, &device_));
   vkGetDeviceQueue(device_, queues_.compute_family, 0, &compute_queue_);
   vkGetDeviceQueue(device_, queues_.transfer_family, queues_.transfer_index, &transfer_queue_);
+  create_own_objects();
+}
 
+Device::Device(const Instance& instance, const DeviceAdoptInfo& adopt)
+    : physical_(adopt.physical), device_(adopt.device), adopted_(true) {
+  if (physical_ == VK_NULL_HANDLE || device_ == VK_NULL_HANDLE)
+    throw std::invalid_argument("adopted Vulkan device: the physical device or device handle is null");
+  const auto& devices = instance.physical_devices();
+  auto info = std::find_if(devices.begin(), devices.end(), [&](const auto& d) { return d.handle == physical_; });
+  if (info == devices.end())
+    throw std::invalid_argument("adopted Vulkan device: its physical device is not one of the instance's");
+  name_ = info->name;
+  vkGetPhysicalDeviceProperties(physical_, &properties_);
+  vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
+  if (properties_.apiVersion < VK_API_VERSION_1_3)
+    throw std::invalid_argument("adopted Vulkan device: " + name_ + " supports Vulkan " + info->api_version +
+                                "; Strata needs 1.3");
+  queues_ = adopted_queues(info->queue_families, adopt);
+  if (adopt.compute_queue_mutex) compute_mutex_ = adopt.compute_queue_mutex;
+  if (adopt.transfer_queue_mutex) transfer_mutex_ = adopt.transfer_queue_mutex;
+  vkGetDeviceQueue(device_, queues_.compute_family, adopt.compute_index, &compute_queue_);
+  vkGetDeviceQueue(device_, queues_.transfer_family, queues_.transfer_index, &transfer_queue_);
+  create_own_objects();
+}
+
+void Device::create_own_objects() {
   command_pool_ = make_command_pool(device_, queues_.compute_family);
   transfer_pool_ = make_command_pool(device_, queues_.transfer_family);
   for (Timeline& timeline : timelines_) timeline.semaphore = make_timeline(device_);
@@ -110,12 +173,18 @@ Device::Device(const Instance& instance, std::size_t physical_device_index, std:
 
 Device::~Device() {
   // Nothing may be destroyed while the queue still uses it; this is the one device-wide wait and it is
-  // never on the render path.
-  if (device_ != VK_NULL_HANDLE) vkDeviceWaitIdle(device_);
+  // never on the render path. On an adopted device only Strata's own submissions are waited for: a
+  // device-wide wait would need every queue of the application's locked.
+  if (adopted_) {
+    for (QueueRole role : {QueueRole::compute, QueueRole::transfer})
+      wait(SyncPoint{timelines_[int(role)].last_submitted, role});
+  } else if (device_ != VK_NULL_HANDLE) {
+    vkDeviceWaitIdle(device_);
+  }
   for (Timeline& timeline : timelines_) timeline.semaphore.reset();
   transfer_pool_.reset();
   command_pool_.reset();
-  vkDestroyDevice(device_, nullptr);
+  if (!adopted_) vkDestroyDevice(device_, nullptr);
 }
 
 CommandBuffer Device::allocate_command_buffer() const { return CommandBuffer(device_, command_pool_.get()); }

@@ -90,13 +90,23 @@ Instance::Instance(InstanceCreateInfo info)
   enumerate_physical_devices();
 }
 
+Instance::Instance(const InstanceAdoptInfo& adopt)
+    : instance_(adopt.instance), validation_(adopt.debug_messenger), adopted_(true) {
+  if (instance_ == VK_NULL_HANDLE) throw std::invalid_argument("adopted Vulkan instance: the handle is null");
+  if (adopt.api_version < VK_API_VERSION_1_3)
+    throw std::invalid_argument("adopted Vulkan instance: created for Vulkan " + version_string(adopt.api_version) +
+                                "; Strata needs an apiVersion of 1.3 or later");
+  if (validation_) create_messenger();
+  enumerate_physical_devices();
+}
+
 Instance::~Instance() {
   if (messenger_ != VK_NULL_HANDLE) {
     auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
         vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
     destroy(instance_, messenger_, nullptr);
   }
-  vkDestroyInstance(instance_, nullptr);
+  if (!adopted_) vkDestroyInstance(instance_, nullptr);
 }
 
 void Instance::create_messenger() {
