@@ -58,7 +58,7 @@ add_subdirectory(strata/shaders)
 
 strata_library(render
   SOURCES brick_assignment.cpp brick_dispatch.cpp brick_layout.cpp brick_scheduler.cpp brick_storage.cpp
-          brick_texels.cpp device_fit.cpp device_lane.cpp device_pool.cpp gpu_compositor.cpp
+          brick_texels.cpp device_fit.cpp device_lane.cpp device_pool.cpp gpu_compositor.cpp image_delivery.cpp
           multi_device_renderer.cpp occupancy_classifier.cpp pipeline_cache.cpp preflight.cpp ray_caster.cpp
           slot_bindings.cpp step_ring.cpp time_scheduler.cpp transfer_tables.cpp upload_progress.cpp
           worker_thread.cpp

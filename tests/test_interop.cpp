@@ -138,6 +138,7 @@ class AppVulkan {
     if (vkCreateDevice(physical_, &device, nullptr, &device_) != VK_SUCCESS) throw std::runtime_error("vkCreateDevice");
     vkGetDeviceQueue(device_, family_, 0, &queue_);
     VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;  // the readback is recorded again each frame
     pool.queueFamilyIndex = family_;
     if (vkCreateCommandPool(device_, &pool, nullptr, &pool_) != VK_SUCCESS) throw std::runtime_error("pool");
   }
@@ -153,6 +154,136 @@ class AppVulkan {
   std::vector<VkSemaphore> semaphores_;
   std::mutex queue_mutex_;
   std::atomic<int> messages_{0};
+};
+
+// The application's own image (device-local, optimal tiling) and its own readback: a copy into a
+// host-visible buffer, submitted by the application on the queue it shares with Strata.
+class AppImage {
+ public:
+  AppImage(AppVulkan& app, int width, int height) : app_(app), width_(width), height_(height) {
+    VkImageCreateInfo image{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    image.imageType = VK_IMAGE_TYPE_2D;
+    image.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    image.extent = {uint32_t(width), uint32_t(height), 1};
+    image.mipLevels = image.arrayLayers = 1;
+    image.samples = VK_SAMPLE_COUNT_1_BIT;
+    image.tiling = VK_IMAGE_TILING_OPTIMAL;
+    image.usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    check(vkCreateImage(app.device(), &image, nullptr, &image_));
+    VkMemoryRequirements needs;
+    vkGetImageMemoryRequirements(app.device(), image_, &needs);
+    image_memory_ = allocate(needs, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    check(vkBindImageMemory(app.device(), image_, image_memory_, 0));
+
+    VkBufferCreateInfo buffer{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    buffer.size = VkDeviceSize(width) * height * sizeof(glm::vec4);
+    buffer.usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    check(vkCreateBuffer(app.device(), &buffer, nullptr, &buffer_));
+    vkGetBufferMemoryRequirements(app.device(), buffer_, &needs);
+    buffer_memory_ = allocate(needs, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    check(vkBindBufferMemory(app.device(), buffer_, buffer_memory_, 0));
+    check(vkMapMemory(app.device(), buffer_memory_, 0, VK_WHOLE_SIZE, 0, &mapped_));
+
+    VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    allocate.commandPool = app.pool();
+    allocate.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    allocate.commandBufferCount = 1;
+    check(vkAllocateCommandBuffers(app.device(), &allocate, &commands_));
+  }
+  ~AppImage() {
+    vkDeviceWaitIdle(app_.device());
+    vkFreeCommandBuffers(app_.device(), app_.pool(), 1, &commands_);
+    vkDestroyBuffer(app_.device(), buffer_, nullptr);
+    vkFreeMemory(app_.device(), buffer_memory_, nullptr);
+    vkDestroyImage(app_.device(), image_, nullptr);
+    vkFreeMemory(app_.device(), image_memory_, nullptr);
+  }
+  VkImage get() const { return image_; }
+
+  // Waits on the host for `timeline` to reach `ready` (Strata's signal), then copies the image (in
+  // TRANSFER_SRC_OPTIMAL) to the buffer in a submission that also waits for `ready` and signals
+  // `done`, waits for that and returns the texels. A wait that times out returns an empty image.
+  Image read(VkSemaphore timeline, uint64_t ready, uint64_t done) {
+    if (!wait(timeline, ready)) return Image();
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    check(vkBeginCommandBuffer(commands_, &begin));
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {uint32_t(width_), uint32_t(height_), 1};
+    vkCmdCopyImageToBuffer(commands_, image_, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer_, 1, &region);
+    VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+    to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+    to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+    VkDependencyInfo dependency{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dependency.memoryBarrierCount = 1;
+    dependency.pMemoryBarriers = &to_host;
+    vkCmdPipelineBarrier2(commands_, &dependency);
+    check(vkEndCommandBuffer(commands_));
+    VkSemaphoreSubmitInfo wait_info{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    wait_info.semaphore = timeline;
+    wait_info.value = ready;
+    wait_info.stageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    VkSemaphoreSubmitInfo signal_info = wait_info;
+    signal_info.value = done;
+    signal_info.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkCommandBufferSubmitInfo buffer{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    buffer.commandBuffer = commands_;
+    VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    submit.waitSemaphoreInfoCount = 1;
+    submit.pWaitSemaphoreInfos = &wait_info;
+    submit.commandBufferInfoCount = 1;
+    submit.pCommandBufferInfos = &buffer;
+    submit.signalSemaphoreInfoCount = 1;
+    submit.pSignalSemaphoreInfos = &signal_info;
+    {
+      std::lock_guard lock(app_.queue_mutex());  // the queue is shared with Strata
+      check(vkQueueSubmit2(app_.queue(), 1, &submit, VK_NULL_HANDLE));
+    }
+    if (!wait(timeline, done)) return Image();
+    Image texels(width_, height_);
+    std::memcpy(texels.pixels.data(), mapped_, texels.pixels.size() * sizeof(glm::vec4));
+    return texels;
+  }
+
+ private:
+  static void check(VkResult result) {
+    if (result != VK_SUCCESS) throw std::runtime_error("application Vulkan call failed: " + std::to_string(result));
+  }
+  bool wait(VkSemaphore timeline, uint64_t value) {
+    VkSemaphoreWaitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_WAIT_INFO};
+    wait.semaphoreCount = 1;
+    wait.pSemaphores = &timeline;
+    wait.pValues = &value;
+    const VkResult result = vkWaitSemaphores(app_.device(), &wait, 20'000'000'000ull);  // 20 s
+    EXPECT_EQ(result, VK_SUCCESS) << "the timeline never reached " << value;
+    return result == VK_SUCCESS;
+  }
+  VkDeviceMemory allocate(const VkMemoryRequirements& needs, VkMemoryPropertyFlags flags) {
+    VkPhysicalDeviceMemoryProperties memory;
+    vkGetPhysicalDeviceMemoryProperties(app_.physical(), &memory);
+    uint32_t type = 0;
+    while (type < memory.memoryTypeCount &&
+           !((needs.memoryTypeBits & (1u << type)) && (memory.memoryTypes[type].propertyFlags & flags) == flags))
+      ++type;
+    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    info.allocationSize = needs.size;
+    info.memoryTypeIndex = type;
+    VkDeviceMemory handle = VK_NULL_HANDLE;
+    check(vkAllocateMemory(app_.device(), &info, nullptr, &handle));
+    return handle;
+  }
+
+  AppVulkan& app_;
+  int width_, height_;
+  VkImage image_ = VK_NULL_HANDLE;
+  VkDeviceMemory image_memory_ = VK_NULL_HANDLE;
+  VkBuffer buffer_ = VK_NULL_HANDLE;
+  VkDeviceMemory buffer_memory_ = VK_NULL_HANDLE;
+  void* mapped_ = nullptr;
+  VkCommandBuffer commands_ = VK_NULL_HANDLE;
 };
 
 // The fixture also fails on messages to Strata's own test instance (the reference renders there).
@@ -238,6 +369,90 @@ TEST_F(InteropTest, TwoAdoptedDevicesSplitTheBricksLikeTwoOfStratas) {
     Renderer renderer(instance, volume, scene.transfer_function, options);
     EXPECT_EQ(renderer.devices().partition().bricks().size(), 2u);
     EXPECT_TRUE(bit_identical(renderer.render(view_of(scene)).eyes.at(0), reference));
+  }
+  app.destroy_device();
+  EXPECT_EQ(app.messages(), 0);
+}
+
+ImageTarget target_for(vk::Device& device, const AppImage& image, VkSemaphore timeline, uint64_t signal) {
+  ImageTarget target;
+  target.device = &device;
+  target.image = image.get();
+  target.old_layout = VK_IMAGE_LAYOUT_UNDEFINED;
+  target.final_layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+  target.signal = timeline;
+  target.signal_value = signal;
+  return target;
+}
+
+TEST_F(InteropTest, AFrameInTheApplicationsImageEqualsRender) {
+  const Scene scene = interop_scene();
+  const Volume volume = make_volume(scene);
+  const Image reference = reference_image(scene, volume);
+  AppVulkan app;
+  {
+    VkSemaphore timeline = app.timeline();
+    AppImage image(app, scene.width, scene.height);
+    vk::Instance instance(app.instance_info());
+    vk::Device device(instance, app.device_info());
+    RendererOptions options = options_for(scene);
+    options.adopted_devices = {&device};
+    Renderer renderer(instance, volume, scene.transfer_function, options);
+    const FrameStats stats = renderer.render_into(view_of(scene), target_for(device, image, timeline, 1));
+    EXPECT_GT(stats.samples, 0u);
+    EXPECT_TRUE(bit_identical(image.read(timeline, 1, 2), reference));
+  }
+  app.destroy_device();
+  EXPECT_EQ(app.messages(), 0);
+}
+
+TEST_F(InteropTest, TwoFramesInARowIntoTheSameImage) {
+  const Scene first = interop_scene();
+  Scene second = first;
+  second.camera.eye = {-2.6, 3.9, 2.25};
+  const Volume volume = make_volume(first);
+  const Image first_reference = reference_image(first, volume);
+  const Image second_reference = reference_image(second, volume);
+  ASSERT_FALSE(bit_identical(first_reference, second_reference));
+  AppVulkan app;
+  {
+    VkSemaphore timeline = app.timeline();
+    AppImage image(app, first.width, first.height);
+    vk::Instance instance(app.instance_info());
+    vk::Device device(instance, app.device_info());
+    RendererOptions options = options_for(first);
+    options.adopted_devices = {&device};
+    Renderer renderer(instance, volume, first.transfer_function, options);
+    renderer.render_into(view_of(first), target_for(device, image, timeline, 1));
+    EXPECT_TRUE(bit_identical(image.read(timeline, 1, 2), first_reference));
+    // The second frame keeps what the first left (its layout) and waits for the application's read.
+    ImageTarget again = target_for(device, image, timeline, 3);
+    again.old_layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    again.wait = timeline;
+    again.wait_value = 2;
+    renderer.render_into(view_of(second), again);
+    EXPECT_TRUE(bit_identical(image.read(timeline, 3, 4), second_reference));
+  }
+  app.destroy_device();
+  EXPECT_EQ(app.messages(), 0);
+}
+
+TEST_F(InteropTest, ATargetWithoutASignalIsRefusedBeforeRendering) {
+  const Scene scene = interop_scene();
+  const Volume volume = make_volume(scene);
+  AppVulkan app;
+  {
+    AppImage image(app, scene.width, scene.height);
+    vk::Instance instance(app.instance_info());
+    vk::Device device(instance, app.device_info());
+    RendererOptions options = options_for(scene);
+    options.adopted_devices = {&device};
+    Renderer renderer(instance, volume, scene.transfer_function, options);
+    EXPECT_THROW(renderer.render_into(view_of(scene), target_for(device, image, VK_NULL_HANDLE, 1)),
+                 std::invalid_argument);
+    ImageTarget right_eye = target_for(device, image, app.timeline(), 1);
+    right_eye.eye = 1;  // a mono view has one eye
+    EXPECT_THROW(renderer.render_into(view_of(scene), right_eye), std::invalid_argument);
   }
   app.destroy_device();
   EXPECT_EQ(app.messages(), 0);

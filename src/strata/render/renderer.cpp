@@ -1,5 +1,6 @@
 #include "strata/render/renderer.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "strata/composite/brick_tint.hpp"
@@ -222,6 +223,17 @@ Frame Renderer::render(const View& view) {
 void Renderer::render(const View& view, Frame& frame) {
   MultiDeviceFrame partials = render_partials(view);
   composite(partials, view, frame);
+}
+
+FrameStats Renderer::render_into(const View& view, const ImageTarget& target) {
+  check_target(target, int(eye_views(view).size()));
+  render(view, target_frame_);
+  auto same_device = [&](const auto& delivery) { return &delivery->device() == target.device; };
+  auto delivery = std::find_if(deliveries_.begin(), deliveries_.end(), same_device);
+  if (delivery == deliveries_.end())
+    delivery = deliveries_.insert(deliveries_.end(), std::make_unique<ImageDelivery>(*target.device));
+  (*delivery)->deliver(target_frame_.eyes.at(std::size_t(target.eye)), target);
+  return target_frame_.stats;
 }
 
 void Renderer::render_steps(std::span<const int> steps, const View& view, const FrameCallback& on_frame) {

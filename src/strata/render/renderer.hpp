@@ -7,7 +7,8 @@
 // Owns: the MultiDeviceRenderer (devices, bricks, pipelines, upload threads), a copy of the transfer
 // function, the GPU compositor when options.blend is gpu, and the compositing strategy's buffers.
 // Borrows, for its whole life: the vk::Instance, the Volume or VolumeSequence (and the voxel memory a
-// borrowed volume points to), and options.communicator.
+// borrowed volume points to), options.communicator, options.adopted_devices, and every ImageTarget
+// device it has rendered into (it keeps a staging buffer on each: image_delivery.hpp).
 //
 // Threads: one thread at a time calls everything but cancel(), which any thread may call while a
 // frame renders. render_steps calls on_frame from one thread at a time; with Partition::time that is
@@ -35,6 +36,7 @@
 #include "strata/core/transfer_function.hpp"
 #include "strata/core/volume.hpp"
 #include "strata/io/volume_sequence.hpp"
+#include "strata/render/image_delivery.hpp"
 #include "strata/render/multi_device_renderer.hpp"
 #include "strata/render/views.hpp"
 #include "strata/vk/instance.hpp"
@@ -113,6 +115,15 @@ class Renderer {
   Frame render(const View& view);
   // The same into `frame`, whose images are reused (no new pages for every frame).
   void render(const View& view, Frame& frame);
+  // The frame render(view) gives, its eye target.eye copied into the application's VkImage on
+  // target.device, with the synchronization ImageTarget states (image_delivery.hpp): Strata waits for
+  // target.wait if given and for nothing else of the application's, and signals target.signal with
+  // target.signal_value once the image is written and in target.final_layout. Returns when the copy
+  // is submitted, without waiting for it (a frame waits on the host only for the previous frame's copy
+  // on the same device, whose staging buffer it reuses). Returns the frame's statistics. Throws
+  // std::invalid_argument for a target it cannot use (before rendering), or on a rank without the
+  // image; otherwise as render().
+  FrameStats render_into(const View& view, const ImageTarget& target);
   // Several steps (with Partition::time each by the device that owns it, in parallel); each frame
   // goes to on_frame as soon as it is done.
   using FrameCallback = std::function<void(Frame& frame)>;
@@ -163,6 +174,8 @@ class Renderer {
   struct Blender;  // the GPU compositor, on whichever device holds the final image
   std::unique_ptr<Blender> gpu_;
   std::unique_ptr<StrategySelector> selector_;  // across ranks
+  Frame target_frame_;  // render_into's host frame, reused
+  std::vector<std::unique_ptr<ImageDelivery>> deliveries_;  // one per target device
 };
 
 }  // namespace strata
