@@ -374,6 +374,30 @@ TEST_F(InteropTest, TwoAdoptedDevicesSplitTheBricksLikeTwoOfStratas) {
   EXPECT_EQ(app.messages(), 0);
 }
 
+// The viewer's case: its presenting device first, a device of Strata's own for the rest.
+TEST_F(InteropTest, AGivenDeviceFirstAndStratasOwnForTheRest) {
+  Scene scene = interop_scene();
+  scene.render.ert_transmittance = 0.0;
+  const Volume volume = make_volume(scene);
+  RendererOptions own = options_for(scene);
+  own.devices = 2;
+  Image reference = Renderer(testing::test_instance(), volume, scene.transfer_function, own).render(view_of(scene)).eyes.at(0);
+  AppVulkan app;
+  {
+    vk::Instance instance(app.instance_info());
+    vk::Device device(instance, app.device_info());
+    RendererOptions options = options_for(scene);
+    options.devices = 2;
+    options.adopted_devices = {&device};
+    Renderer renderer(instance, volume, scene.transfer_function, options);
+    EXPECT_EQ(renderer.devices().partition().bricks().size(), 2u);
+    EXPECT_EQ(&renderer.devices().final_image_device(), &device);
+    EXPECT_TRUE(bit_identical(renderer.render(view_of(scene)).eyes.at(0), reference));
+  }
+  app.destroy_device();
+  EXPECT_EQ(app.messages(), 0);
+}
+
 ImageTarget target_for(vk::Device& device, const AppImage& image, VkSemaphore timeline, uint64_t signal) {
   ImageTarget target;
   target.device = &device;

@@ -12,12 +12,12 @@ namespace strata {
 DevicePool::DevicePool(const vk::Instance& instance, int devices, const std::optional<FaultInjection>& fault,
                        std::span<vk::Device* const> adopted)
     : fault_(fault) {
-  if (!adopted.empty() && std::size_t(devices) != adopted.size())
+  if (adopted.size() > std::size_t(devices))
     throw std::invalid_argument(std::to_string(devices) + " devices asked for but " + std::to_string(adopted.size()) +
                                 " adopted devices given");
   for (int i = 0; i < devices; ++i) {
     auto member = std::make_unique<Member>();
-    if (adopted.empty()) {
+    if (std::size_t(i) >= adopted.size()) {
       member->owned = std::make_unique<vk::Device>(instance, std::size_t(i));  // round-robin over GPUs
       member->device = member->owned.get();
     } else if ((member->device = adopted[std::size_t(i)]) == nullptr) {

@@ -26,8 +26,9 @@ namespace strata {
 
 class DevicePool {
  public:
-  // `devices` logical devices, round-robin over the instance's GPUs; or, when `adopted` is not empty,
-  // those (borrowed, `devices` must be their number). `fault`: indices below `devices`.
+  // `devices` logical devices: first those of `adopted` (borrowed; at most `devices` of them), then
+  // devices of the pool's own, round-robin over the instance's GPUs (device i on GPU i). `fault`:
+  // indices below `devices`.
   DevicePool(const vk::Instance& instance, int devices, const std::optional<FaultInjection>& fault,
              std::span<vk::Device* const> adopted = {});
 

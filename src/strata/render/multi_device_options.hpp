@@ -54,9 +54,9 @@ struct MultiDeviceOptions {
   // the steps a frame uploads, the async prefetch. Called from any of the renderer's threads, one call
   // at a time; it must not call the renderer.
   std::function<void(int done, int total)> on_upload;
-  // The application's devices (vk::Device adopting its VkDevice, device.hpp) to render on instead of
-  // devices Strata creates: when not empty, `devices` must equal their number. Borrowed: each must
-  // outlive the renderer.
+  // The caller's devices (an application's adopted VkDevice, or a vk::Device it made, device.hpp),
+  // devices 0 to size - 1 (at most `devices`); Strata creates the rest. Borrowed: each must outlive
+  // the renderer.
   std::vector<vk::Device*> adopted_devices;
 };
 

@@ -114,7 +114,7 @@ Renderer::~Renderer() = default;
 MultiDeviceOptions Renderer::device_options() const {
   MultiDeviceOptions devices{options_.devices, options_.bricks_per_device, options_.fault};
   if (!options_.adopted_devices.empty()) {
-    devices.devices = int(options_.adopted_devices.size());
+    devices.devices = std::max(options_.devices, int(options_.adopted_devices.size()));
     devices.adopted_devices = options_.adopted_devices;
   }
   if (options_.communicator) {

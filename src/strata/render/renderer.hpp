@@ -46,10 +46,11 @@ namespace strata {
 enum class Blend { cpu, gpu };  // where one process blends its partials: host threads, or a compute shader
 
 struct RendererOptions {
-  int devices = 1;  // logical devices on this process (ignored when adopted_devices is not empty)
-  // Render on the application's devices (vk::Device adopting its VkDevice, vk/device.hpp) instead of
-  // creating `devices` of Strata's own; the device count is then their number. Borrowed: each must
-  // outlive the Renderer.
+  int devices = 1;  // logical devices on this process: at least adopted_devices.size()
+  // Render on the caller's devices (a vk::Device adopting an application's VkDevice, vk/device.hpp,
+  // or one the caller made, such as a viewer's presenting device) as devices 0, 1, ...; Strata creates
+  // the rest of `devices` (none when `devices` <= their number). Borrowed: each must outlive the
+  // Renderer.
   std::vector<vk::Device*> adopted_devices;
   int bricks_per_device = 1;
   Residency residency = Residency::automatic;  // time-varying volumes (residency.hpp)
