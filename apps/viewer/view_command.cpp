@@ -78,6 +78,7 @@ void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& 
   viewer::Presenter presenter(device, surface.get(), window.framebuffer_size());
   RendererOptions devices;
   devices.devices = options.devices;
+  devices.adopted_devices = {&device};  // device 0 renders where the frame is presented
   devices.bricks_per_device = options.bricks_per_device;
   devices.fault = fault_from_environment();
   viewer::ViewRenderer renderer(instance, scene, sequence, devices);
