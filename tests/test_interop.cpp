@@ -352,6 +352,27 @@ TEST_F(InteropTest, AFrameOnTheApplicationsDeviceEqualsOneOnStratasOwn) {
   EXPECT_EQ(app.messages(), 0);
 }
 
+// Strata's own messenger on the application's instance counts what Strata's paths report, and is
+// Strata's to destroy (the application's vkDestroyInstance would report it otherwise).
+TEST_F(InteropTest, StratasMessengerOnTheApplicationsInstance) {
+  const Scene scene = interop_scene();
+  const Volume volume = make_volume(scene);
+  AppVulkan app;
+  {
+    vk::InstanceAdoptInfo adopt = app.instance_info();
+    adopt.debug_messenger = true;
+    vk::Instance instance(adopt);
+    EXPECT_TRUE(instance.validation());
+    vk::Device device(instance, app.device_info());
+    RendererOptions options = options_for(scene);
+    options.adopted_devices = {&device};
+    Renderer(instance, volume, scene.transfer_function, options).render(view_of(scene));
+    EXPECT_EQ(instance.validation_messages(), 0);
+  }
+  app.destroy_device();
+  EXPECT_EQ(app.messages(), 0);
+}
+
 TEST_F(InteropTest, TwoAdoptedDevicesSplitTheBricksLikeTwoOfStratas) {
   Scene scene = interop_scene();
   scene.render.ert_transmittance = 0.0;  // N bricks equal one only without termination
