@@ -2,7 +2,11 @@
 
 #include <cstring>
 #include <stdexcept>
+#include <span>
 #include <string>
+#include <vector>
+
+#include "strata/vk/vk_check.hpp"
 
 namespace strata {
 
@@ -18,7 +22,13 @@ void check_target(const ImageTarget& target, int eyes) {
            " eye(s)");
 }
 
-ImageDelivery::~ImageDelivery() { device_.wait(last_copy_); }
+ImageDelivery::~ImageDelivery() {
+  try {
+    device_.wait(last_copy_);
+  } catch (const vk::VulkanError&) {
+    // A lost device runs nothing more: the buffers can go.
+  }
+}
 
 void ImageDelivery::deliver(const Image& eye, const ImageTarget& target) {
   if (eye.pixels.empty()) throw std::invalid_argument("render_into: the frame has no image (not rank 0?)");

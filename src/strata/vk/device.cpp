@@ -176,8 +176,12 @@ Device::~Device() {
   // never on the render path. On an adopted device only Strata's own submissions are waited for: a
   // device-wide wait would need every queue of the application's locked.
   if (adopted_) {
-    for (QueueRole role : {QueueRole::compute, QueueRole::transfer})
-      wait(SyncPoint{timelines_[int(role)].last_submitted, role});
+    try {
+      for (QueueRole role : {QueueRole::compute, QueueRole::transfer})
+        wait(SyncPoint{timelines_[int(role)].last_submitted, role});
+    } catch (const VulkanError&) {
+      // A lost device runs nothing more: there is nothing left to wait for.
+    }
   } else if (device_ != VK_NULL_HANDLE) {
     vkDeviceWaitIdle(device_);
   }
