@@ -1,7 +1,9 @@
 #pragma once
-// The transport between compositing ranks. Sort-last algorithms (direct send now; binary swap or
-// radix-k later) are written against this interface only, so running them across processes means
-// adding an adapter (MPI, sockets), not rewriting them. InProcessHub provides ranks on threads.
+// The transport between compositing ranks. The sort-last strategies (direct send, binary swap,
+// radix-k, tree) and a Renderer across ranks are written against this interface only, so running
+// them across processes means an adapter (strata::mpi's MpiCommunicator; sockets), not a rewrite.
+// InProcessHub provides ranks on threads. A Communicator is used by one thread of its rank at a time;
+// a transport reports its own failures (std::runtime_error from InProcessHub; MPI aborts the job).
 #include <cstddef>
 #include <span>
 #include <vector>

@@ -1,7 +1,9 @@
 #pragma once
 // Front-to-back "over" of partial images, on the host: the compositor's CPU path. Only the pixels
 // inside each partial's rectangle are read. Rows are split over threads; each pixel blends its
-// partials in the given order, so the result does not depend on the thread count.
+// partials in the given order, so the result does not depend on the thread count. Any thread may call
+// it (it owns nothing between calls). It throws nothing of its own: each partial's pixels must fill
+// its rectangle, which the partial files and the strategies' codecs check before a partial gets here.
 #include <span>
 
 #include "strata/core/image.hpp"

@@ -4,7 +4,7 @@
 // its own host thread, into partial images over each brick's screen footprint. Empty bricks are
 // neither uploaded nor dispatched. A device that fails mid-frame (device lost, out of memory) is
 // dropped and its bricks go to the survivors, so the frame still completes with the same image.
-// Compositing the partials is the compositor's job (compositor/).
+// Compositing the partials is the compositor's job (composite/); Renderer (renderer.hpp) does both.
 //
 // Time-varying volumes (VolumeSequence): the partition is built once, from the first step, and every
 // step of every brick is judged empty or not again before it is uploaded. `--partition bricks` splits
