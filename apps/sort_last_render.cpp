@@ -85,12 +85,7 @@ RendererOptions renderer_options(const SortLastOptions& options) {
 }
 
 MultiDeviceOptions multi_device_options(const SortLastOptions& options) {
-  MultiDeviceOptions devices{options.devices, options.bricks_per_device, fault_from_environment()};
-  devices.residency = options.residency;
-  devices.prefetch = options.prefetch;
-  devices.partition = options.partition;
-  devices.device_memory = options.device_memory;
-  return devices;
+  return strata::multi_device_options(renderer_options(options));
 }
 
 RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,

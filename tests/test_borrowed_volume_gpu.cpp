@@ -24,12 +24,7 @@ Image devices(const Scene& scene, const Volume& volume, int count) {
   MultiDeviceOptions options;
   options.devices = count;
   MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
-  MultiDeviceFrame frame =
-      renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
-  std::vector<const PartialImage*> ordered;
-  for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
-    ordered.push_back(&frame.partials[std::size_t(brick)]);
-  return composite_front_to_back(ordered, scene.width, scene.height);
+  return testing::composited(renderer, scene, volume);
 }
 
 TEST_F(BorrowedVolumeGpu, RendersBitIdenticallyToTheSameVoxelsOwned) {

@@ -16,19 +16,11 @@ namespace strata {
 namespace {
 
 using testing::compare;
+using testing::composited;
 
 Image single_device(const Scene& scene, const Volume& volume) {
   RayCaster caster(testing::test_device(), volume, scene.transfer_function);
   return caster.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
-}
-
-Image composited(MultiDeviceRenderer& renderer, const Scene& scene, const Volume& volume) {
-  MultiDeviceFrame frame =
-      renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
-  std::vector<const PartialImage*> ordered;
-  for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
-    ordered.push_back(&frame.partials[std::size_t(brick)]);
-  return composite_front_to_back(ordered, scene.width, scene.height);
 }
 
 // The cameras every partition must get right.

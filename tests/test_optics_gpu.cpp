@@ -49,15 +49,6 @@ double worst_colour_error(const Image& image, glm::dvec3 colour) {
   return seen > int(image.pixels.size()) / 2 ? worst : std::numeric_limits<double>::quiet_NaN();
 }
 
-Image composited(MultiDeviceRenderer& renderer, const Volume& volume, const Scene& scene) {
-  MultiDeviceFrame frame =
-      renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
-  std::vector<const PartialImage*> ordered;
-  for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
-    ordered.push_back(&frame.partials[std::size_t(brick)]);
-  return composite_front_to_back(ordered, scene.width, scene.height);
-}
-
 // Regression: thin fog's alpha was exact to the last bit, but its colour came out up to 1e-3 relative
 // low or high (0.69933 of alpha where the transfer function says 0.7): the radiance was a plain float
 // sum. Now every pipeline keeps the colour of a homogeneous medium to 1e-6 over 1e5 samples.
@@ -90,7 +81,7 @@ TEST_F(OpticsGpu, ThinFogColourIsAsExactAsItsAlphaInEveryPipeline) {
 
   // Four bricks, each a thin partial, blended with "over": the colour survives the compositing too.
   MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {4, 1, {}});
-  EXPECT_LT(worst_colour_error(composited(renderer, volume, scene), kFogColour), 1e-6) << "4 bricks";
+  EXPECT_LT(worst_colour_error(testing::composited(renderer, scene, volume), kFogColour), 1e-6) << "4 bricks";
   // Both eyes of a stereo pair, which share the dispatch.
   StereoPair pair = stereo_pair(scene.camera, scene.width, scene.height, {});
   CameraRays eyes[] = {pair.left, pair.right};
@@ -152,7 +143,7 @@ TEST_F(OpticsGpu, AnySigmaAFloatHoldsSaturatesAsInTheReference) {
     // Three bricks: rays start again in each, and another brick's samples have length 0.
     scene.render.step = 4.0;
     MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {3, 1, {}});
-    Image bricks = composited(renderer, volume, scene);
+    Image bricks = testing::composited(renderer, scene, volume);
     EXPECT_EQ(non_finite_pixels(bricks).count, 0u) << sigma;
     EXPECT_LT(testing::compare(bricks, caster.render(rays, scene.width, scene.height, scene.render)).max_abs, 1e-5);
   }

@@ -45,12 +45,7 @@ TEST_F(RendererTest, AFrameIsTheBricksCompositedInVisibilityOrder) {
   MultiDeviceOptions devices{3, 1, std::nullopt};
   devices.reach = sample_reach(scene.render, volume.spacing);
   MultiDeviceRenderer by_hand(testing::test_instance(), volume, scene.transfer_function, devices);
-  MultiDeviceFrame partials =
-      by_hand.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
-  std::vector<const PartialImage*> ordered;
-  for (int brick : visibility_order(by_hand.partition(), volume, scene.camera))
-    ordered.push_back(&partials.partials[std::size_t(brick)]);
-  EXPECT_TRUE(bit_identical(frame.eyes[0], composite_front_to_back(ordered, scene.width, scene.height)));
+  EXPECT_TRUE(bit_identical(frame.eyes[0], testing::composited(by_hand, scene, volume)));
   EXPECT_GT(frame.stats.samples, 0u);
 }
 

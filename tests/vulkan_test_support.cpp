@@ -1,6 +1,18 @@
 #include "vulkan_test_support.hpp"
 
+#include <strata/composite/composite.hpp>
+#include <strata/partition/visibility_order.hpp>
+
 namespace strata::testing {
+
+Image composited(MultiDeviceRenderer& renderer, const Scene& scene, const Volume& volume) {
+  MultiDeviceFrame frame =
+      renderer.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height, scene.render);
+  std::vector<const PartialImage*> ordered;
+  for (int brick : visibility_order(renderer.partition(), volume, scene.camera))
+    ordered.push_back(&frame.partials[std::size_t(brick)]);
+  return composite_front_to_back(ordered, scene.width, scene.height);
+}
 
 vk::Instance& test_instance() {
   static vk::Instance instance(vk::InstanceCreateInfo{.validation = true});

@@ -6,8 +6,15 @@
 
 #include <strata/vk/device.hpp>
 #include <strata/vk/instance.hpp>
+#include <strata/core/image.hpp>
+#include <strata/core/scene.hpp>
+#include <strata/render/multi_device_renderer.hpp>
 
 namespace strata::testing {
+
+// One frame of the scene's camera on `renderer`, its bricks composited by hand in visibility order:
+// what the multi-device tests compare with one device and with the library's Renderer.
+Image composited(MultiDeviceRenderer& renderer, const Scene& scene, const Volume& volume);
 
 vk::Instance& test_instance();
 vk::Device& test_device();

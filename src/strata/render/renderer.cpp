@@ -111,20 +111,25 @@ Renderer::Renderer(const vk::Instance& instance, std::unique_ptr<VolumeSequence>
 
 Renderer::~Renderer() = default;
 
+MultiDeviceOptions multi_device_options(const RendererOptions& options) {
+  MultiDeviceOptions devices{options.devices, options.bricks_per_device, options.fault};
+  if (!options.adopted_devices.empty()) {
+    devices.devices = std::max(options.devices, int(options.adopted_devices.size()));
+    devices.adopted_devices = options.adopted_devices;
+  }
+  if (options.communicator) {
+    devices.rank = options.communicator->rank();
+    devices.ranks = options.communicator->size();
+  }
+  devices.residency = options.residency;
+  devices.prefetch = options.prefetch;
+  devices.partition = options.partition;
+  devices.device_memory = options.device_memory;
+  return devices;
+}
+
 MultiDeviceOptions Renderer::device_options() const {
-  MultiDeviceOptions devices{options_.devices, options_.bricks_per_device, options_.fault};
-  if (!options_.adopted_devices.empty()) {
-    devices.devices = std::max(options_.devices, int(options_.adopted_devices.size()));
-    devices.adopted_devices = options_.adopted_devices;
-  }
-  if (options_.communicator) {
-    devices.rank = options_.communicator->rank();
-    devices.ranks = options_.communicator->size();
-  }
-  devices.residency = options_.residency;
-  devices.prefetch = options_.prefetch;
-  devices.partition = options_.partition;
-  devices.device_memory = options_.device_memory;
+  MultiDeviceOptions devices = multi_device_options(options_);
   devices.reach = reach_;
   devices.cancel = &cancel_;
   if (options_.progress)

@@ -73,6 +73,10 @@ struct RendererOptions {
   ProgressCallback progress;
 };
 
+// What the devices of a Renderer with `options` are given (preflight checks a scene against these
+// before anything is made); the renderer adds its reach, cancel flag and upload progress.
+MultiDeviceOptions multi_device_options(const RendererOptions& options);
+
 struct FrameStats {
   double render_ms = 0.0;       // until every device has its partials in host memory
   double readback_ms = 0.0;     // of which copies out of mapped memory, summed over bricks
