@@ -11,7 +11,10 @@
 #include "frame_plan.hpp"
 #include "number_flags.hpp"
 #include "output_files.hpp"
+#include <strata/core/number_text.hpp>
 #include <strata/render/preflight.hpp>
+#include <strata/render/tolerance.hpp>
+#include <strata/render/views.hpp>
 #include <strata/reference/reference_renderer.hpp>
 #include "render_report.hpp"
 #include <strata/core/scene.hpp>
@@ -27,7 +30,7 @@ struct RenderOptions {
   std::string scene;
   std::vector<std::string> outputs;
   std::optional<int> width, height;
-  std::optional<double> step, ert_transmittance;
+  std::optional<double> step, ert_transmittance, tolerance;
   std::string frames = "1";  // a count, or "all" time steps
   std::string residency = "auto";
   std::string partition = "bricks";
@@ -56,6 +59,7 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.height) scene.height = *options.height;
   if (options.step) scene.render.step = *options.step;
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
+  if (options.tolerance) scene.render.tolerance = *options.tolerance;
   if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
   if (!options.shading.empty()) scene.render.shading = options.shading == "on";
   if (!options.preintegration.empty()) scene.render.preintegration = options.preintegration == "on";
@@ -79,6 +83,7 @@ SettingNames setting_names(const RenderOptions& options) {
   if (options.height) names.set_by_flag("image.height", "--height");
   if (options.step) names.set_by_flag("render.step", "--step");
   if (options.ert_transmittance) names.set_by_flag("render.ert_transmittance", "--ert-transmittance");
+  if (options.tolerance) names.set_by_flag("render.tolerance", "--tolerance");
   if (options.eye_separation) names.set_by_flag("stereo.eye_separation", "--eye-separation");
   if (options.convergence) names.set_by_flag("stereo.convergence", "--convergence");
   return names;
@@ -149,6 +154,8 @@ ClusterRenderRequest cluster_request(const RenderOptions& options) {
   if (!options.sort_last.partials_dir.empty()) throw InputError("--partials: not supported with --mpi");
   if (options.reference) throw InputError("--reference: not supported with --mpi");
   if (options.error_estimate) throw InputError("--error-estimate: not supported with --mpi");
+  if (options.tolerance)
+    throw InputError("--tolerance: not supported with --mpi yet (its pilot renders the whole volume on one device)");
   if (!options.debug.empty())
     throw InputError("--debug " + options.debug +
                      ": not supported with --mpi (ranks composite their layers among themselves)");
@@ -211,6 +218,39 @@ void check_debug(const RenderOptions& options) {
                      ": not supported with --error-estimate (the estimate needs the plain image)");
 }
 
+// render.tolerance: the settings chosen for the first frame's step take the scene's (time-varying
+// volumes keep them for every step: the transfer function, and so the model, is the same).
+void choose_settings(Scene& scene, const VolumeSequence& sequence, const FramePlan& plan, const vk::Instance& instance,
+                     const RenderOptions& options, RenderReport& report) {
+  if (!(scene.render.tolerance > 0.0)) return;
+  View view = view_of(scene);
+  view.step = plan.steps.front();
+  // Two phases report: the pilot's reference rows, then its candidates.
+  std::optional<Progress> progress;
+  std::string phase;
+  WorkControl control;
+  control.progress = [&](const ProgressEvent& event) {
+    if (event.what != phase) {
+      progress.reset();
+      progress.emplace(phase = event.what, event.total, options.quiet);
+    }
+    progress->update(event.done, "");
+  };
+  try {
+    report.tolerance = choose_for_tolerance(instance, *sequence.load(view.step), scene.transfer_function, view,
+                                            scene.render.tolerance, control);
+  } catch (const InputError& e) {
+    throw InputError(setting_names(options)("render.tolerance") + ": " + e.what());
+  }
+  scene.render = report.tolerance->settings;
+  if (!options.quiet)
+    std::cerr << "strata: tolerance " << number_text(scene.render.tolerance) << ": step "
+              << number_text(scene.render.step) << ", ert " << number_text(scene.render.ert_transmittance)
+              << (scene.render.preintegration ? ", pre-integrated" : "") << " (estimated RMSE "
+              << number_text(report.tolerance->estimated_rmse) << ", " << report.tolerance->tried.size()
+              << " pilot renders in " << int(report.tolerance->choose_ms) << " ms)\n";
+}
+
 int run_render(const RenderOptions& options) {
   if (options.mpi) return run_cluster_render(cluster_request(options));
   check_debug(options);
@@ -249,6 +289,7 @@ int run_render(const RenderOptions& options) {
   FrameSink sink = [&](int, int step, const RenderedViews& frame_views) {
     if (plan.per_frame_outputs) write_images(frame_views, step);
   };
+  if (!options.reference) choose_settings(scene, sequence, plan, *instance, options, report);
   RenderedViews views;
   if (options.reference) {
     views = render_on_reference(scene, sequence, plan, sink, report, options);
@@ -335,6 +376,14 @@ Command add_render_command(CLI::App& app) {
   sub->add_flag("--reference", options->reference, "Render with the CPU double-precision reference (ground truth)");
   sub->add_flag("--error-estimate", options->error_estimate,
                 "Estimate the step-size error for --stats: a centred tile rendered again at half the step")
+      ->excludes("--reference");
+  sub->add_option("--tolerance", options->tolerance,
+                  "Choose the step, termination and pre-integration for an RMSE of at most this against the "
+                  "converged reference, at the least cost (render.tolerance)")
+      ->check(finite_positive())
+      ->excludes("--step")
+      ->excludes("--ert-transmittance")
+      ->excludes("--preintegration")
       ->excludes("--reference");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
   sub->add_flag("--mpi", options->mpi,

@@ -37,6 +37,30 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+namespace {
+
+// The settings --tolerance chose, its estimate, and every pilot candidate (docs/accuracy.md).
+nlohmann::json tolerance_json(const ToleranceChoice& choice) {
+  auto settings = [](const RenderSettings& s) {
+    return nlohmann::json{{"step", s.step}, {"ert_transmittance", s.ert_transmittance},
+                          {"preintegration", s.preintegration}};
+  };
+  nlohmann::json tried = nlohmann::json::array();
+  for (const ToleranceCandidate& c : choice.tried) {
+    nlohmann::json entry = settings(c.settings);
+    entry["rmse"] = c.rmse;
+    entry["samples"] = c.samples;
+    entry["cost"] = c.cost;
+    tried.push_back(entry);
+  }
+  return {{"tolerance", choice.tolerance},         {"chosen", settings(choice.settings)},
+          {"estimated_rmse", choice.estimated_rmse}, {"pilot", {choice.pilot_width, choice.pilot_height}},
+          {"reference", choice.reference},           {"reference_bound", choice.reference_bound},
+          {"choose_ms", choice.choose_ms},           {"tried", tried}};
+}
+
+}  // namespace
+
 std::string stats_json(const RenderReport& report) {
   std::vector<double> frame;
   for (const FrameRecord& f : report.frames) frame.push_back(f.frame_ms());
@@ -86,6 +110,7 @@ std::string stats_json(const RenderReport& report) {
                                {"tile", {tile.x, tile.y, tile.width, tile.height}}, {"rmse", e.estimate.rmse},
                                {"max_abs", e.estimate.max_abs}, {"ms", e.ms}};
   }
+  if (report.tolerance) stats["tolerance"] = tolerance_json(*report.tolerance);
   if (!report.ranks.empty()) {
     stats["composite_strategy"] = report.composite_strategy;
     stats["mpi_ranks"] = report.ranks.size();

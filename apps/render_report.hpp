@@ -12,6 +12,7 @@
 #include <strata/core/image.hpp>
 #include "output_files.hpp"
 #include <strata/core/render_error.hpp>
+#include <strata/render/tolerance.hpp>
 
 namespace strata::app {
 
@@ -58,6 +59,7 @@ struct RenderReport {
   double volume_bytes = 0.0, volume_voxels = 0.0;  // under MPI: one whole time step, for comparison
   double ert_error_bound = 0.0;    // per channel, from early termination (render_error.hpp)
   std::optional<StepErrorRecord> step_error;
+  std::optional<ToleranceChoice> tolerance;  // --tolerance: what was chosen, and the pilot that chose it
   // Time-varying volumes (docs/time-varying.md).
   int time_steps = 1;
   std::string residency;  // cache, stream or async (empty for the reference)

@@ -62,7 +62,7 @@ strata_library(render
           multi_device_renderer.cpp occupancy_classifier.cpp pipeline_cache.cpp preflight.cpp ray_caster.cpp
           slot_bindings.cpp step_ring.cpp time_scheduler.cpp transfer_tables.cpp upload_progress.cpp
           worker_thread.cpp
-          renderer.cpp views.cpp
+          renderer.cpp tolerance.cpp views.cpp
   PUBLIC strata_io strata_reference strata_vk
   PRIVATE strata_shaders)
 

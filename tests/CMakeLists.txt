@@ -48,6 +48,7 @@ add_executable(strata_vulkan_tests
   test_render_control.cpp
   test_borrowed_volume_gpu.cpp
   test_interop.cpp
+  test_tolerance.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

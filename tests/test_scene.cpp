@@ -145,6 +145,28 @@ TEST(SceneParse, BuiltJsonWithSignedIntegers) {
   EXPECT_THROW(parse_scene(j, "built"), InputError);
 }
 
+// render.tolerance chooses the step, the termination and pre-integration: a scene that fixes one of
+// them as well is refused, naming both keys, instead of having it silently ignored.
+TEST(SceneParse, ToleranceAndWhatItChooses) {
+  json j = {{"volume", {{"generator", "constant"}, {"dims", {3, 4, 5}}}}, {"render", {{"tolerance", 1e-3}}}};
+  EXPECT_EQ(parse_scene(j, "built").render.tolerance, 1e-3);
+  for (const char* chosen : {"step", "ert_transmittance", "preintegration"}) {
+    json both = j;
+    both["render"][chosen] = std::string(chosen) == "preintegration" ? json(true) : json(0.5);
+    try {
+      parse_scene(both, "s.json");
+      ADD_FAILURE() << chosen << " with a tolerance was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("render.tolerance"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(std::string("render.") + chosen), std::string::npos) << e.what();
+    }
+  }
+  for (double bad : {0.0, -1e-3, std::numeric_limits<double>::infinity()}) {
+    j["render"]["tolerance"] = bad;
+    EXPECT_THROW(parse_scene(j, "built"), InputError) << bad;
+  }
+}
+
 TEST(SceneFilePaths, RelativeToSceneFolder) {
   const std::string raw = with_volume(R"({"file": "data/v.raw", "dims": [1, 1, 1]})");
   EXPECT_EQ(parse(raw, "/scenes/x/scene.json").volume.file, fs::path("/scenes/x/data/v.raw"));

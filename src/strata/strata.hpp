@@ -30,6 +30,7 @@
 #include "strata/io/volume_sequence.hpp"
 #include "strata/reference/reference_renderer.hpp"
 #include "strata/render/renderer.hpp"
+#include "strata/render/tolerance.hpp"
 #include "strata/render/views.hpp"
 #include "strata/vk/instance.hpp"
 #include "strata/vk/vk_check.hpp"

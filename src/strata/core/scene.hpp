@@ -62,6 +62,9 @@ struct RenderSettings {
   bool preintegration = false;       // pre-integrated transfer function over each segment's value ramp
   Filter filter = Filter::linear;
   Lighting lighting;
+  // render.tolerance: > 0 asks for the cheapest step, termination and pre-integration whose image is
+  // within this RMSE of the converged reference (render/tolerance.hpp chooses them); 0: as given.
+  double tolerance = 0.0;
 };
 
 struct Scene {

@@ -332,8 +332,16 @@ bool parse_switch(const Reader& r, const json& j, const char* key, const std::st
 }
 
 RenderSettings parse_render(const Reader& r, const json& j) {
-  r.allow_keys(j, "render", {"step", "ert_transmittance", "background", "skipping", "preintegration", "filter"});
+  r.allow_keys(j, "render",
+               {"step", "ert_transmittance", "background", "skipping", "preintegration", "filter", "tolerance"});
   RenderSettings render;
+  if (j.contains("tolerance")) {
+    render.tolerance = r.positive(j["tolerance"], "render.tolerance");
+    // The tolerance chooses these itself: a scene that also fixes one would have it silently ignored.
+    for (const char* chosen : {"step", "ert_transmittance", "preintegration"})
+      if (j.contains(chosen))
+        r.fail("render.tolerance", std::string("chooses render.") + chosen + " itself; give one of the two");
+  }
   if (j.contains("step")) render.step = r.positive(j["step"], "render.step");
   if (j.contains("ert_transmittance"))
     render.ert_transmittance = r.in_range(j["ert_transmittance"], "render.ert_transmittance", 0.0, 1.0, true);
