@@ -11,7 +11,10 @@
 #include "number_flags.hpp"
 #include "output_files.hpp"
 #include "render_report.hpp"
+#include <strata/core/errors.hpp>
 #include <strata/render/ray_caster.hpp>
+#include <strata/render/tolerance.hpp>
+#include <strata/render/views.hpp>
 #include <strata/io/scene_file.hpp>
 
 namespace strata::app::sweep {
@@ -32,12 +35,16 @@ std::vector<std::vector<double>> combinations(const std::vector<SweepAxis>& axes
   return all;
 }
 
-// One untimed frame first: the first dispatch of a pipeline pays for lazy set-up on some drivers.
-Measurement measure(RayCaster& caster, const SweepScene& s, const Volume& volume, const CameraRays& rays,
-                    const std::vector<SweepAxis>& axes, const std::vector<double>& values, int frames,
-                    const Image& reference) {
+RenderSettings settings_of(const SweepScene& s, const Volume& volume, const std::vector<SweepAxis>& axes,
+                           const std::vector<double>& values) {
   RenderSettings settings = s.scene.render;
   for (std::size_t a = 0; a < axes.size(); ++a) axes[a].apply(settings, volume, values[a]);
+  return settings;
+}
+
+// One untimed frame first: the first dispatch of a pipeline pays for lazy set-up on some drivers.
+Measurement measure(RayCaster& caster, const SweepScene& s, const CameraRays& rays, const RenderSettings& settings,
+                    const std::vector<double>& values, int frames, const Image& reference) {
   Image image = caster.render(rays, s.scene.width, s.scene.height, settings);
   std::vector<double> ms;
   FrameTimings timings;
@@ -55,7 +62,38 @@ Measurement measure(RayCaster& caster, const SweepScene& s, const Volume& volume
   return m;
 }
 
-SceneResult sweep_scene(vk::Device& device, const SweepScene& s, const SweepOptions& options, int frames) {
+std::vector<double> tolerance_list(const SweepOptions& options) {
+  std::vector<double> given;
+  for (double tolerance : options.tolerances)
+    if (tolerance > 0.0) given.push_back(tolerance);
+  if (!options.tolerances.empty()) return given;
+  return options.quick ? std::vector<double>{1e-2, 1e-3} : std::vector<double>{1e-2, 3e-3, 1e-3};
+}
+
+// The settings render/tolerance.hpp chooses for `tolerance` (its pilot timed apart), measured as the
+// fixed settings are.
+ToleranceMeasurement measure_tolerance(const vk::Instance& instance, RayCaster& caster, const SweepScene& s,
+                                       const Volume& volume, const CameraRays& rays, const RenderSettings& model,
+                                       double tolerance, int frames, const Image& reference) {
+  ToleranceMeasurement t{tolerance};
+  View view = view_of(s.scene);
+  view.stereo = StereoSettings{};
+  view.settings = model;
+  try {
+    ToleranceChoice choice = choose_for_tolerance(instance, volume, s.scene.transfer_function, view, tolerance);
+    t.chosen = true;
+    t.estimated_rmse = choice.estimated_rmse;
+    t.choose_ms = choice.choose_ms;
+    t.preintegration = choice.settings.preintegration;
+    t.measurement = measure(caster, s, rays, choice.settings, {}, frames, reference);
+  } catch (const InputError& e) {
+    t.why = e.what();
+  }
+  return t;
+}
+
+SceneResult sweep_scene(const vk::Instance& instance, vk::Device& device, const SweepScene& s,
+                        const SweepOptions& options, int frames) {
   Volume volume = make_volume(s.scene);
   SceneResult result{s.name, s.file.string(), s.scene.width, s.scene.height,
                      std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z})};
@@ -82,10 +120,17 @@ SceneResult sweep_scene(vk::Device& device, const SweepScene& s, const SweepOpti
   Progress progress("  settings", int(settings.size()), options.quiet);
   for (std::size_t i = 0; i < settings.size(); ++i) {
     const Image& reference = reference_for(settings[i]);
-    result.measurements.push_back(measure(caster, s, volume, rays, axes, settings[i], frames, reference));
+    result.measurements.push_back(
+        measure(caster, s, rays, settings_of(s, volume, axes, settings[i]), settings[i], frames, reference));
     const Measurement& m = result.measurements.back();
     progress.update(int(i + 1), std::to_string(int(m.frame_ms)) + " ms, rmse " + std::to_string(m.linear.rmse));
   }
+  // The tolerance series renders the model of the first combination (the axes that change the model at
+  // their first values), against its reference.
+  RenderSettings model = settings_of(s, volume, axes, settings.front());
+  for (double tolerance : tolerance_list(options))
+    result.tolerance_series.push_back(
+        measure_tolerance(instance, caster, s, volume, rays, model, tolerance, frames, reference_for(settings.front())));
   return result;
 }
 
@@ -101,7 +146,7 @@ int run_sweep(SweepOptions options) {
   vk::Instance instance;
   vk::Device device(instance, 0);
   results.device = device.name();
-  for (const SweepScene& s : scenes) results.scenes.push_back(sweep_scene(device, s, options, frames));
+  for (const SweepScene& s : scenes) results.scenes.push_back(sweep_scene(instance, device, s, options, frames));
   OutputSet outputs;
   outputs.write(options.out / files[0], [&](const std::filesystem::path& f) { write_results_csv(results, f); });
   outputs.write(options.out / files[1], [&](const std::filesystem::path& f) { write_results_json(results, f); });
@@ -179,6 +224,11 @@ Command add_bench_sweep(CLI::App& bench) {
     sub->add_option(flag, *values, std::string(what) + " values, comma-separated 0 and 1 (default: see docs/accuracy.md)")
         ->delimiter(',')
         ->check(CLI::IsMember({0.0, 1.0}));
+  sub->add_option("--tolerances", options->tolerances,
+                  "The tolerance series: RMSE budgets, comma-separated, each rendered with the settings "
+                  "--tolerance would choose (default 1e-2,3e-3,1e-3; --quick 1e-2,1e-3; 0: none)")
+      ->delimiter(',')
+      ->check(finite_in(0.0, 1.0));
   sub->add_flag("--quiet", options->quiet, "No progress, only notes about skipped scenes and errors");
   return {sub, [options] { return sweep::run_sweep(*options); }};
 }

@@ -26,6 +26,9 @@ struct SweepOptions {
   std::vector<double> ert;    // early-termination transmittances; empty: the default list
   // Accelerations and models, 0 off and 1 on; empty: the defaults of sweep_axes().
   std::vector<double> skipping, shading, preintegration, filter;  // filter: 0 linear, 1 cubic
+  // The `tolerance` series: each rendered with what render/tolerance.hpp chooses for it; empty: the
+  // default list; {0}: none.
+  std::vector<double> tolerances;
   bool quiet = false;
 };
 
@@ -58,6 +61,18 @@ struct Measurement {
   ErrorStats linear, srgb8;
 };
 
+// One point of the `tolerance` series: the settings chosen for `tolerance`, measured like the fixed
+// ones. `chosen` is false when no candidate met it (`why` says what was reached).
+struct ToleranceMeasurement {
+  double tolerance = 0.0;
+  bool chosen = false;
+  std::string why;
+  double estimated_rmse = 0.0;
+  double choose_ms = 0.0;  // the pilot, outside the frame time
+  bool preintegration = false;
+  Measurement measurement;
+};
+
 struct SceneResult {
   std::string name;
   std::string file;
@@ -66,6 +81,7 @@ struct SceneResult {
   double reference_step = 0.0;
   double reference_ms = 0.0;  // 0 when it came from the cache
   std::vector<Measurement> measurements;
+  std::vector<ToleranceMeasurement> tolerance_series;
 };
 
 struct SweepResults {

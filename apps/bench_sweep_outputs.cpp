@@ -27,7 +27,9 @@ nlohmann::json measurement_json(const SweepResults& results, const Measurement& 
   nlohmann::json j = {{"step", m.step}, {"ert_transmittance", m.ert}, {"frame_ms", m.frame_ms},
                       {"frame_ms_min", m.frame_ms_min}, {"frame_ms_max", m.frame_ms_max}, {"samples", m.samples},
                       {"linear", error_json(m.linear)}, {"srgb8", error_json(m.srgb8)}};
-  for (std::size_t a = 0; a < results.axes.size(); ++a) j["axes"][results.axes[a]] = m.axis_values[a];
+  // A tolerance point has no axis values: the pilot chose its settings.
+  for (std::size_t a = 0; a < results.axes.size() && a < m.axis_values.size(); ++a)
+    j["axes"][results.axes[a]] = m.axis_values[a];
   return j;
 }
 
@@ -94,6 +96,19 @@ void write_results_json(const SweepResults& results, const std::filesystem::path
                             {"voxel", s.voxel}, {"reference_step", s.reference_step},
                             {"reference_ms", s.reference_ms}, {"pareto_front", pareto_front(s.measurements)}};
     for (const Measurement& m : s.measurements) scene["results"].push_back(measurement_json(results, m));
+    scene["tolerance_series"] = nlohmann::json::array();
+    for (const ToleranceMeasurement& t : s.tolerance_series) {
+      nlohmann::json point = {{"tolerance", t.tolerance}, {"chosen", t.chosen}};
+      if (t.chosen) {
+        point["estimated_rmse"] = t.estimated_rmse;
+        point["choose_ms"] = t.choose_ms;
+        point["preintegration"] = t.preintegration;
+        point["result"] = measurement_json(results, t.measurement);
+      } else {
+        point["why"] = t.why;
+      }
+      scene["tolerance_series"].push_back(point);
+    }
     j["scenes"].push_back(scene);
   }
   for (const auto& [name, why] : results.skipped) j["skipped"].push_back({{"scene", name}, {"reason", why}});
@@ -111,6 +126,17 @@ void write_summary(const SweepResults& results, const std::filesystem::path& pat
       const Measurement* best = fastest_within(s, limit);
       out << "- fastest at RMSE <= " << limit << ": " << (best ? setting_text(results, s, *best) : "none of the settings")
           << "\n";
+    }
+    for (const ToleranceMeasurement& t : s.tolerance_series) {
+      out << "- `--tolerance " << t.tolerance << "`: ";
+      if (!t.chosen) {
+        out << t.why << "\n";
+        continue;
+      }
+      const Measurement& m = t.measurement;
+      out << "step " << m.step / s.voxel << " voxel, ERT " << m.ert << (t.preintegration ? ", pre-integrated" : "")
+          << ": " << m.frame_ms << " ms, RMSE " << m.linear.rmse << " (estimated " << t.estimated_rmse
+          << "; the pilot took " << t.choose_ms << " ms)\n";
     }
     out << "\n";
   }

@@ -64,8 +64,20 @@ void scene_series(std::ostream& svg, const SceneResult& s, const LogAxis& x, con
   svg << "<polyline fill='none' stroke='" << colour << "' stroke-width='1.5' points='";
   for (std::size_t i : pareto_front(s.measurements))
     svg << x_of(x, s.measurements[i].linear.rmse) << "," << y_of(y, s.measurements[i].frame_ms) << " ";
+  // The tolerance series: squares joined by a dashed line, tightest budget last.
+  svg << "'/>\n<polyline fill='none' stroke='" << colour << "' stroke-dasharray='4 3' points='";
+  for (const ToleranceMeasurement& t : s.tolerance_series)
+    if (t.chosen && std::isfinite(t.measurement.linear.rmse))
+      svg << x_of(x, t.measurement.linear.rmse) << "," << y_of(y, t.measurement.frame_ms) << " ";
+  svg << "'/>\n";
+  for (const ToleranceMeasurement& t : s.tolerance_series)
+    if (t.chosen && std::isfinite(t.measurement.linear.rmse))
+      svg << "<rect x='" << x_of(x, t.measurement.linear.rmse) - 4 << "' y='" << y_of(y, t.measurement.frame_ms) - 4
+          << "' width='8' height='8' fill='white' stroke='" << colour << "' stroke-width='2'><title>" << s.name
+          << ": --tolerance " << t.tolerance << ", " << t.measurement.frame_ms << " ms, RMSE "
+          << t.measurement.linear.rmse << "</title></rect>\n";
   double ly = kTop + 10 + 20 * index;
-  svg << "'/>\n<circle cx='" << kWidth - kRight + 20 << "' cy='" << ly << "' r='4' fill='" << colour << "'/>"
+  svg << "<circle cx='" << kWidth - kRight + 20 << "' cy='" << ly << "' r='4' fill='" << colour << "'/>"
       << "<text x='" << kWidth - kRight + 30 << "' y='" << ly + 4 << "'>" << s.name << "</text>\n";
 }
 
@@ -75,6 +87,9 @@ void write_plot_svg(const SweepResults& results, const std::filesystem::path& pa
   std::vector<double> errors, times;
   for (const SceneResult& s : results.scenes)
     for (const Measurement& m : s.measurements) errors.push_back(m.linear.rmse), times.push_back(m.frame_ms);
+  for (const SceneResult& s : results.scenes)
+    for (const ToleranceMeasurement& t : s.tolerance_series)
+      if (t.chosen) errors.push_back(t.measurement.linear.rmse), times.push_back(t.measurement.frame_ms);
   LogAxis x, y;
   if (!errors.empty()) x.fit(errors), y.fit(times);
   std::ostringstream svg;
@@ -84,7 +99,8 @@ void write_plot_svg(const SweepResults& results, const std::filesystem::path& pa
   for (std::size_t i = 0; i < results.scenes.size(); ++i)
     scene_series(svg, results.scenes[i], x, y, kColours[i % std::size(kColours)], int(i));
   svg << "<text x='" << kWidth - kRight + 12 << "' y='" << kTop + 20 + 20 * results.scenes.size()
-      << "' font-size='10'>line: Pareto front</text>\n</svg>\n";
+      << "' font-size='10'>line: Pareto front</text>\n<text x='" << kWidth - kRight + 12 << "' y='"
+      << kTop + 34 + 20 * results.scenes.size() << "' font-size='10'>squares: --tolerance</text>\n</svg>\n";
   write_file(path, svg.str());
 }
 
