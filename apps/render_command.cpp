@@ -60,6 +60,8 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.step) scene.render.step = *options.step;
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
   if (options.tolerance) scene.render.tolerance = *options.tolerance;
+  // A flag that fixes what a scene's tolerance would choose turns the choice off: flags beat the file.
+  if (options.step || options.ert_transmittance || !options.preintegration.empty()) scene.render.tolerance = 0.0;
   if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
   if (!options.shading.empty()) scene.render.shading = options.shading == "on";
   if (!options.preintegration.empty()) scene.render.preintegration = options.preintegration == "on";

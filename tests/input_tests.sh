@@ -188,6 +188,17 @@ expect_error "bench sampling-loop --ert-transmittance nan is refused" 10 '--ert-
   bench sampling-loop --ert-transmittance nan
 expect_error "bench sweep --steps nan is refused" 10 '--steps: must be a finite number > 0, got nan' \
   bench sweep --steps 1,nan
+expect_error "render --tolerance with --step is refused" 10 '^strata: --step excludes --tolerance' \
+  render --tolerance 1e-3 --step 0.1 "${small[@]}"
+expect_error "render --tolerance 0 is refused" 10 '^strata: --tolerance: must be a finite number > 0, got 0' \
+  render --tolerance 0 "${small[@]}"
+expect_error "an unreachable --tolerance is refused, nothing written" 60 \
+  '^strata: --tolerance: 1e-12 is not reached on this view: the most accurate setting tried \(step .*\) is estimated at RMSE ' \
+  render --tolerance 1e-12 "${small[@]}"
+scene tolerance-and-step "{$sphere, \"render\": {\"tolerance\": 1e-3, \"step\": 0.1}}"
+expect_error "a scene with render.tolerance and render.step is refused" 10 \
+  'tolerance-and-step\.json: render\.tolerance: chooses render\.step itself; give one of the two' \
+  render --scene "$work/tolerance-and-step.json" --quiet --out "$work/out.png"
 expect_error "an unknown command is named" 10 "^strata: 'frobnicate' is not a command of strata; the commands are render, " frobnicate
 expect_error "an unknown bench command is named" 10 "'frobnicate' is not a command of strata bench; the commands are " \
   bench frobnicate

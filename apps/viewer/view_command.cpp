@@ -9,7 +9,10 @@
 #include <strata/io/image_files.hpp>
 #include "number_flags.hpp"
 #include "output_files.hpp"
+#include <strata/core/number_text.hpp>
 #include <strata/render/preflight.hpp>
+#include <strata/render/tolerance.hpp>
+#include <strata/render/views.hpp>
 #include <strata/core/scene.hpp>
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_loop.hpp"
@@ -40,6 +43,7 @@ Scene prepared_scene(const ViewOptions& options) {
   if (options.width) scene.width = *options.width;
   if (options.height) scene.height = *options.height;
   if (options.step) scene.render.step = *options.step;
+  if (options.step) scene.render.tolerance = 0.0;  // the flag fixes what the scene's tolerance would choose
   scene.stereo.mode = parse_stereo_mode(options.stereo);
   if (options.eye_separation) scene.stereo.eye_separation = *options.eye_separation;
   if (options.convergence) scene.stereo.convergence = *options.convergence;
@@ -68,11 +72,30 @@ void report(const viewer::FrameTimer& timer, const viewer::Presenter& presenter,
             << timer.fps_after_first() << " fps after the first frame\n";
 }
 
+// render.tolerance: the settings chosen once, for the scene's own view of its first step; orbiting
+// keeps them (the distance to the volume, and so the error, changes little).
+RenderSettings chosen_settings(const vk::Instance& instance, const Scene& scene, const VolumeSequence& sequence,
+                               const ViewOptions& options) {
+  try {
+    ToleranceChoice choice =
+        choose_for_tolerance(instance, *sequence.load(0), scene.transfer_function, view_of(scene), scene.render.tolerance);
+    if (!options.quiet)
+      std::cerr << "strata: tolerance " << number_text(choice.tolerance) << ": step " << number_text(choice.settings.step)
+                << ", ert " << number_text(choice.settings.ert_transmittance)
+                << (choice.settings.preintegration ? ", pre-integrated" : "") << " (estimated RMSE "
+                << number_text(choice.estimated_rmse) << ")\n";
+    return choice.settings;
+  } catch (const InputError& e) {
+    throw InputError(setting_names(options)("render.tolerance") + ": " + e.what());
+  }
+}
+
 // Everything that lives between the instance and the window: the surface, the presenting device,
 // the renderer and the loop. Returns once the loop is done; the screenshot is written before.
-void view_in(viewer::Window& window, const vk::Instance& instance, const Scene& scene, const ViewOptions& options) {
+void view_in(viewer::Window& window, const vk::Instance& instance, Scene scene, const ViewOptions& options) {
   preflight_scene(scene, setting_names(options), &instance, {options.devices, options.bricks_per_device});
   VolumeSequence sequence(scene);
+  if (scene.render.tolerance > 0.0) scene.render = chosen_settings(instance, scene, sequence, options);
   vk::Surface surface = window.create_surface(instance);
   vk::Device device(instance, 0, {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
   viewer::Presenter presenter(device, surface.get(), window.framebuffer_size());

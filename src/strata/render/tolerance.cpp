@@ -151,7 +151,7 @@ ToleranceChoice choose_for_tolerance(const vk::Instance& instance, const Volume&
                               ? "no setting could be rendered"
                               : "the most accurate setting tried (" + describe(most_accurate->settings) +
                                     ") is estimated at RMSE " + number_text(most_accurate->rmse);
-    throw InputError("tolerance " + number_text(tolerance) + " is not reached on this view: " + reached);
+    throw InputError(number_text(tolerance) + " is not reached on this view: " + reached);
   }
   choice.settings = choice.tried[std::size_t(best)].settings;
   choice.estimated_rmse = choice.tried[std::size_t(best)].rmse + choice.reference_bound;
