@@ -81,6 +81,27 @@ TEST_F(GpuVsReference, VoxelizedSphere) {
   EXPECT_LT(c.converged.rmse, 1.5e-3);      // measured 3.7e-4
 }
 
+// A transfer-function feature narrower than a hundredth of the value range, like the CT head's bone
+// threshold (0.0023 wide in v): the table must resolve it (transfer_table_size), or its kinks are cut
+// off across a texel and the GPU differs from the reference on its own lattice far more than float
+// arithmetic explains. With a 4096-texel table this measured max 4.7e-3, RMSE 1.8e-4; with the
+// 16384 texels transfer_table_size gives it, max 9.0e-4, RMSE 2.1e-5.
+TEST_F(GpuVsReference, NarrowTransferFunctionFeatureOnItsOwnLattice) {
+  Scene scene = testing::marschner_lobb_scene(48, 64);
+  scene.volume.type = VoxelType::uint16;
+  scene.transfer_function = TransferFunction({{0.0, glm::dvec3(0.0), 0.0},
+                                              {0.49389, glm::dvec3(0.0), 0.0},
+                                              {0.49695, glm::dvec3(0.85, 0.58, 0.45), 20.0},
+                                              {0.49924, glm::dvec3(0.6, 0.35, 0.25), 0.0},
+                                              {0.50839, glm::dvec3(0.6, 0.35, 0.25), 0.0},
+                                              {0.51221, glm::dvec3(0.95, 0.85, 0.65), 35.0},
+                                              {1.0, glm::dvec3(1.0), 80.0}});
+  scene.render.step = 0.25 * 2.0 / 48;
+  Comparison c = compare_with_reference(scene);
+  EXPECT_LT(c.same_lattice.max_abs, 2e-3);
+  EXPECT_LT(c.same_lattice.rmse, 5e-5);
+}
+
 TEST_F(GpuVsReference, SixteenBitAndFloatVolumesAreFilteredInFloat) {
   for (VoxelType type : {VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
     Scene scene = testing::marschner_lobb_scene(32, 48);

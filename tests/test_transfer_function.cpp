@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <strata/core/preintegration.hpp>
+#include <strata/core/ray_cast_setup.hpp>
 #include <strata/core/transfer_function.hpp>
 
 namespace strata {
@@ -122,6 +123,24 @@ TEST(TransferFunction, ErrorsAreInvalidArgument) {
 TEST(TransferFunction, NanEvaluatesToFirstPoint) {
   glm::dvec4 value = three_points().evaluate(std::numeric_limits<double>::quiet_NaN());
   for (int i = 0; i < 4; ++i) EXPECT_FALSE(std::isnan(value[i]));
+}
+
+// The GPU table resolves the narrowest control-point interval with kTableTexelsPerInterval texels,
+// from 4096 (smooth transfer functions: unchanged images) to 16384.
+TEST(TransferTableSize, FollowsTheNarrowestInterval) {
+  auto with_interval = [](double width) {
+    return TransferFunction({{0.0, glm::dvec3(0.0), 0.0}, {0.5, glm::dvec3(1.0), 1.0}, {0.5 + width, glm::dvec3(0.0), 0.0},
+                             {1.0, glm::dvec3(0.0), 0.0}});
+  };
+  EXPECT_EQ(transfer_table_size(TransferFunction({{0.0, glm::dvec3(0.0), 0.0}, {1.0, glm::dvec3(1.0), 1.0}})), 4096);
+  EXPECT_EQ(transfer_table_size(with_interval(0.1)), 4096);
+  EXPECT_EQ(transfer_table_size(with_interval(0.005)), 8192);   // 0.005 * 4095 = 20 texels: too few
+  EXPECT_EQ(transfer_table_size(with_interval(0.0023)), 16384);  // the CT head's bone threshold
+  EXPECT_EQ(transfer_table_size(with_interval(1e-9)), 16384);    // a step: the largest table
+  for (double width : {0.1, 0.01, 0.004, 0.002}) {
+    int n = transfer_table_size(with_interval(width));
+    EXPECT_TRUE(n == kMaxTransferTableSize || width * (n - 1) >= kTableTexelsPerInterval) << width;
+  }
 }
 
 }  // namespace

@@ -43,14 +43,15 @@ TEST(Transparency, ATransparentRangeReadsOnlyTexelsOfSigmaZero) {
   for (int f = 0; f < 40; ++f) {
     TransferFunction tf = random_transfer_function(rng);
     const Transparency rule(tf);
-    const std::vector<glm::vec4> table = tf.table(kTransferTableSize);
+    const int n = transfer_table_size(tf);
+    const std::vector<glm::vec4> table = tf.table(n);
     for (int r = 0; r < 200; ++r) {
       double lo = unit(rng), hi = lo + std::pow(10.0, -4.0 * unit(rng)) * unit(rng);
       std::uniform_real_distribution<double> in(lo, hi);
       if (rule.points_transparent(lo, hi)) {
         ++transparent_points;
         for (int s = 0; s < 40; ++s) {
-          auto [i, j] = texels_read(s == 0 ? lo : s == 1 ? hi : in(rng), kTransferTableSize);
+          auto [i, j] = texels_read(s == 0 ? lo : s == 1 ? hi : in(rng), n);
           ASSERT_EQ(table[std::size_t(i)].w, 0.0f) << "range " << lo << " " << hi;
           ASSERT_EQ(table[std::size_t(j)].w, 0.0f) << "range " << lo << " " << hi;
         }

@@ -94,6 +94,15 @@ std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo,
   return {volume.box_lo() + glm::dvec3(lo) * volume.spacing, volume.box_lo() + glm::dvec3(hi) * volume.spacing};
 }
 
+int transfer_table_size(const TransferFunction& transfer_function) {
+  const std::vector<ControlPoint>& points = transfer_function.points();
+  double narrowest = 1.0;
+  for (std::size_t i = 1; i < points.size(); ++i) narrowest = std::min(narrowest, points[i].value - points[i - 1].value);
+  int n = kMinTransferTableSize;
+  while (n < kMaxTransferTableSize && narrowest * double(n - 1) < double(kTableTexelsPerInterval)) n *= 2;
+  return n;
+}
+
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region, const CameraRays& rays,
                                            int width, int height, Rect footprint, const RenderSettings& settings) {
   return make_ray_cast_params(volume, region, std::span(&rays, 1), width, height, std::span(&footprint, 1), settings);
@@ -136,7 +145,7 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   p.texel_from_world = v4(1.0 / (resident_hi - resident_lo));
   p.lattice = glm::vec4(glm::dvec4(settings.step, termination_depth(settings.ert_transmittance), value_map.x,
                                    value_map.y));
-  p.transfer = glm::vec4(float(kTransferTableSize - 1), 0.0f, 0.0f, 0.0f);
+  p.transfer = glm::vec4(0.0f);  // the caller's table: RayCaster sets it (transfer_table_size)
   p.image = glm::ivec4(width, height, int(eyes.size()), footprints[0].height);
   glm::ivec3 resident = region.resident_hi - region.resident_lo;
   glm::ivec3 cells = (resident + STRATA_MACRO_CELL_SIZE - 1) / STRATA_MACRO_CELL_SIZE;

@@ -14,8 +14,20 @@ namespace strata {
 
 // Texels in the GPU transfer-function table, interpolated linearly in the shader. That reproduces
 // the piecewise-linear function exactly where its breakpoints fall on texels, and within
-// slope_change * h / 4 elsewhere (h = 1 / 4095).
-inline constexpr int kTransferTableSize = 4096;
+// slope_change * h / 4 elsewhere (h = 1 / (n - 1)): a kink between texels is cut off across one
+// texel. For a narrow feature (the CT head's bone threshold is 0.0023 wide in v) that cut is most of
+// the error at a fine step: with 4096 texels the GPU differed from the reference on its own lattice
+// by RMSE 8.4e-4, above a 1e-3 budget's share; with 16384, 3.8e-5. So the table resolves the
+// transfer function's narrowest interval with kTableTexelsPerInterval texels: the smallest power of
+// two from kMinTransferTableSize to kMaxTransferTableSize that does. Smooth transfer functions keep
+// 4096 (their images are unchanged); every device of a render takes the same size (the size is a
+// function of the transfer function alone), so N devices still equal one.
+inline constexpr int kMinTransferTableSize = 4096;
+// Vulkan guarantees 1D images of 4096 texels only, but lavapipe and desktop GPUs take 16384;
+// TransferTables checks the device's limit.
+inline constexpr int kMaxTransferTableSize = 16384;
+inline constexpr int kTableTexelsPerInterval = 32;
+int transfer_table_size(const TransferFunction& transfer_function);
 
 // The part of a volume one dispatch works on. Voxel ranges are [lo, hi) in index space.
 struct BrickRegion {

@@ -9,11 +9,12 @@
 namespace strata {
 
 Transparency::Transparency(const TransferFunction& tf)
-    : opaque_points_(std::size_t(kTransferTableSize) + 1, 0),
+    : point_texels_(transfer_table_size(tf)),
+      opaque_points_(std::size_t(point_texels_) + 1, 0),
       opaque_at_(std::size_t(kPreintegrationTableSize) + 1, 0),
       opaque_between_(std::size_t(kPreintegrationTableSize), 0) {
   // The point table exactly as uploaded (RayCaster), so the test is about the texels the shader reads.
-  const std::vector<glm::vec4> table = tf.table(kTransferTableSize);
+  const std::vector<glm::vec4> table = tf.table(point_texels_);
   for (std::size_t i = 0; i < table.size(); ++i) opaque_points_[i + 1] = opaque_points_[i] + (table[i].w != 0.0f);
   const int n = kPreintegrationTableSize;
   auto position = [n](int i) { return double(i) / double(n - 1); };
@@ -49,7 +50,7 @@ bool Transparency::segments_empty(TexelSpan t) const {
 // never transparent.
 bool Transparency::points_transparent(double lo, double hi) const {
   if (std::isnan(lo) || std::isnan(hi)) return false;
-  return points_empty(texels_of_range(std::min(lo, hi), std::max(lo, hi), kTransferTableSize));
+  return points_empty(texels_of_range(std::min(lo, hi), std::max(lo, hi), point_texels_));
 }
 
 bool Transparency::segments_transparent(double lo, double hi) const {
@@ -58,7 +59,7 @@ bool Transparency::segments_transparent(double lo, double hi) const {
 }
 
 bool Transparency::point_value_transparent(float v) const {
-  return points_empty(texels_of_value(v, kTransferTableSize));
+  return points_empty(texels_of_value(v, point_texels_));
 }
 
 bool Transparency::segment_value_transparent(float v) const {

@@ -3,7 +3,7 @@
 // tables of the transfer function. Empty-space skipping (macro_cells), the partition's empty bricks
 // (brick_partition) and each time step's empty bricks (brick_emptiness) all ask it, so skipping is
 // lossless exactly once: values called transparent are values every lookup of which reads only texels
-// of sigma 0, in the point table (kTransferTableSize texels, read by transfer_function_at) and, for a
+// of sigma 0, in the point table (transfer_table_size texels, read by transfer_function_at) and, for a
 // test of both, in the pre-integrated table (kPreintegrationTableSize^2, preintegrated_at).
 //
 // Owns prefix counts of the tables' opaque texels, built once from a TransferFunction; each query is
@@ -46,6 +46,7 @@ class Transparency {
   bool points_empty(TexelSpan t) const;
   bool segments_empty(TexelSpan t) const;
 
+  int point_texels_;  // transfer_table_size: the point table's texels
   // opaque_points_[i]: how many of the point table's texels before i have sigma != 0.
   std::vector<int> opaque_points_;
   // For the pre-integrated table's positions p_i = i / (n - 1): opaque_at_[i] counts the positions

@@ -81,6 +81,7 @@ DispatchJob RayCaster::dispatch_job(const BrickJob& job, std::span<const CameraR
   d.pipeline = pipelines_.pipeline(PipelineCache::variant(!brick.whole(), settings));
   d.set = bindings_.set(job.brick, job.slot);
   d.params = make_ray_cast_params(info, brick.region, eyes, width, height, job.footprints, settings);
+  d.params.transfer.x = float(tables_.point_texels() - 1);
   d.footprints = job.footprints;
   d.uploaded = state.uploaded;
   return d;

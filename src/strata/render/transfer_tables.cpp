@@ -7,10 +7,14 @@
 namespace strata {
 
 TransferTables::TransferTables(vk::Device& device, const TransferFunction& transfer_function)
-    : device_(device), transfer_function_(transfer_function) {
-  const std::vector<glm::vec4> table = transfer_function.table(kTransferTableSize);
+    : device_(device), transfer_function_(transfer_function), point_texels_(transfer_table_size(transfer_function)) {
+  if (uint32_t(point_texels_) > device.limits().maxImageDimension1D)
+    throw VulkanError(VK_ERROR_FEATURE_NOT_PRESENT, "TransferTables: the transfer function's table needs " + std::to_string(point_texels_) +
+                      " texels, more than device " + device.name() + "'s 1D images hold (" +
+                      std::to_string(device.limits().maxImageDimension1D) + ")");
+  const std::vector<glm::vec4> table = transfer_function.table(point_texels_);
   point_table_ = vk::Image(device, {VK_IMAGE_TYPE_1D, VK_FORMAT_R32G32B32A32_SFLOAT,
-                                    {uint32_t(kTransferTableSize), 1, 1},
+                                    {uint32_t(point_texels_), 1, 1},
                                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
   vk::upload_image(device, point_table_, std::as_bytes(std::span(table)));
   upload_preintegrated(std::vector<glm::vec4>(4, glm::vec4(0.0f)), 2);

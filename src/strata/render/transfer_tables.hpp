@@ -16,6 +16,7 @@ class TransferTables {
 
   VkSampler sampler() const { return sampler_.get(); }
   VkImageView point_table() const { return point_table_.view(); }
+  int point_texels() const { return point_texels_; }  // transfer_table_size of the transfer function
   VkImageView preintegrated_table() const { return preintegrated_.view(); }
   // Builds the pre-integrated table once (about 120 ms and 16 MiB, so only casters that render with it
   // pay). Returns true when it was built now: the descriptors naming the stand-in must be written
@@ -27,6 +28,7 @@ class TransferTables {
 
   vk::Device& device_;
   TransferFunction transfer_function_;
+  int point_texels_;
   vk::Image point_table_;
   vk::Image preintegrated_;
   bool preintegration_ready_ = false;
