@@ -59,6 +59,7 @@ Measurement measure(RayCaster& caster, const SweepScene& s, const CameraRays& ra
   m.samples = timings.samples;
   m.linear = linear_error(image, reference);
   m.srgb8 = srgb8_error(image, reference, settings.background);
+  m.opaque_rgb_rmse = opaque_rgb_difference(image, reference).rmse;
   return m;
 }
 

@@ -59,6 +59,7 @@ struct Measurement {
   double frame_ms = 0.0, frame_ms_min = 0.0, frame_ms_max = 0.0;
   uint64_t samples = 0;
   ErrorStats linear, srgb8;
+  double opaque_rgb_rmse = 0.0;  // RGB RMSE over the reference's opaque pixels (image_difference.hpp)
 };
 
 // One point of the `tolerance` series: the settings chosen for `tolerance`, measured like the fixed

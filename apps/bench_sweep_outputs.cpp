@@ -26,7 +26,8 @@ nlohmann::json error_json(const ErrorStats& e) {
 nlohmann::json measurement_json(const SweepResults& results, const Measurement& m) {
   nlohmann::json j = {{"step", m.step}, {"ert_transmittance", m.ert}, {"frame_ms", m.frame_ms},
                       {"frame_ms_min", m.frame_ms_min}, {"frame_ms_max", m.frame_ms_max}, {"samples", m.samples},
-                      {"linear", error_json(m.linear)}, {"srgb8", error_json(m.srgb8)}};
+                      {"linear", error_json(m.linear)}, {"srgb8", error_json(m.srgb8)},
+                      {"opaque_rgb_rmse", m.opaque_rgb_rmse}};
   // A tolerance point has no axis values: the pilot chose its settings.
   for (std::size_t a = 0; a < results.axes.size() && a < m.axis_values.size(); ++a)
     j["axes"][results.axes[a]] = m.axis_values[a];

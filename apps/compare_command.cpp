@@ -63,6 +63,9 @@ int run_compare(const CompareOptions& options) {
                      options.a + " is " + std::to_string(a.width) + "x" + std::to_string(a.height));
   ImageDifference d = image_difference(a, b);
   std::cout << "max_abs " << d.max_abs << " rmse " << d.rmse << " psnr_db " << d.psnr_db() << "\n";
+  MaskedDifference opaque = opaque_rgb_difference(a, b);
+  std::cout << "opaque_rgb_rmse " << opaque.rmse << " over " << opaque.pixels << " pixels (alpha >= " << kOpaqueAlpha
+            << " in " << options.b << ")\n";
   bool non_finite = report_non_finite(a, options.a);
   non_finite = report_non_finite(b, options.b) || non_finite;
   if (non_finite) return kExitFailure;

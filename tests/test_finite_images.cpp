@@ -102,6 +102,23 @@ TEST(ImageDifference, TheTestHelpersFailOnNaN) {
 }
 
 // The step-error estimate of --stats (render_error.hpp) reported 0 for a NaN render.
+// Inside surfaces only: the reference's opaque pixels, RGB only; a NaN in either image is NaN.
+TEST(ImageDifference, OpaqueRgbErrorLeavesOutTranslucentPixelsAndSeesNaN) {
+  Image reference(2, 1), image(2, 1);
+  reference.at(0, 0) = {0.5f, 0.5f, 0.5f, 1.0f};
+  reference.at(1, 0) = {0.1f, 0.1f, 0.1f, 0.5f};  // a silhouette pixel: left out
+  image.at(0, 0) = {0.6f, 0.5f, 0.5f, 0.2f};      // its alpha differs too: not counted
+  image.at(1, 0) = {0.9f, 0.9f, 0.9f, 0.5f};
+  MaskedDifference d = opaque_rgb_difference(image, reference);
+  EXPECT_EQ(d.pixels, 1u);
+  EXPECT_NEAR(d.rmse, 0.1 / std::sqrt(3.0), 1e-7);
+  image.at(0, 0).g = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(opaque_rgb_difference(image, reference).rmse));
+  image.at(0, 0).g = 0.5f;
+  reference.at(1, 0).a = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(std::isnan(opaque_rgb_difference(image, reference).rmse));
+}
+
 TEST(ImageDifference, TheStepErrorEstimateOfANaNRenderIsNaN) {
   Image full = with_pixel(flat(0.5f), 3, 2, glm::vec4(kNaN));
   PartialImage half{0, Rect{0, 0, 6, 4}, flat(0.5f).pixels};

@@ -55,6 +55,21 @@ double ImageDifference::psnr_db() const {
   return rmse > 0.0 ? 20.0 * std::log10(1.0 / rmse) : kInfinity;
 }
 
+MaskedDifference opaque_rgb_difference(const Image& image, const Image& reference, double min_alpha) {
+  if (image.width != reference.width || image.height != reference.height)
+    throw std::invalid_argument("opaque_rgb_difference: images of " + size_text(image) + " and " + size_text(reference));
+  DifferenceSum sum;
+  std::size_t pixels = 0;
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    // A NaN alpha is not >= min_alpha, but it must not pass unseen: it counts as a non-finite value.
+    if (!std::isfinite(reference.pixels[i].a)) sum.add(kNaN);
+    if (!(reference.pixels[i].a >= min_alpha)) continue;
+    ++pixels;
+    for (int c = 0; c < 3; ++c) sum.add(double(image.pixels[i][c]), double(reference.pixels[i][c]));
+  }
+  return {sum.rmse(), pixels};
+}
+
 ImageDifference image_difference(const Image& a, const Image& b) {
   if (a.width != b.width || a.height != b.height || a.pixels.size() != b.pixels.size())
     throw std::invalid_argument("image_difference: images of " + size_text(a) + " and " + size_text(b));

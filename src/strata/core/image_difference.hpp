@@ -46,6 +46,18 @@ struct ImageDifference {
 // Throws std::invalid_argument when the images differ in size.
 ImageDifference image_difference(const Image& a, const Image& b);
 
+// The RGB error inside surfaces: over the pixels `reference` has opaque (alpha >= min_alpha), the
+// colour channels only. The whole-image RMSE is dominated by silhouettes, where a renderer that places
+// the volume's edge half a voxel off (or stops rays early) differs most; this measure leaves them out,
+// so two renderers are compared on both (docs/accuracy.md). RMSE NaN when a value is not finite, 0
+// when no pixel is opaque. Throws std::invalid_argument when the images differ in size.
+struct MaskedDifference {
+  double rmse = 0.0;
+  std::size_t pixels = 0;  // the opaque pixels it is over
+};
+inline constexpr double kOpaqueAlpha = 0.99;
+MaskedDifference opaque_rgb_difference(const Image& image, const Image& reference, double min_alpha = kOpaqueAlpha);
+
 // Where two images differ, for people: per pixel the largest absolute difference over the four channels
 // times `gain`, at most 1, as opaque linear grey (a pixel NaN or Inf in either image is white, the
 // largest difference). Throws std::invalid_argument when the images differ in size or `gain` is not a

@@ -20,9 +20,10 @@ namespace {
 constexpr double kStepsInVoxels[] = {4.0, 3.0, 2.0, 1.5, 1.0, 0.7, 0.5, 0.35, 0.25, 0.18, 0.125};
 constexpr double kTerminations[] = {1e-2, 1e-3, 1e-4};
 
-// What one sample costs relative to a plain trilinear sample, measured on lavapipe (docs/accuracy.md):
-// pre-integration reads a 2D table with four fetches instead of a 1D one with two.
-constexpr double kPreintegratedSampleCost = 1.15;
+// What one sample costs relative to a plain trilinear sample, measured on lavapipe (ml256 at 384^2,
+// 2-voxel step, three interleaved pairs: 1.3x to 1.8x, docs/accuracy.md): pre-integration reads a 2D
+// table with four fetches instead of a 1D one with two, and one more value per segment.
+constexpr double kPreintegratedSampleCost = 1.5;
 
 struct Family {
   double ert;
