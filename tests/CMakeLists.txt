@@ -9,6 +9,7 @@ add_executable(strata_unit_tests
   test_volume.cpp
   test_image_files.cpp
   test_reference.cpp
+  test_exact_reference.cpp
   test_over.cpp
   test_brick_tint.cpp
   test_brick_partition.cpp
