@@ -63,8 +63,10 @@ struct SceneResult {
   std::string file;
   int width = 0, height = 0;
   double voxel = 0.0;  // the smallest spacing: the unit of the step axis
-  double reference_step = 0.0;
+  double reference_step = 0.0;  // the lattice reference's; 0 for the exact one
   double reference_ms = 0.0;  // 0 when it came from the cache
+  std::string reference_kind;  // "exact", "lattice", or both ("exact, lattice") when axes need both
+  double reference_max_bound = 0.0, reference_rms_bound = 0.0;  // the exact reference's stated bound
   std::vector<Measurement> measurements;
 };
 
@@ -88,7 +90,8 @@ struct SweepScene {
 // standard set. A scene whose volume file is missing is left out and listed in `skipped`.
 std::vector<SweepScene> resolve_scenes(const SweepOptions& options,
                                        std::vector<std::pair<std::string, std::string>>& skipped);
-// The converged reference of the scene (reference_renderer's converged_settings), read from
+// The converged reference of the scene: the exact one (exact_reference.hpp) where it supports the
+// settings, else the point-sampled one at reference_renderer's converged_settings; read from
 // out/cache when an earlier run rendered the same scene file at the same size, rendered otherwise.
 Image cached_reference(const SweepScene& scene, const Volume& volume, const std::filesystem::path& out,
                        SceneResult& result);

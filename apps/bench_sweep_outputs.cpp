@@ -92,7 +92,10 @@ void write_results_json(const SweepResults& results, const std::filesystem::path
   for (const SceneResult& s : results.scenes) {
     nlohmann::json scene = {{"name", s.name}, {"file", s.file}, {"width", s.width}, {"height", s.height},
                             {"voxel", s.voxel}, {"reference_step", s.reference_step},
-                            {"reference_ms", s.reference_ms}, {"pareto_front", pareto_front(s.measurements)}};
+                            {"reference_ms", s.reference_ms}, {"reference", s.reference_kind},
+                            {"reference_max_bound", s.reference_max_bound},
+                            {"reference_rms_bound", s.reference_rms_bound},
+                            {"pareto_front", pareto_front(s.measurements)}};
     for (const Measurement& m : s.measurements) scene["results"].push_back(measurement_json(results, m));
     j["scenes"].push_back(scene);
   }
@@ -106,7 +109,11 @@ void write_summary(const SweepResults& results, const std::filesystem::path& pat
       << "Device: " << results.device << "; frame time: median of " << results.frames
       << " frames; error: linear premultiplied RGBA against the converged CPU reference.\n\n";
   for (const SceneResult& s : results.scenes) {
-    out << "## " << s.name << " (" << s.width << "x" << s.height << ")\n\n";
+    out << "## " << s.name << " (" << s.width << "x" << s.height << ")\n\n"
+        << "- reference: " << s.reference_kind;
+    if (s.reference_max_bound > 0.0)
+      out << ", error bound max " << s.reference_max_bound << ", RMS " << s.reference_rms_bound;
+    out << "\n";
     for (double limit : {1e-3, 1e-2}) {
       const Measurement* best = fastest_within(s, limit);
       out << "- fastest at RMSE <= " << limit << ": " << (best ? setting_text(results, s, *best) : "none of the settings")

@@ -1,13 +1,16 @@
-// strata bench sweep: which scenes run, at what size, and their converged references (cached).
+// strata bench sweep: which scenes run, at what size, and their converged references (cached): the
+// exact reference where it models the settings (exact_reference.hpp), else the point-sampled one.
 #include <chrono>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "bench_sweep.hpp"
 #include <strata/io/image_files.hpp>
 #include <strata/io/input_file.hpp>
 #include "output_files.hpp"
+#include <strata/reference/exact_reference.hpp>
 #include <strata/reference/reference_renderer.hpp>
 #include <strata/io/scene_file.hpp>
 
@@ -37,10 +40,11 @@ void resize(Scene& scene, const SweepOptions& options) {
 
 std::string file_text(const fs::path& path) { return read_input_file(path, path.string(), "scene file"); }
 
-// Same scene file and image size: same reference. Changing the reference renderer itself means
-// deleting out/cache (docs/accuracy.md).
-fs::path cache_path(const SweepScene& s, const fs::path& out) {
+// Same scene file, image size and kind of reference: same reference. Changing the reference renderer
+// itself means deleting out/cache (docs/accuracy.md).
+fs::path cache_path(const SweepScene& s, const fs::path& out, const std::string& kind) {
   std::string key = file_text(s.file) + "|" + std::to_string(s.scene.width) + "x" + std::to_string(s.scene.height);
+  key += "|" + kind;
   if (s.scene.render.shading) key += "|shading";
   if (s.scene.render.filter == Filter::cubic) key += "|cubic";
   std::ostringstream name;
@@ -67,19 +71,60 @@ std::vector<SweepScene> resolve_scenes(const SweepOptions& options,
   return scenes;
 }
 
+namespace {
+
+// The result's record of the references its settings used: every kind once, the worst bound.
+void note_reference(SceneResult& result, const std::string& kind, double max_bound, double rms_bound) {
+  if (result.reference_kind.find(kind) == std::string::npos)
+    result.reference_kind += (result.reference_kind.empty() ? "" : ", ") + kind;
+  result.reference_max_bound = std::max(result.reference_max_bound, max_bound);
+  result.reference_rms_bound = std::max(result.reference_rms_bound, rms_bound);
+}
+
+// All 17 digits: a bound read back from the cache is the one that was written.
+std::string round_trip_text(double x) {
+  std::ostringstream text;
+  text << std::setprecision(17) << x;
+  return text.str();
+}
+
+double attribute(const ExrImage& exr, const std::string& name) {
+  auto found = exr.attributes.find(name);
+  return found == exr.attributes.end() ? 0.0 : std::stod(found->second);
+}
+
+}  // namespace
+
 Image cached_reference(const SweepScene& s, const Volume& volume, const fs::path& out, SceneResult& result) {
+  const bool exact = exact_reference_supports(s.scene.render);
+  const std::string kind = exact ? "exact" : "lattice";
   RenderSettings settings = converged_settings(volume, s.scene.render);
-  result.reference_step = settings.step;
-  fs::path cached = cache_path(s, out);
-  if (fs::exists(cached)) return read_exr(cached).image;
+  result.reference_step = exact ? 0.0 : settings.step;
+  fs::path cached = cache_path(s, out, kind);
+  if (fs::exists(cached)) {
+    ExrImage exr = read_exr(cached);
+    note_reference(result, kind, attribute(exr, "strata_reference_max_bound"), attribute(exr, "strata_reference_rms_bound"));
+    return std::move(exr.image);
+  }
   auto start = std::chrono::steady_clock::now();
   CameraRays rays = camera_rays(s.scene.camera, s.scene.width, s.scene.height);
-  Image reference = render_reference(volume, s.scene.transfer_function, rays, s.scene.width, s.scene.height, settings);
+  Image reference;
+  std::map<std::string, std::string> attributes = {{"strata_scene", s.file.string()}, {"strata_reference_kind", kind}};
+  if (exact) {
+    ExactReference result_exact = render_exact_reference(volume, s.scene.transfer_function, rays, s.scene.width,
+                                                         s.scene.height, s.scene.render);
+    reference = std::move(result_exact.image);
+    note_reference(result, kind, result_exact.stats.max_bound, result_exact.stats.rms_bound);
+    attributes["strata_reference_max_bound"] = round_trip_text(result_exact.stats.max_bound);
+    attributes["strata_reference_rms_bound"] = round_trip_text(result_exact.stats.rms_bound);
+  } else {
+    reference = render_reference(volume, s.scene.transfer_function, rays, s.scene.width, s.scene.height, settings);
+    note_reference(result, kind, 0.0, 0.0);
+    attributes["strata_reference_step"] = std::to_string(settings.step);
+  }
   result.reference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   // Renamed into place whole: a cut-off cache file would be read back by every later run.
-  write_output_file(cached, [&](const fs::path& file) {
-    write_exr(reference, file, {{"strata_reference_step", std::to_string(settings.step)}, {"strata_scene", s.file.string()}});
-  });
+  write_output_file(cached, [&](const fs::path& file) { write_exr(reference, file, attributes); });
   return reference;
 }
 

@@ -12,6 +12,7 @@
 #include "number_flags.hpp"
 #include "output_files.hpp"
 #include <strata/render/preflight.hpp>
+#include <strata/reference/exact_reference.hpp>
 #include <strata/reference/reference_renderer.hpp>
 #include "render_report.hpp"
 #include <strata/core/scene.hpp>
@@ -34,6 +35,7 @@ struct RenderOptions {
   std::optional<int> device_memory_mb;
   std::string stats;
   bool reference = false;
+  std::string reference_kind = "auto";  // auto (exact where supported), exact, or lattice
   bool error_estimate = false;
   bool quiet = false;
   SortLastOptions sort_last;
@@ -88,14 +90,46 @@ double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-// The ground truth of each eye (one for mono).
-// Each frame's time step on the reference, in order.
+// Which reference --reference renders: the exact one where it models the scene's settings
+// (exact_reference_supports), else the point-sampled one on its converged lattice. "lattice" keeps
+// that point reference reachable where the exact one would serve too.
+bool use_exact_reference(const RenderOptions& options, const RenderSettings& settings) {
+  if (options.reference_kind == "lattice") return false;
+  bool supported = exact_reference_supports(settings);
+  if (options.reference_kind == "exact" && !supported)
+    throw InputError("--reference-kind exact: not supported with shading or the cubic filter (use lattice)");
+  return supported;
+}
+
+// One eye of one frame on the chosen reference, its time and work into `record`, its bound into
+// `report`.
+Image render_reference_eye(const Volume& volume, const Scene& scene, const CameraRays& rays, bool exact,
+                           FrameRecord& record, RenderReport& report) {
+  if (!exact) {
+    ReferenceStats stats;
+    Image image = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
+                                   converged_settings(volume, scene.render), &stats);
+    record.render_ms += stats.render_ms;
+    record.samples += stats.samples;
+    return image;
+  }
+  ExactReference result = render_exact_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
+                                                 scene.render);
+  record.render_ms += result.stats.render_ms;
+  record.samples += result.stats.pieces;
+  report.reference_max_bound = std::max(report.reference_max_bound, result.stats.max_bound);
+  report.reference_rms_bound = std::max(report.reference_rms_bound, result.stats.rms_bound);
+  return std::move(result.image);
+}
+
+// Each frame's time step on the reference, in order; each eye's ground truth (one for mono).
 RenderedViews render_on_reference(const Scene& scene, const VolumeSequence& sequence, const FramePlan& plan,
                                   const FrameSink& sink, RenderReport& report, const RenderOptions& options) {
-  RenderSettings settings = converged_settings(sequence.description(), scene.render);
+  bool exact = use_exact_reference(options, scene.render);
   report.renderer = "reference";
+  report.reference_kind = exact ? "exact" : "lattice";
   report.device = "CPU, double precision";
-  report.step = settings.step;
+  report.step = exact ? 0.0 : converged_settings(sequence.description(), scene.render).step;
   std::vector<CameraRays> eyes;
   if (scene.stereo.mode == StereoMode::mono) {
     eyes.push_back(camera_rays(scene.camera, scene.width, scene.height));
@@ -111,13 +145,8 @@ RenderedViews render_on_reference(const Scene& scene, const VolumeSequence& sequ
     FrameRecord record;
     record.step = plan.steps[std::size_t(i)];
     std::shared_ptr<const Volume> volume = sequence.load(record.step);
-    for (std::size_t e = 0; e < eyes.size(); ++e) {
-      ReferenceStats stats;
-      views.eyes[e] = render_reference(*volume, scene.transfer_function, eyes[e], scene.width, scene.height,
-                                       settings, &stats);
-      record.render_ms += stats.render_ms;
-      record.samples += stats.samples;
-    }
+    for (std::size_t e = 0; e < eyes.size(); ++e)
+      views.eyes[e] = render_reference_eye(*volume, scene, eyes[e], exact, record, report);
     report.frames.push_back(record);
     sink(i, record.step, views);
     progress.update(i + 1, std::to_string(int(record.render_ms)) + " ms");
@@ -173,7 +202,8 @@ void report_error_bounds(const Scene& scene, const Volume& volume, const vk::Ins
                          const RenderedViews& views, const RenderOptions& options, RenderReport& report) {
   double ert = options.reference ? converged_settings(volume, scene.render).ert_transmittance
                                  : scene.render.ert_transmittance;
-  report.ert_error_bound = ert_error_bound(scene.transfer_function, ert, report.bricks);
+  // The exact reference's own bound already holds what its termination leaves out.
+  report.ert_error_bound = report.reference_kind == "exact" ? 0.0 : ert_error_bound(scene.transfer_function, ert, report.bricks);
   if (!options.error_estimate) return;
   if (instance == nullptr) throw InputError("--error-estimate: not supported with --reference (it is converged)");
   CameraRays rays = scene.stereo.mode == StereoMode::mono
@@ -333,6 +363,10 @@ Command add_render_command(CLI::App& app) {
                   "Distance to the zero-parallax plane (default: eye to target)")
       ->check(finite_positive());
   sub->add_flag("--reference", options->reference, "Render with the CPU double-precision reference (ground truth)");
+  sub->add_option("--reference-kind", options->reference_kind,
+                  "auto: the exact reference where it applies (no shading, linear filter), else lattice; exact; "
+                  "or lattice (point-sampled at 1/8 voxel)")
+      ->check(CLI::IsMember({"auto", "exact", "lattice"}));
   sub->add_flag("--error-estimate", options->error_estimate,
                 "Estimate the step-size error for --stats: a centred tile rendered again at half the step")
       ->excludes("--reference");

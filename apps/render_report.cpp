@@ -67,6 +67,9 @@ std::string stats_json(const RenderReport& report) {
       {"samples_per_second", frame_ms > 0.0 ? double(samples) / (frame_ms * 1e-3) : 0.0},
   };
   stats["ert_error_bound"] = report.ert_error_bound;
+  if (!report.reference_kind.empty()) stats["reference"] = report.reference_kind;
+  if (report.reference_kind == "exact")
+    stats["reference_error_bound"] = {{"max", report.reference_max_bound}, {"rms", report.reference_rms_bound}};
   if (!report.residency.empty()) {
     stats["time_steps"] = report.time_steps;
     stats["residency"] = report.residency;
@@ -114,6 +117,11 @@ std::string summary_line(const RenderReport& report) {
   line << report.renderer << " on " << report.devices << " x " << report.device << ": " << report.width << "x" << report.height << ", step "
        << report.step << ", frame " << ms << " ms (median of " << frame.size() << "), " << samples / 1e6
        << " M samples, " << (ms > 0 ? samples / (ms * 1e-3) / 1e9 : 0.0) << " G samples/s";
+  if (report.reference_kind == "exact")
+    line << " (reference: exact, " << samples / 1e6 << " M pieces as samples; error bound max "
+         << report.reference_max_bound << ", rms " << report.reference_rms_bound << ")";
+  else if (!report.reference_kind.empty())
+    line << " (reference: lattice)";
   return line.str();
 }
 

@@ -45,6 +45,8 @@ struct StepErrorRecord {
 
 struct RenderReport {
   std::string renderer;  // "gpu" or "reference"
+  std::string reference_kind;  // the reference's: "exact" or "lattice" (exact_reference.hpp); empty on the GPU
+  double reference_max_bound = 0.0, reference_rms_bound = 0.0;  // exact: its stated error bound, worst eye
   std::string device;
   int devices = 1;
   int width = 0, height = 0;

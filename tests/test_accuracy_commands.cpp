@@ -40,6 +40,10 @@ TEST(BenchSweep, TinySweepWritesParsableFilesAndErrorFallsWithTheStep) {
   ASSERT_EQ(results["scenes"].size(), 1u);
   const nlohmann::json& points = results["scenes"][0]["results"];
   ASSERT_EQ(points.size(), 8u);  // steps x skipping off, on x shading off, on (the last fastest)
+  // Unshaded settings against the exact reference, shaded ones against the point-sampled one.
+  EXPECT_EQ(results["scenes"][0]["reference"], "exact, lattice");
+  EXPECT_GT(results["scenes"][0]["reference_max_bound"].get<double>(), 0.0);
+  EXPECT_LT(results["scenes"][0]["reference_max_bound"].get<double>(), 1e-5);
   for (const nlohmann::json& p : points) {
     EXPECT_GT(p["frame_ms"].get<double>(), 0.0);
     EXPECT_GT(p["samples"].get<double>(), 0.0);
@@ -66,7 +70,27 @@ TEST(BenchSweep, TinySweepWritesParsableFilesAndErrorFallsWithTheStep) {
   ASSERT_EQ(run("bench sweep --scenes " + scene + " --size 32 --steps 1 --ert 0 --frames 1 --quiet --out " +
                 dir.path().string()),
             0);
-  EXPECT_EQ(read_json(dir.path() / "results.json")["scenes"][0]["reference_ms"], 0.0);
+  nlohmann::json again = read_json(dir.path() / "results.json")["scenes"][0];
+  EXPECT_EQ(again["reference_ms"], 0.0);
+  EXPECT_EQ(again["reference"], "exact");
+  EXPECT_EQ(again["reference_max_bound"], results["scenes"][0]["reference_max_bound"]);  // from the cache file
+}
+
+TEST(RenderStats, TheReferenceIsExactWhereItAppliesAndSaysItsBound) {
+  testing::TempDir dir;
+  fs::path stats = dir.path() / "s.json";
+  ASSERT_EQ(run("render --reference --width 16 --height 16 --quiet --stats " + stats.string()), 0);
+  nlohmann::json j = read_json(stats);
+  EXPECT_EQ(j["reference"], "exact");
+  EXPECT_GT(j["reference_error_bound"]["max"].get<double>(), 0.0);
+  EXPECT_LT(j["reference_error_bound"]["max"].get<double>(), 1e-5);
+  EXPECT_LE(j["reference_error_bound"]["rms"].get<double>(), j["reference_error_bound"]["max"].get<double>());
+  ASSERT_EQ(run("render --reference --reference-kind lattice --width 16 --height 16 --quiet --stats " + stats.string()), 0);
+  EXPECT_EQ(read_json(stats)["reference"], "lattice");
+  EXPECT_EQ(read_json(stats).count("reference_error_bound"), 0u);
+  ASSERT_EQ(run("render --reference --shading on --width 8 --height 8 --quiet --stats " + stats.string()), 0);
+  EXPECT_EQ(read_json(stats)["reference"], "lattice");  // shading: the exact reference does not apply
+  EXPECT_EQ(run("render --reference --reference-kind exact --shading on --width 8 --height 8 --quiet 2>/dev/null"), 2);
 }
 
 TEST(RenderStats, ReportsTheTerminationBoundAndTheStepErrorEstimate) {

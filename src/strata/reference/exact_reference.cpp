@@ -10,7 +10,9 @@
 #include <thread>
 
 #include "strata/core/errors.hpp"
+#include "strata/core/ray_cast_setup.hpp"
 #include "strata/reference/exact_pieces.hpp"
+#include "strata/reference/reference_renderer.hpp"
 #include "strata/shaders/rays.h"
 
 namespace strata {
@@ -305,6 +307,10 @@ ExactReference render_exact_reference(const Volume& volume, const TransferFuncti
                                       const ExactReferenceOptions& options, const WorkControl& control) {
   if (!exact_reference_supports(settings))
     throw std::invalid_argument("exact reference: only the linear filter without shading is supported");
+  // Refuses what the point-sampled reference refuses (the GPU's value mapping, its converged
+  // lattice's range), so a scene's --reference is accepted or refused whichever kind renders it.
+  make_ray_cast_params(volume, whole_volume_region(volume), rays, width, height, Rect{0, 0, width, height},
+                       converged_settings(volume, settings));
   auto start = std::chrono::steady_clock::now();
   exact::TfPieces tf(transfer_function);
   ExactReference out;
