@@ -66,15 +66,14 @@ struct SubPiece {
   Cubic q;
   double h;
   const TfPiece* tf;
+  double end_transmittance = 0.0;  // exp(-depth(h))
   double depth(double u) const { return tf->sigma * u + tf->sigma_slope * q.integral(u); }
-  // The depth from u to the end, from the two integrals at once, not as depth(h) - depth(u).
-  double depth_to_end(double u) const {
-    return tf->sigma * (h - u) + tf->sigma_slope * (q.integral(h) - q.integral(u));
-  }
-  // The integrand left after integrating by parts: c'(u) (exp(-depth(u)) - exp(-depth(h))).
+  // The integrand left after integrating by parts: c'(u) (exp(-depth(u)) - exp(-depth(h))). The
+  // difference cancels where the two depths are close, but only to an absolute ulp of 1, so the
+  // integral loses at most an ulp of the colour's change over the sub-piece: the rounding allowance
+  // holds that, and one exp a node instead of two is a third of the quadrature's time.
   glm::dvec3 remainder(double u) const {
-    double weight = std::exp(-depth(u)) * -std::expm1(-depth_to_end(u));
-    return tf->color_slope * (q.derivative(u) * weight);
+    return tf->color_slope * (q.derivative(u) * (std::exp(-depth(u)) - end_transmittance));
   }
 };
 
@@ -121,6 +120,7 @@ class ExactIntegrator {
     SubPiece piece{p.shifted(a), h, &tf};
     piece.q.c[0] -= tf.v0;
     double tau = piece.depth(h);
+    piece.end_transmittance = std::exp(-tau);
     double before = state.transmittance;
     // Emission after integrating by parts: c(0) (1 - exp(-tau)) in closed form, plus the remainder's
     // integral where the colour varies. A constant colour is exact here.
@@ -133,7 +133,7 @@ class ExactIntegrator {
     // their slopes times that; each sum adds a few ulps of the colour scale.
     double dv = 8.0 * kEps * value_scale;
     double slope_color = std::max({std::abs(tf.color_slope.r), std::abs(tf.color_slope.g), std::abs(tf.color_slope.b)});
-    state.rounding += before * (color_scale_ * (std::abs(tf.sigma_slope) * dv * h + 8.0 * kEps) + slope_color * dv);
+    state.rounding += before * (color_scale_ * (std::abs(tf.sigma_slope) * dv * h + 16.0 * kEps) + slope_color * dv);
     state.add_depth(tau);
     ++state.pieces;
     if (state.transmittance < options_.stop_transmittance) state.stopped = true;
