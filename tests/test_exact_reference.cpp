@@ -344,6 +344,23 @@ TEST(ExactReference, AgreesWithTheConvergedPointReferenceOnMarschnerLobb) {
   EXPECT_LT(closer.rmse, difference.rmse / 3.0);
 }
 
+// Every voxel type goes through the same value map as the point reference's.
+TEST(ExactReference, EveryVoxelTypeAgreesWithThePointReference) {
+  for (VoxelType type : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+    Scene scene = testing::marschner_lobb_scene(16, 16);
+    scene.volume.type = type;
+    scene.render.ert_transmittance = 0.0;
+    Volume volume = make_volume(scene);
+    CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+    ExactReference exact = render_exact_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
+                                                  scene.render);
+    Image point = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
+                                   converged_settings(volume, scene.render));
+    EXPECT_LT(compare(point, exact.image).rmse, 2e-4) << to_string(type);
+    EXPECT_LT(exact.stats.max_bound, 1e-6) << to_string(type);
+  }
+}
+
 // A step transfer function: the point reference converges towards the exact one as its step
 // shrinks (first order, the step's kink), so the exact one is the answer it is heading for.
 TEST(ExactReference, PointReferenceConvergesTowardsItOnAStepTransferFunction) {
