@@ -129,14 +129,34 @@ class ExactIntegrator {
     bool varies = tf.color_slope != glm::dvec3(0.0) && tau > 0.0 && value_moves;
     if (varies) emission += adaptive(state, piece, 0.0, h, before, 0);
     state.add_radiance(before * emission);
-    // Rounding: the field's double rounding (about 8 ulps of its scale) moves sigma and colour by
-    // their slopes times that; each sum adds a few ulps of the colour scale.
+    // Rounding: the field's double rounding (about 8 ulps of its scale) moves the colour by its
+    // slope times that, and sigma by its slope times that: a change d sigma(u) changes the radiance
+    // from here on by at most the largest colour times the integral of d sigma exp(-depth), and
+    // never by more than all of it (before * the largest colour). Each sum adds a few ulps.
     double dv = 8.0 * kEps * value_scale;
     double slope_color = std::max({std::abs(tf.color_slope.r), std::abs(tf.color_slope.g), std::abs(tf.color_slope.b)});
-    state.rounding += before * (color_scale_ * (std::abs(tf.sigma_slope) * dv * h + 16.0 * kEps) + slope_color * dv);
+    double sigma_error = std::abs(tf.sigma_slope) * dv;
+    double depth_change = sigma_error * (sigma_error * h > 1e-14 ? transmittance_integral(piece, sigma_error) : h);
+    state.rounding += before * (color_scale_ * (std::min(1.0, depth_change) + 16.0 * kEps) + slope_color * dv);
     state.add_depth(tau);
     ++state.pieces;
     if (state.transmittance < options_.stop_transmittance) state.stopped = true;
+  }
+
+  // An upper bound on the integral of exp(-depth(u)) over the sub-piece, for a sigma so steep that
+  // h alone is too loose: exp(-depth) never increases, so on each of the panels [w/2, w], w = h,
+  // h/2, ... it is at most its value at the panel's start; the panels shrink towards 0, where a
+  // dense sub-piece's transmittance falls.
+  // `rate` is what the integral is multiplied by: the panels stop once what is left of [0, h]
+  // would add less than 1e-17 to the product.
+  static double transmittance_integral(const SubPiece& piece, double rate) {
+    double sum = 0.0, width = piece.h;
+    for (int level = 0; level < 200 && width * rate > 1e-17; ++level) {
+      double start = 0.5 * width;
+      sum += (width - start) * std::exp(-piece.depth(start));
+      width = start;
+    }
+    return sum + width;
   }
 
   // The remainder's integral over [u0, u1], bisected until the panel's transmittance-weighted
