@@ -70,8 +70,8 @@ struct SubPiece {
   double depth(double u) const { return tf->sigma * u + tf->sigma_slope * q.integral(u); }
   // The integrand left after integrating by parts: c'(u) (exp(-depth(u)) - exp(-depth(h))). The
   // difference cancels where the two depths are close, but only to an absolute ulp of 1, so the
-  // integral loses at most an ulp of the colour's change over the sub-piece: the rounding allowance
-  // holds that, and one exp a node instead of two is a third of the quadrature's time.
+  // integral loses at most an ulp of the colour's change over the sub-piece (the rounding allowance
+  // holds that), and a node needs one exp, not an exp and an expm1.
   glm::dvec3 remainder(double u) const {
     return tf->color_slope * (q.derivative(u) * (std::exp(-depth(u)) - end_transmittance));
   }
@@ -87,8 +87,7 @@ class ExactIntegrator {
   void piece(RayState& state, const Cubic& p, double length, double value_scale) const {
     double turns[2];
     int n = exact::turning_points(p, length, turns);
-    double ends[4] = {0.0, 0.0, 0.0, 0.0};
-    ends[0] = 0.0;
+    double ends[4] = {0.0, 0.0, 0.0, 0.0};  // the monotone intervals' ends
     for (int i = 0; i < n; ++i) ends[i + 1] = turns[i];
     ends[n + 1] = length;
     double start = 0.0;
