@@ -103,7 +103,8 @@ Image cached_reference(const SweepScene& s, const Volume& volume, const fs::path
   fs::path cached = cache_path(s, out, kind);
   if (fs::exists(cached)) {
     ExrImage exr = read_exr(cached);
-    note_reference(result, kind, attribute(exr, "strata_reference_max_bound"), attribute(exr, "strata_reference_rms_bound"));
+    note_reference(result, kind, attribute(exr, "strata_reference_max_bound"),
+                   attribute(exr, "strata_reference_rms_bound"));
     return std::move(exr.image);
   }
   auto start = std::chrono::steady_clock::now();

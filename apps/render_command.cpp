@@ -203,7 +203,8 @@ void report_error_bounds(const Scene& scene, const Volume& volume, const vk::Ins
   double ert = options.reference ? converged_settings(volume, scene.render).ert_transmittance
                                  : scene.render.ert_transmittance;
   // The exact reference's own bound already holds what its termination leaves out.
-  report.ert_error_bound = report.reference_kind == "exact" ? 0.0 : ert_error_bound(scene.transfer_function, ert, report.bricks);
+  report.ert_error_bound =
+      report.reference_kind == "exact" ? 0.0 : ert_error_bound(scene.transfer_function, ert, report.bricks);
   if (!options.error_estimate) return;
   if (instance == nullptr) throw InputError("--error-estimate: not supported with --reference (it is converged)");
   CameraRays rays = scene.stereo.mode == StereoMode::mono

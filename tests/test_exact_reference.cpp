@@ -62,7 +62,8 @@ double x_field_depth(const Volume& volume, const TransferFunction& tf, const Ray
   double x0 = ray.origin.x + enter * ray.direction.x, x1 = ray.origin.x + exit * ray.direction.x;
   if (x0 > x1) std::swap(x0, x1);
   double per_x = (exit - enter) / std::max(x1 - x0, 1e-300);  // dt / dx
-  if (ray.direction.x == 0.0) return tf.evaluate(sample_trilinear(volume, ray.origin + enter * ray.direction)).w * (exit - enter);
+  if (ray.direction.x == 0.0)
+    return tf.evaluate(sample_trilinear(volume, ray.origin + enter * ray.direction)).w * (exit - enter);
   std::vector<double> xs{x0};
   for (int i = 0; i < volume.dims.x; ++i) {
     double centre = volume.box_lo().x + (i + 0.5) * volume.spacing.x;

@@ -227,7 +227,8 @@ class ExactRayCaster {
       double d = ray.direction[a];
       if (d == 0.0) continue;
       double g0 = grid(ray, a, t_enter), g1 = grid(ray, a, t_exit);
-      double first = std::max(0.0, std::ceil(std::min(g0, g1))), last = std::min(double(dims_[a] - 1), std::floor(std::max(g0, g1)));
+      double first = std::max(0.0, std::ceil(std::min(g0, g1)));
+      double last = std::min(double(dims_[a] - 1), std::floor(std::max(g0, g1)));
       for (double k = first; k <= last; k += 1.0) {
         double t = ((k + 0.5) * spacing_[a] + lo_[a] - ray.origin[a]) / d;
         if (t > t_enter && t < t_exit) planes.push_back(t);
@@ -268,7 +269,8 @@ class ExactRayCaster {
     Cubic c10 = exact::lerp(corner(i[0], j[1], i[2]), corner(j[0], j[1], i[2]), alpha[0], beta[0]);
     Cubic c01 = exact::lerp(corner(i[0], i[1], j[2]), corner(j[0], i[1], j[2]), alpha[0], beta[0]);
     Cubic c11 = exact::lerp(corner(i[0], j[1], j[2]), corner(j[0], j[1], j[2]), alpha[0], beta[0]);
-    return exact::lerp(exact::lerp(c00, c10, alpha[1], beta[1]), exact::lerp(c01, c11, alpha[1], beta[1]), alpha[2], beta[2]);
+    Cubic c0 = exact::lerp(c00, c10, alpha[1], beta[1]), c1 = exact::lerp(c01, c11, alpha[1], beta[1]);
+    return exact::lerp(c0, c1, alpha[2], beta[2]);
   }
 
   ExactRay finish(const RayState& state) const {
