@@ -1,6 +1,5 @@
 // strata bench sweep: which scenes run, at what size, and their converged references (cached): the
 // exact reference where it models the settings (exact_reference.hpp), else the point-sampled one.
-#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <map>
@@ -10,6 +9,7 @@
 #include <strata/io/image_files.hpp>
 #include <strata/io/input_file.hpp>
 #include "output_files.hpp"
+#include <strata/reference/converged_reference.hpp>
 #include <strata/reference/exact_reference.hpp>
 #include <strata/reference/reference_renderer.hpp>
 #include <strata/io/scene_file.hpp>
@@ -107,23 +107,19 @@ Image cached_reference(const SweepScene& s, const Volume& volume, const fs::path
                    attribute(exr, "strata_reference_rms_bound"));
     return std::move(exr.image);
   }
-  auto start = std::chrono::steady_clock::now();
   CameraRays rays = camera_rays(s.scene.camera, s.scene.width, s.scene.height);
-  Image reference;
+  ConvergedReference rendered =
+      render_converged_reference(volume, s.scene.transfer_function, rays, s.scene.width, s.scene.height, s.scene.render);
+  Image reference = std::move(rendered.image);
+  note_reference(result, kind, rendered.max_bound, rendered.rms_bound);
   std::map<std::string, std::string> attributes = {{"strata_scene", s.file.string()}, {"strata_reference_kind", kind}};
   if (exact) {
-    ExactReference result_exact = render_exact_reference(volume, s.scene.transfer_function, rays, s.scene.width,
-                                                         s.scene.height, s.scene.render);
-    reference = std::move(result_exact.image);
-    note_reference(result, kind, result_exact.stats.max_bound, result_exact.stats.rms_bound);
-    attributes["strata_reference_max_bound"] = round_trip_text(result_exact.stats.max_bound);
-    attributes["strata_reference_rms_bound"] = round_trip_text(result_exact.stats.rms_bound);
+    attributes["strata_reference_max_bound"] = round_trip_text(rendered.max_bound);
+    attributes["strata_reference_rms_bound"] = round_trip_text(rendered.rms_bound);
   } else {
-    reference = render_reference(volume, s.scene.transfer_function, rays, s.scene.width, s.scene.height, settings);
-    note_reference(result, kind, 0.0, 0.0);
     attributes["strata_reference_step"] = std::to_string(settings.step);
   }
-  result.reference_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  result.reference_ms = rendered.render_ms;
   // Renamed into place whole: a cut-off cache file would be read back by every later run.
   write_output_file(cached, [&](const fs::path& file) { write_exr(reference, file, attributes); });
   return reference;

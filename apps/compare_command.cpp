@@ -27,6 +27,7 @@ struct CompareOptions {
   std::optional<double> min_difference;  // max abs must be at least this: a test that images differ
   std::string difference;                // an image of the differences, .png or .exr; empty: none
   double difference_gain = 1.0;
+  bool opaque_rgb = false;               // also the RGB RMSE over b's opaque pixels
 };
 
 // Says on stderr which image holds NaN or Inf, how much and where first; true if it does.
@@ -63,9 +64,11 @@ int run_compare(const CompareOptions& options) {
                      options.a + " is " + std::to_string(a.width) + "x" + std::to_string(a.height));
   ImageDifference d = image_difference(a, b);
   std::cout << "max_abs " << d.max_abs << " rmse " << d.rmse << " psnr_db " << d.psnr_db() << "\n";
-  MaskedDifference opaque = opaque_rgb_difference(a, b);
-  std::cout << "opaque_rgb_rmse " << opaque.rmse << " over " << opaque.pixels << " pixels (alpha >= " << kOpaqueAlpha
-            << " in " << options.b << ")\n";
+  if (options.opaque_rgb) {
+    MaskedDifference opaque = opaque_rgb_difference(a, b);
+    std::cout << "opaque_rgb_rmse " << opaque.rmse << " over " << opaque.pixels << " pixels (alpha >= " << kOpaqueAlpha
+              << " in " << options.b << ")\n";
+  }
   bool non_finite = report_non_finite(a, options.a);
   non_finite = report_non_finite(b, options.b) || non_finite;
   if (non_finite) return kExitFailure;
@@ -91,6 +94,9 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--difference", options->difference,
                   "Also write an image of where they differ (.png or .exr): per pixel the largest difference over "
                   "R, G, B and A, times --difference-gain, as grey up to white");
+  sub->add_flag("--opaque-rgb", options->opaque_rgb,
+                "Also print the RGB RMSE over the pixels the second image has opaque (alpha >= 0.99): the "
+                "error inside surfaces, without the silhouette");
   sub->add_option("--difference-gain", options->difference_gain,
                   "Factor on the differences in the --difference image (default 1)")
       ->check(finite_positive());

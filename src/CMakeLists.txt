@@ -47,7 +47,8 @@ strata_library(io
   PUBLIC strata_composite nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG OpenEXR::OpenEXR ZLIB::ZLIB netCDF::netcdf strata_nifti)
 
-strata_library(reference SOURCES reference_renderer.cpp exact_reference.cpp exact_pieces.cpp PUBLIC strata_core)
+strata_library(reference SOURCES reference_renderer.cpp exact_reference.cpp exact_pieces.cpp converged_reference.cpp
+  PUBLIC strata_core)
 
 strata_library(vk
   SOURCES compute_pipeline.cpp device.cpp gpu_resources.cpp instance.cpp queue_selection.cpp swapchain.cpp

@@ -9,7 +9,7 @@
 
 #include <strata/core/errors.hpp>
 #include <strata/io/scene_file.hpp>
-#include <strata/reference/reference_renderer.hpp>
+#include <strata/reference/converged_reference.hpp>
 #include <strata/render/renderer.hpp>
 #include <strata/render/tolerance.hpp>
 #include "test_scenes.hpp"
@@ -53,22 +53,24 @@ TEST_P(Tolerance, FullImageMeetsItAndTheEstimateHoldsWithin2x) {
   view.settings = choice.settings;
   Renderer renderer(testing::test_instance(), volume, scene.transfer_function);
   Frame frame = renderer.render(view);
-  Image truth = render_reference(volume, scene.transfer_function, eye_views(view).front().rays, view.width,
-                                 view.height, converged_settings(volume, scene.render));
-  const double error = image_difference(frame.eyes.front(), truth).rmse;
-  std::printf("%s E %g: step %g ert %g preintegration %d; estimated %.3g, true %.3g, %zu pilot renders\n",
-              c.scene.c_str(), c.tolerance, choice.settings.step, choice.settings.ert_transmittance,
-              int(choice.settings.preintegration), choice.estimated_rmse, error, choice.tried.size());
+  ConvergedReference truth = render_converged_reference(volume, scene.transfer_function, eye_views(view).front().rays,
+                                                        view.width, view.height, scene.render);
+  const double error = image_difference(frame.eyes.front(), truth.image).rmse;
+  std::printf("%s E %g: step %g ert %g preintegration %d; estimated %.3g, true %.3g (%s reference), %zu pilot "
+              "renders\n", c.scene.c_str(), c.tolerance, choice.settings.step, choice.settings.ert_transmittance,
+              int(choice.settings.preintegration), choice.estimated_rmse, error, truth.kind.c_str(), choice.tried.size());
+  EXPECT_EQ(choice.reference, truth.kind);
   EXPECT_LE(error, c.tolerance);
   EXPECT_LE(error, 2.0 * choice.estimated_rmse);
   EXPECT_LE(choice.estimated_rmse, kPilotMargin * c.tolerance);
 }
 
 INSTANTIATE_TEST_SUITE_P(StandardScenes, Tolerance,
+                         // Each image larger than the 96-pixel pilot, so the estimate is of other rays.
                          ::testing::Values(ToleranceCase{"ml256", 128, 1e-3}, ToleranceCase{"ml256", 128, 1e-2},
-                                           ToleranceCase{"tf-bands", 96, 1e-3}, ToleranceCase{"tf-bands", 96, 1e-2},
-                                           ToleranceCase{"sparse", 96, 1e-3}, ToleranceCase{"sphere", 96, 1e-3},
-                                           ToleranceCase{"default", 96, 1e-3}),
+                                           ToleranceCase{"tf-bands", 160, 1e-3}, ToleranceCase{"tf-bands", 160, 1e-2},
+                                           ToleranceCase{"sparse", 160, 1e-3}, ToleranceCase{"sphere", 128, 1e-3},
+                                           ToleranceCase{"default", 128, 1e-3}),
                          case_name);
 
 using ToleranceLimits = testing::VulkanTest;

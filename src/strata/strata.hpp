@@ -7,7 +7,10 @@
 //   strata::vk::Instance                 the Vulkan instance the devices come from
 //   strata::Renderer                     a frame on N logical devices, composited in visibility order
 //                                        on the host, on a device, or across ranks (Communicator)
-//   strata::render_reference             the CPU double-precision reference
+//   strata::render_reference             the CPU double-precision reference on a sample lattice
+//   strata::render_exact_reference       the continuous integral, with an error bound per pixel
+//   strata::render_converged_reference   the reference errors are measured against (exact where it applies)
+//   strata::choose_for_tolerance         the cheapest settings for an RMSE budget (render.tolerance)
 //   load_scene_file, write_exr, ...      scene and image files
 //
 // Errors: strata::InputError (bad input), strata::Cancelled, strata::VulkanError and its
@@ -28,6 +31,8 @@
 #include "strata/io/scene_file.hpp"
 #include "strata/io/stereo_images.hpp"
 #include "strata/io/volume_sequence.hpp"
+#include "strata/reference/converged_reference.hpp"
+#include "strata/reference/exact_reference.hpp"
 #include "strata/reference/reference_renderer.hpp"
 #include "strata/render/renderer.hpp"
 #include "strata/render/tolerance.hpp"

@@ -8,7 +8,7 @@
 #include "strata/core/errors.hpp"
 #include "strata/core/image_difference.hpp"
 #include "strata/core/number_text.hpp"
-#include "strata/reference/reference_renderer.hpp"
+#include "strata/reference/converged_reference.hpp"
 #include "strata/render/renderer.hpp"
 
 namespace strata {
@@ -134,17 +134,18 @@ ToleranceChoice choose_for_tolerance(const vk::Instance& instance, const Volume&
   choice.pilot_width = pilot.width;
   choice.pilot_height = pilot.height;
 
-  RenderSettings converged = converged_settings(volume, pilot.settings);
-  converged.preintegration = false;  // the same model; at an eighth of a voxel both rules have converged
-  const Image reference = render_reference(volume, transfer_function, eye_views(pilot).front().rays, pilot.width,
-                                           pilot.height, converged, nullptr, control);
-  choice.reference = "lattice";
+  RenderSettings model = pilot.settings;
+  model.preintegration = false;  // an integration rule, not the model: the lattice reference converges either way
+  ConvergedReference reference = render_converged_reference(volume, transfer_function, eye_views(pilot).front().rays,
+                                                            pilot.width, pilot.height, model, control);
+  choice.reference = reference.kind;
+  choice.reference_bound = reference.rms_bound;
 
   RendererOptions options;
   options.settings = view.settings;
   Renderer renderer(instance, volume, transfer_function, options);
   int best = -1;
-  search(renderer, pilot, reference, kPilotMargin * tolerance, control, choice, best);
+  search(renderer, pilot, reference.image, kPilotMargin * tolerance, control, choice, best);
   if (best < 0) {
     auto most_accurate = std::min_element(choice.tried.begin(), choice.tried.end(),
                                           [](const auto& a, const auto& b) { return a.rmse < b.rmse; });

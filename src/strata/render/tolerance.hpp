@@ -4,7 +4,7 @@
 //
 // How: a pilot. The view is rendered small (at most kPilotSize pixels on its longer side: the same
 // field of view, so its rays sample the image plane as the full image's do) once by the converged
-// reference, and then on one device with each candidate setting: base step, sampling levels, early
+// reference (reference/converged_reference.hpp: the exact one where it applies), and then on one device with each candidate setting: base step, sampling levels, early
 // termination, pre-integration. The cheapest candidate (samples taken, weighted by what a sample of its
 // pipeline costs) whose pilot RMSE is at most kPilotMargin * E wins. The pilot's RMSE is the error
 // estimate: it is the mean over a sample of the image's own rays, so it tracks the full image's RMSE
