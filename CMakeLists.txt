@@ -53,6 +53,8 @@ endif()
 
 # The VTK comparison's file helper (tools/peer_vtk): small, and built always so that it cannot rot.
 add_subdirectory(tools/peer_vtk)
+# Adaptive sampling's frame times, samples and errors (docs/optics.md).
+add_subdirectory(tools/adaptive_bench)
 
 # The IceT comparison harness (tools/icet_compare, docs/cluster.md), off by default so that no build
 # needs IceT: -DSTRATA_ICET_DIR=/usr with Debian's paraview-dev installed, or the prefix of its

@@ -25,7 +25,7 @@ strata_library(core
 target_compile_definitions(strata_core PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
 
 strata_library(partition
-  SOURCES brick_emptiness.cpp brick_partition.cpp coarse_cost_grid.cpp macro_cells.cpp residency.cpp
+  SOURCES brick_emptiness.cpp brick_partition.cpp coarse_cost_grid.cpp macro_cells.cpp residency.cpp sample_levels.cpp
           screen_footprint.cpp transparency.cpp value_ranges.cpp visibility_order.cpp
   PUBLIC strata_core)
 
@@ -47,7 +47,7 @@ strata_library(io
   PUBLIC strata_composite nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG OpenEXR::OpenEXR ZLIB::ZLIB netCDF::netcdf strata_nifti)
 
-strata_library(reference SOURCES reference_renderer.cpp PUBLIC strata_core)
+strata_library(reference SOURCES reference_renderer.cpp PUBLIC strata_core PRIVATE strata_partition)
 
 strata_library(vk
   SOURCES compute_pipeline.cpp device.cpp gpu_resources.cpp instance.cpp queue_selection.cpp swapchain.cpp

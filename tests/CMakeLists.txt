@@ -21,6 +21,7 @@ add_executable(strata_unit_tests
   test_transparency.cpp
   test_borrowed_volume.cpp
   test_value_ranges.cpp
+  test_sample_levels.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -48,6 +49,7 @@ add_executable(strata_vulkan_tests
   test_render_control.cpp
   test_borrowed_volume_gpu.cpp
   test_interop.cpp
+  test_adaptive_sampling.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -107,6 +107,7 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   for (const CameraRays& rays : eyes)
     if (std::string problem = lattice_range_problem(volume, rays, settings.step); !problem.empty())
       throw InputError("render.step: " + problem);
+  if (std::string problem = adaptive_settings_problem(settings); !problem.empty()) throw InputError(problem);
   auto [brick_lo, brick_hi] = world_box(volume, region.voxels_lo, region.voxels_hi);
   auto [resident_lo, resident_hi] = world_box(volume, region.resident_lo, region.resident_hi);
   // A brick face on the volume's boundary is open: the samples clamped onto the boundary are the
@@ -147,7 +148,31 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   p.gradient_scale = v4(value_map.x * shading_gradient_scale(volume));  // the texture holds raw values
   p.preintegration = glm::vec4(float(kPreintegrationTableSize - 1), 0.0f, 0.0f, 0.0f);
   p.cell_from_world = v4(glm::dvec3(resident) / (double(STRATA_MACRO_CELL_SIZE) * (resident_hi - resident_lo)));
+  // The global macro-cell grid of adaptive sampling (partition/sample_levels.hpp): anchored at the
+  // volume's box, the same numbers for every brick.
+  p.adaptive = glm::vec4(float(effective_max_level(settings, volume.spacing)), float(settings.level_tolerance), 0.0f, 0.0f);
+  glm::ivec3 level_cells = (volume.dims + STRATA_MACRO_CELL_SIZE - 1) / STRATA_MACRO_CELL_SIZE;
+  p.level_cells = glm::vec4(glm::max(level_cells, glm::ivec3(1)), 0.0f);
+  p.level_from_world = v4(1.0 / (double(STRATA_MACRO_CELL_SIZE) * volume.spacing));
   return p;
+}
+
+int effective_max_level(const RenderSettings& settings, glm::dvec3 spacing) {
+  int level = std::clamp(settings.max_level, 0, kMaxSampleLevel);
+  const double half_cell = 0.5 * STRATA_MACRO_CELL_SIZE * std::min({spacing.x, spacing.y, spacing.z});
+  while (level > 0 && std::ldexp(settings.step, level - 1) > half_cell) --level;
+  return level;
+}
+
+std::string adaptive_settings_problem(const RenderSettings& settings) {
+  if (settings.max_level < 0 || settings.max_level > kMaxSampleLevel)
+    return "render.max_level: " + std::to_string(settings.max_level) + " is not in [0, 3]";
+  if (settings.max_level == 0) return {};
+  if (!std::isfinite(settings.level_tolerance) || !(settings.level_tolerance > 0.0))
+    return "render.level_tolerance: must be a finite number > 0";
+  if (settings.preintegration)
+    return "render.max_level: adaptive sampling does not combine with render.preintegration (set max_level 0)";
+  return {};
 }
 
 }  // namespace strata

@@ -76,6 +76,14 @@ double smallest_step(const Volume& volume, const CameraRays& rays);
 // Capped at 1e30 / value scale, so the GPU's scale of raw texel differences is a float; where the cap
 // applies the gradient is beyond shade_blinn_phong's clamp anyway.
 glm::dvec3 shading_gradient_scale(const Volume& volume);
+// Adaptive sampling (partition/sample_levels.hpp): levels 0 .. kMaxSampleLevel.
+inline constexpr int kMaxSampleLevel = 3;
+// settings.max_level capped so a segment reaches at most half a macro cell past its sample:
+// 2^(L-1) step <= STRATA_MACRO_CELL_SIZE / 2 finest spacings. 0 when adaptive sampling is off.
+int effective_max_level(const RenderSettings& settings, glm::dvec3 spacing);
+// What is wrong with the adaptive settings, or empty: max_level in [0, 3], a finite tolerance > 0,
+// and no pre-integration with it. make_ray_cast_params throws InputError with this text.
+std::string adaptive_settings_problem(const RenderSettings& settings);
 // Early-termination depth -ln(T) for a transmittance threshold; 0 disables termination.
 double termination_depth(double ert_transmittance);
 

@@ -62,6 +62,15 @@ struct RenderSettings {
   bool preintegration = false;       // pre-integrated transfer function over each segment's value ramp
   Filter filter = Filter::linear;
   Lighting lighting;
+  // Adaptive sampling on the nested lattice (docs/optics.md, "Adaptive sampling"): each global macro
+  // cell samples every 2^L-th point of the step's lattice, L = 0 .. max_level (0: off, at most 3),
+  // chosen by partition/sample_levels.hpp. Not combinable with pre-integration (yet).
+  int max_level = 0;
+  // The level rule's threshold theta: a cell takes spacing h = step 2^L only while h^2 times the bound
+  // on how fast sigma and colour * sigma change along a ray there (per world unit squared) stays below
+  // it, i.e. roughly the optical depth one segment can be off by from treating its integrand as
+  // constant. Smaller is finer; 0.01 keeps ml256's RMSE near the fixed lattice's (docs/optics.md).
+  double level_tolerance = 0.01;
 };
 
 struct Scene {

@@ -15,6 +15,7 @@
 #include "strata/shaders/rays.h"
 #include "strata/core/errors.hpp"
 #include "strata/core/ray_cast_setup.hpp"
+#include "strata/partition/sample_levels.hpp"
 
 namespace strata {
 namespace {
@@ -92,6 +93,20 @@ struct RayMarcher {
   glm::dvec3 gradient_scale;  // shading_gradient_scale: texel differences to the gradient shading.h takes
   bool preintegration;
   Filter filter;
+  // Adaptive sampling: the global level grid (null: off), its map, and the level rule's floats, as
+  // the shader has them (optics.h adaptive_level).
+  const SampleLevelGrid* levels = nullptr;
+  glm::dvec3 level_scale{0.0};
+  float level_step = 0.0f, level_max = 0.0f, level_tolerance = 0.0f;
+
+  glm::ivec3 level_cell(const Ray& ray, double t) const {
+    glm::dvec3 c = glm::floor((ray.origin + t * ray.direction - lo) * level_scale);
+    return glm::ivec3(glm::clamp(c, glm::dvec3(0.0), glm::dvec3(levels->cells - 1)));
+  }
+  double level_of(glm::ivec3 cell) const {
+    glm::vec2 r = levels->at(cell);
+    return double(shared::adaptive_level<float>(r.x, r.y, level_step, level_max, level_tolerance));
+  }
 
   // The emission of the sample at voxel coordinate g, shaded as the GPU shades it (shading.h).
   glm::dvec3 emission(glm::dvec3 color, glm::dvec3 g, glm::dvec3 direction) const {
@@ -107,9 +122,41 @@ struct RayMarcher {
     return shared::shade_blinn_phong(color, gradient, direction, lighting);
   }
 
+  // The nested lattice (optics.h): the same candidate walk as the shader's next_candidate, in double.
+  glm::dvec4 march_adaptive(const Ray& ray, double t_enter, double t_exit, uint64_t& samples) const {
+    glm::dvec3 radiance(0.0), radiance_error(0.0);
+    double depth = 0.0, depth_error = 0.0, transmittance = 1.0;
+    const double k_end = shared::lattice_index_of(t_exit, step);
+    double start = t_enter;
+    double k = shared::lattice_index_of(t_enter, step);
+    for (int trip = 0; trip < max_samples && k <= k_end; ++trip) {
+      const double t = shared::lattice_sample_t(k, step, t_enter, t_exit);
+      const glm::ivec3 cell = level_cell(ray, t);
+      const double level = level_of(cell);
+      if (shared::adaptive_member(k, level, k_end)) {
+        double end = std::clamp(shared::adaptive_segment_end(k, level, step), start, t_exit);
+        glm::dvec3 g = (ray.origin + t * ray.direction - lo) / spacing - 0.5;
+        glm::dvec4 optical = tf.evaluate(grid.filtered(g, filter));
+        shared::accumulate_segment(radiance, radiance_error, depth, depth_error, transmittance,
+                                   emission(glm::dvec3(optical), g, ray.direction), optical.w, end - start);
+        start = end;
+        ++samples;
+        if (shared::ray_terminated(depth, stop_depth)) break;
+      }
+      double next = k + 1.0;
+      for (double stride = 2.0; stride <= 8.0 && stride <= shared::adaptive_stride(level); stride *= 2.0) {
+        double c = shared::adaptive_jump_target(k, stride, k_end);
+        if (level_cell(ray, shared::lattice_sample_t(c - 1.0, step, t_enter, t_exit)) == cell) next = std::max(next, c);
+      }
+      k = next;
+    }
+    return glm::dvec4(shared::total_radiance(radiance, radiance_error), shared::step_alpha(depth));
+  }
+
   glm::dvec4 march(const Ray& ray, uint64_t& samples) const {
     double t_enter, t_exit;
     if (!shared::intersect_box(ray.origin, ray.direction, lo, hi, t_enter, t_exit)) return glm::dvec4(0.0);
+    if (levels != nullptr) return march_adaptive(ray, t_enter, t_exit, samples);
     glm::dvec3 radiance(0.0), radiance_error(0.0);
     double depth = 0.0;
     double depth_error = 0.0;
@@ -146,6 +193,15 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
                         glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
                                    settings.lighting.shininess),
                         shading_gradient_scale(volume), settings.preintegration, settings.filter};
+  SampleLevelGrid levels;
+  if (settings.max_level > 0) {
+    levels = sample_level_grid(volume, tf);
+    marcher.levels = &levels;
+    marcher.level_scale = level_from_world(volume);
+    marcher.level_step = float(settings.step);
+    marcher.level_max = float(effective_max_level(settings, volume.spacing));
+    marcher.level_tolerance = float(settings.level_tolerance);
+  }
   Image image(width, height);
   std::atomic<int> next_row{0};
   std::atomic<uint64_t> samples{0};
@@ -194,6 +250,7 @@ RenderSettings converged_settings(const Volume& volume, const RenderSettings& se
   RenderSettings converged = settings;
   double finest = std::min({volume.spacing.x, volume.spacing.y, volume.spacing.z}) / 8.0;
   converged.step = std::min(settings.step, finest);
+  converged.max_level = 0;  // the fixed fine lattice
   if (settings.ert_transmittance > 0.0) converged.ert_transmittance = std::min(settings.ert_transmittance, 1e-7);
   return converged;
 }

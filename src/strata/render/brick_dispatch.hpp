@@ -51,6 +51,8 @@ class BrickDispatch {
   // written again (bindings()) before submit.
   bool reserve(std::span<const DispatchJob> jobs);
   FrameBindings bindings() const;
+  // Waits until the last submission is done.
+  void wait_idle() { device_.wait(last_submitted_); }
   // Records and submits every job, each after its upload. Returns the last one's point: once it is
   // reached, so are the others' (one queue, in submission order).
   vk::SyncPoint submit(std::span<const DispatchJob> jobs);

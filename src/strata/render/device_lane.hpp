@@ -51,6 +51,7 @@ class DeviceLane {
   void render(int step, const FrameRequest& request, MultiDeviceFrame& frame, std::mutex& frame_mutex);
 
   const RayCaster& caster() const { return caster_; }
+  RayCaster& caster() { return caster_; }
 
  private:
   // A frame's bricks for the caster: their ids, a rectangle per eye each, and the jobs (spans into

@@ -169,6 +169,11 @@ int MultiDeviceRenderer::devices_alive() const { return int(pool_->alive_devices
 
 int MultiDeviceRenderer::devices_lost() const { return pool_->size() - devices_alive(); }
 
+void MultiDeviceRenderer::set_sample_levels(const SampleLevelGrid& grid) {
+  for (int d = 0; d < pool_->size(); ++d)
+    if (DeviceLane* lane = pool_->lane(d)) lane->caster().set_sample_levels(grid);
+}
+
 int MultiDeviceRenderer::uploads() const {
   int n = 0;
   for (int d = 0; d < pool_->size(); ++d) n += pool_->lane(d) ? pool_->lane(d)->caster().uploads() : 0;

@@ -43,6 +43,7 @@
 namespace strata {
 
 class BrickLayout;
+struct SampleLevelGrid;
 class DevicePool;
 class UploadProgress;
 
@@ -79,6 +80,10 @@ class MultiDeviceRenderer {
   // cleared, works as if the cancelled one had not been asked for.
   std::vector<MultiDeviceFrame> render_steps(std::span<const int> steps, std::span<const CameraRays> eyes, int width,
                                              int height, const RenderSettings& settings);
+  // Adaptive sampling's global level grid (partition/sample_levels.hpp) on every device: renders with
+  // render.max_level > 0 need it. Call between frames. Time-varying volumes: the caller's choice of
+  // grid (one step's, or built from a volume standing for all of them) serves every step.
+  void set_sample_levels(const SampleLevelGrid& grid);
   int steps() const { return sequence_.steps(); }
   Partition partition_mode() const { return partition_mode_; }
   const ResidencyPlan& residency() const { return plan_; }

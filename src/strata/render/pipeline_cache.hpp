@@ -27,6 +27,7 @@ inline constexpr VkDescriptorType kRayCastBindings[] = {
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC,  // STRATA_BINDING_SAMPLE_COUNTS
     VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,  // STRATA_BINDING_OCCUPANCY
     VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,  // STRATA_BINDING_PREINTEGRATED
+    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,  // STRATA_BINDING_SAMPLE_LEVELS
 };
 static_assert(std::size(kRayCastBindings) == STRATA_BINDING_COUNT);
 
@@ -37,7 +38,7 @@ class PipelineCache {
   PipelineCache(const vk::Device& device, RayCastProgram program);
 
   // Bit i is specialization constant i (ray_cast_params.h): bricked, skipping, shading,
-  // pre-integration, cubic filter.
+  // pre-integration, cubic filter, adaptive sampling (max_level > 0).
   static unsigned variant(bool bricked, const RenderSettings& settings);
   VkPipeline pipeline(unsigned variant);
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }

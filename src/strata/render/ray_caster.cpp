@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "strata/core/errors.hpp"
+#include "strata/vk/gpu_resources.hpp"
+
 namespace strata {
 namespace {
 
@@ -27,8 +30,27 @@ RayCaster::RayCaster(vk::Device& device, const TransferFunction& transfer_functi
       tables_(device, transfer_function),
       pipelines_(device, program),
       storage_(device, transfer_function, storage, staging_slot_bytes),
+      transfer_function_(transfer_function),
       bindings_(device, pipelines_.set_layout()),
-      dispatch_(device, pipelines_.layout()) {}
+      dispatch_(device, pipelines_.layout()) {
+  upload_levels(SampleLevelGrid{glm::ivec3(1), {glm::vec2(0.0f)}});
+}
+
+void RayCaster::upload_levels(const SampleLevelGrid& grid) {
+  levels_ = vk::Image(device_, {VK_IMAGE_TYPE_3D, VK_FORMAT_R32G32_SFLOAT,
+                                {uint32_t(grid.cells.x), uint32_t(grid.cells.y), uint32_t(grid.cells.z)},
+                                VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+  vk::upload_image(device_, levels_, std::as_bytes(std::span(grid.rates)));
+  bindings_.write_sample_levels(tables_.sampler(), levels_.view());
+}
+
+void RayCaster::set_sample_levels(const SampleLevelGrid& grid) {
+  dispatch_.wait_idle();  // the old image may still be read by the last frame
+  upload_levels(grid);
+  has_levels_ = true;
+}
+
+void RayCaster::set_sample_levels(const Volume& volume) { set_sample_levels(sample_level_grid(volume, transfer_function_)); }
 
 RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFunction& transfer_function,
                      RayCastProgram program, VolumeStorage storage)
@@ -107,6 +129,8 @@ std::vector<std::vector<PartialImage>> RayCaster::render_bricks(std::span<const 
   // Both change descriptors, which is allowed only while nothing submitted reads them: before this
   // frame's submission (the last frame was waited for).
   if (settings.preintegration && tables_.ensure_preintegration()) bindings_.write_preintegrated(tables_);
+  if (settings.max_level > 0 && !has_levels_)
+    throw InputError("render.max_level: this renderer has no sample-level grid (RayCaster::set_sample_levels)");
   for (const BrickJob& job : jobs) warm_up(job.brick, job.slot, settings);
   std::vector<std::vector<PartialImage>> partials(jobs.size());
   std::vector<BrickJob> rendered;

@@ -24,6 +24,7 @@
 #include "strata/core/scene.hpp"
 #include "strata/core/transfer_function.hpp"
 #include "strata/core/volume.hpp"
+#include "strata/partition/sample_levels.hpp"
 #include "strata/render/brick_dispatch.hpp"
 #include "strata/render/brick_storage.hpp"
 #include "strata/render/brick_texels.hpp"
@@ -75,6 +76,14 @@ class RayCaster {
   int uploads() const { return storage_.uploads(); }
   int dispatches() const { return dispatches_; }
   vk::UploadStats upload_stats() const { return storage_.upload_stats(); }
+  // Adaptive sampling's global level grid (partition/sample_levels.hpp), the same for every brick and
+  // device; a render with max_level > 0 needs one (else InputError). Call between frames (it waits
+  // for this device's last frame, uploads, and rewrites every slot's descriptors).
+  void set_sample_levels(const SampleLevelGrid& grid);
+  // The grid of `volume`, which holds every voxel, built and set.
+  void set_sample_levels(const Volume& volume);
+  bool has_sample_levels() const { return has_levels_; }
+
   // Compiles the brick's pipeline with a one-pixel render from `slot` (lavapipe compiles at the first
   // dispatch): start-up pays for it, not the first frame. Done by the renders when not done before.
   void warm_up(int brick, int slot = 0);
@@ -107,11 +116,15 @@ class RayCaster {
                                   FrameTimings& timings);
   double wait_for_uploads(std::span<const DispatchJob> jobs) const;
   void take_ownership(const BrickJob& job, DispatchJob& dispatched);
+  void upload_levels(const SampleLevelGrid& grid);
 
   vk::Device& device_;
   TransferTables tables_;
   PipelineCache pipelines_;
   BrickStorage storage_;
+  TransferFunction transfer_function_;
+  vk::Image levels_;  // R32G32 per global macro cell; a 1 x 1 x 1 stand-in until set
+  bool has_levels_ = false;
   SlotBindings bindings_;
   BrickDispatch dispatch_;  // declared last: destroyed first, after its last submission is done
   bool warmed_up_[PipelineCache::kVariants] = {};

@@ -37,6 +37,8 @@ void SlotBindings::add_brick(int handle, const StoredBrick& brick, const Transfe
     writes[2].pImageInfo = &occupancy;
     vkUpdateDescriptorSets(device_, 3, writes, 0, nullptr);
     write_preintegrated(descriptors.set, tables);
+    if (levels_ == VK_NULL_HANDLE) throw std::logic_error("SlotBindings: no sample-level grid written before the bricks");
+    write_sample_levels(descriptors.set, levels_);
     // A brick added after the first frame (moved from a failed device) needs the current output too.
     if (frame.output != VK_NULL_HANDLE) write_frame(descriptors.set, frame);
     sets.push_back(std::move(descriptors));
@@ -46,6 +48,20 @@ void SlotBindings::add_brick(int handle, const StoredBrick& brick, const Transfe
 void SlotBindings::write_preintegrated(const TransferTables& tables) {
   for (const auto& brick : sets_)
     for (const vk::DescriptorSet& slot : brick) write_preintegrated(slot.set, tables);
+}
+
+void SlotBindings::write_sample_levels(VkSampler sampler, VkImageView levels) {
+  sampler_ = sampler;
+  levels_ = levels;
+  for (const auto& brick : sets_)
+    for (const vk::DescriptorSet& slot : brick) write_sample_levels(slot.set, levels);
+}
+
+void SlotBindings::write_sample_levels(VkDescriptorSet set, VkImageView levels) const {
+  VkDescriptorImageInfo image{sampler_, levels, kSampled};
+  VkWriteDescriptorSet write = descriptor_write(set, STRATA_BINDING_SAMPLE_LEVELS);
+  write.pImageInfo = &image;
+  vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
 }
 
 void SlotBindings::write_frame(const FrameBindings& frame) {

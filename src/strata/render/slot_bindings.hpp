@@ -31,14 +31,20 @@ class SlotBindings {
   void add_brick(int handle, const StoredBrick& brick, const TransferTables& tables, const FrameBindings& frame);
   VkDescriptorSet set(int brick, int slot) const { return sets_.at(std::size_t(brick)).at(std::size_t(slot)).set; }
   void write_preintegrated(const TransferTables& tables);
+  // Adaptive sampling's global level grid (one image per device, every slot's set names it).
+  // Before the first brick: a stand-in, as the pre-integrated table has (every pipeline declares it).
+  void write_sample_levels(VkSampler sampler, VkImageView levels);
   void write_frame(const FrameBindings& frame);
 
  private:
   void write_frame(VkDescriptorSet set, const FrameBindings& frame) const;
   void write_preintegrated(VkDescriptorSet set, const TransferTables& tables) const;
+  void write_sample_levels(VkDescriptorSet set, VkImageView levels) const;
 
   VkDevice device_;
   VkDescriptorSetLayout layout_;
+  VkSampler sampler_ = VK_NULL_HANDLE;       // the tables' sampler (only texelFetch reads the levels)
+  VkImageView levels_ = VK_NULL_HANDLE;      // the level grid every new set names
   std::vector<std::vector<vk::DescriptorSet>> sets_;  // by brick handle, then slot
 };
 

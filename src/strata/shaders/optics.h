@@ -128,6 +128,57 @@ STRATA_FN REAL lattice_sample_t(REAL k, REAL step, REAL t_enter, REAL t_exit) {
   return clamp(k * step, t_enter, t_exit);
 }
 
+// Adaptive sampling (docs/optics.md, "Adaptive sampling"): a nested lattice on the one above. A
+// global macro cell of level L keeps every 2^L-th lattice point, so every lattice point stays a point
+// of the base lattice and membership is a function of k and the ray alone, as ownership is.
+//
+// The level of a cell from its two rates (partition/sample_levels.hpp): `rate` bounds how fast sigma
+// and colour * sigma change along a ray there (per world unit squared), `sigma_max` bounds sigma. The
+// largest L <= max_level with (step 2^L)^2 rate <= tolerance and step 2^L sigma_max <= 1. Both tests
+// only fail more as L grows (float products by powers of two are exact), so the level is a count.
+STRATA_FN REAL adaptive_level_ok(REAL rate, REAL sigma_max, REAL spacing, REAL tolerance) {
+  return spacing * spacing * rate <= tolerance && spacing * sigma_max <= REAL(1) ? REAL(1) : REAL(0);
+}
+STRATA_FN REAL adaptive_level(REAL rate, REAL sigma_max, REAL step, REAL max_level, REAL tolerance) {
+  REAL level = REAL(0);
+  level += max_level >= REAL(1) ? adaptive_level_ok(rate, sigma_max, step * REAL(2), tolerance) : REAL(0);
+  level += max_level >= REAL(2) ? adaptive_level_ok(rate, sigma_max, step * REAL(4), tolerance) : REAL(0);
+  level += max_level >= REAL(3) ? adaptive_level_ok(rate, sigma_max, step * REAL(8), tolerance) : REAL(0);
+  return level;
+}
+
+// 2^level, exactly, for level 0 .. 3.
+STRATA_FN REAL adaptive_stride(REAL level) {
+  return level >= REAL(3) ? REAL(8) : level >= REAL(2) ? REAL(4) : level >= REAL(1) ? REAL(2) : REAL(1);
+}
+
+// Lattice point k, of level `level` (the level of the cell its point lies in), is a sample when k is a
+// multiple of 2^level; the ray's last point k_end = lattice_index_of(t_exit) always is, so the
+// segments reach t_exit. Exact in float below 2^24: k / 2^L and its floor are exact. Every multiple of
+// 2^max_level is a sample whatever its cell's level.
+STRATA_FN bool adaptive_member(REAL k, REAL level, REAL k_end) {
+  REAL stride = adaptive_stride(level);
+  return k == k_end || k == stride * floor(k / stride);
+}
+
+// Where the segment of sample k of `level` ends (before clamping): (k + 1/2) step at level 0, as on
+// the fixed lattice, and (k + 2^(level-1)) step above, halfway to the next sample of its level. Its
+// start is the running maximum of the earlier samples' ends (at least t_enter), which consecutive
+// clamps carry exactly: the segment is [start, clamp(own_end, start, t_exit)] (lattice_segment's
+// chain), so the lengths still sum to t_exit - t_enter. A sample whose end lies before its start
+// gets length 0.
+STRATA_FN REAL adaptive_segment_end(REAL k, REAL level, REAL step) {
+  return (k + (level >= REAL(1) ? REAL(0.5) * adaptive_stride(level) : REAL(0.5))) * step;
+}
+
+// The candidate walk's jump: the next multiple of 2^j after k, but not past k_end. The walk from k
+// (of level L) moves to the farthest such target, j = 1 .. L, whose point before it still lies in k's
+// cell (cells along a ray are monotone, so every point between does, and none of them is a multiple
+// of 2^j: none is a sample); without one it moves to k + 1.
+STRATA_FN REAL adaptive_jump_target(REAL k, REAL stride, REAL k_end) {
+  return min((floor(k / stride) + REAL(1)) * stride, k_end);
+}
+
 STRATA_NAMESPACE_END
 
 #endif

@@ -20,6 +20,8 @@ layout(constant_id = STRATA_CONSTANT_SHADING) const bool kShading = false;
 layout(constant_id = STRATA_CONSTANT_PREINTEGRATION) const bool kPreintegration = false;
 // The tricubic B-spline filter (render.filter "cubic"): eight trilinear fetches a sample instead of one.
 layout(constant_id = STRATA_CONSTANT_CUBIC) const bool kCubic = false;
+// Adaptive sampling (render.max_level > 0): the nested lattice of optics.h. Off, none of its lookups.
+layout(constant_id = STRATA_CONSTANT_ADAPTIVE) const bool kAdaptive = false;
 
 layout(binding = STRATA_BINDING_VOLUME) uniform sampler3D volume;
 layout(binding = STRATA_BINDING_TRANSFER_FUNCTION) uniform sampler1D transfer_function;
@@ -29,6 +31,8 @@ layout(binding = STRATA_BINDING_SAMPLE_COUNTS, std430) writeonly buffer SampleCo
 // Per macro cell: 0 where every segment has sigma 0, 0.5 where only point samples do (macro_cells.hpp).
 layout(binding = STRATA_BINDING_OCCUPANCY) uniform sampler3D occupancy;
 layout(binding = STRATA_BINDING_PREINTEGRATED) uniform sampler2D preintegrated;  // x: front value, y: back value (preintegration.hpp)
+// Per GLOBAL macro cell: (rate, sigma_max) of the level rule (partition/sample_levels.hpp).
+layout(binding = STRATA_BINDING_SAMPLE_LEVELS) uniform sampler3D sample_levels;
 
 shared uint workgroup_samples;
 
@@ -105,16 +109,69 @@ struct March {
   uint samples;
 };
 
+// A ray being cast: its geometry and the range of lattice samples that can lie in this brick.
+struct Ray {
+  vec3 o;
+  vec3 d;
+  float t_enter;
+  float t_exit;
+  float k_last;
+  float k_first;      // the ray's first lattice point in the volume, lattice_index_of(t_enter)
+  float k_end;        // the ray's last lattice point in the volume, lattice_index_of(t_exit): a sample
+  vec3 cell_origin;   // empty-space skipping: o in macro-cell coordinates,
+  vec3 cell_inverse;  // and 1 / d in them (infinite along an axis d is parallel to)
+};
+
+// Adaptive sampling: the global macro cell of lattice point k (optics.h, sample_levels.hpp). The same
+// float operations in every brick, so every brick puts a point in the same cell.
+vec3 level_cell(Ray ray, float k) {
+  vec3 p = ray.o + lattice_sample_t(k, params.lattice.x, ray.t_enter, ray.t_exit) * ray.d;
+  return clamp(floor((p - params.volume_lo.xyz) * params.level_from_world.xyz), vec3(0.0), params.level_cells.xyz - 1.0);
+}
+
+float level_of_cell(vec3 cell) {
+  vec2 rates = texelFetch(sample_levels, ivec3(cell), 0).rg;
+  return adaptive_level(rates.x, rates.y, params.lattice.x, params.adaptive.x, params.adaptive.y);
+}
+
+// The next candidate after lattice point k of `level` in `cell`: the farthest jump target whose
+// point before still lies in the cell (optics.h, adaptive_jump_target), else k + 1. Written out for
+// levels 1 to 3: no loop (llvmpipe counts every loop's trips against one limit).
+float next_candidate(Ray ray, float k, float level, vec3 cell) {
+  float next = k + 1.0;
+  float c1 = adaptive_jump_target(k, 2.0, ray.k_end);
+  float c2 = adaptive_jump_target(k, 4.0, ray.k_end);
+  float c3 = adaptive_jump_target(k, 8.0, ray.k_end);
+  if (level >= 1.0 && all(equal(level_cell(ray, c1 - 1.0), cell))) next = max(next, c1);
+  if (level >= 2.0 && all(equal(level_cell(ray, c2 - 1.0), cell))) next = max(next, c2);
+  if (level >= 3.0 && all(equal(level_cell(ray, c3 - 1.0), cell))) next = max(next, c3);
+  return next;
+}
+
 // Takes sample k and advances; false once the ray is done (past its last sample, or terminated).
-bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, float k_last) {
-  if (m.k > k_last) return false;
+// Adaptive: m.k is a candidate of the walk (optics.h); a candidate that is no sample weighs nothing and
+// leaves the segment start, like a sample of another brick.
+bool march_sample(inout March m, Ray ray) {
+  if (m.k > ray.k_last) return false;
+  vec3 o = ray.o, d = ray.d;
+  float t_enter = ray.t_enter, t_exit = ray.t_exit;
   float step = params.lattice.x;
+  float level = 0.0;
+  vec3 cell = vec3(0.0);
+  bool member = true;
+  float own_end = lattice_segment_end(m.k, step);
+  if (kAdaptive) {
+    cell = level_cell(ray, m.k);
+    level = level_of_cell(cell);
+    member = adaptive_member(m.k, level, ray.k_end);
+    own_end = adaptive_segment_end(m.k, level, step);
+  }
   // Carrying the start gives the same values as lattice_segment (see optics.h), one product cheaper.
-  float segment_end = clamp(lattice_segment_end(m.k, step), m.segment_start, t_exit);
+  float segment_end = member ? clamp(own_end, m.segment_start, t_exit) : m.segment_start;
   vec3 p = o + lattice_sample_t(m.k, step, t_enter, t_exit) * d;
   // A sample of another brick weighs nothing. Branch-free: lavapipe runs a divergent branch around a
   // texture fetch slower than the fetch itself.
-  bool mine = !kBricked || owned(p);
+  bool mine = (!kBricked || owned(p)) && member;
   // Pre-integration reads the field at the segment's end (its start is the previous end): still one
   // fetch a sample, and the same points in every brick. The ownership stays with the lattice point.
   vec3 u = texture_coordinate(kPreintegration ? o + segment_end * d : p);
@@ -124,24 +181,18 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
   // A sample of sigma 0 adds nothing, shaded or not: its six gradient fetches are skipped.
   if (kShading && optical.a > 0.0)
     optical.rgb = shade_blinn_phong(optical.rgb, gradient_at(u), d, params.lighting);
-  accumulate_segment(m.radiance, m.radiance_error, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
-                     mine ? segment_end - m.segment_start : 0.0);
+  float segment_length = mine ? segment_end - m.segment_start : 0.0;
+  // Adaptive: a segment of optical depth exactly 0 (sigma 0, or length 0: another brick's sample, a
+  // point that is no sample) leaves the march exactly as it is, so a skip needs no updates at all and
+  // the march's state does not depend on how many such points it passed (optics.h).
+  if (!kAdaptive || optical.a * segment_length != 0.0)
+    accumulate_segment(m.radiance, m.radiance_error, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
+                       segment_length);
   m.samples += mine ? 1u : 0u;
   m.segment_start = segment_end;
-  m.k += 1.0;
+  m.k = kAdaptive ? next_candidate(ray, m.k, level, cell) : m.k + 1.0;
   return !ray_terminated(m.depth, params.lattice.y);
 }
-
-// A ray being cast: its geometry and the range of lattice samples that can lie in this brick.
-struct Ray {
-  vec3 o;
-  vec3 d;
-  float t_enter;
-  float t_exit;
-  float k_last;
-  vec3 cell_origin;   // empty-space skipping: o in macro-cell coordinates,
-  vec3 cell_inverse;  // and 1 / d in them (infinite along an axis d is parallel to)
-};
 
 // How many samples from m.k on can be skipped: those before the ray leaves the macro cell of sample
 // m.k's point when that cell is empty (engine/macro_cells.hpp), else 0. The count is exact up to the
@@ -161,6 +212,33 @@ float empty_run(March m, Ray ray) {
   return max(min(last, ray.k_last) - m.k + 1.0, 0.0);
 }
 
+// Adaptive: the largest segment end of the ray's samples up to lattice point `last`, from the
+// STRATA_ADAPTIVE_LOOKBACK points ending there. Every multiple of 8 is a sample, and one lies in the
+// last 8 points, ending at most 7 - 1/2 points before `last`, while a sample 11 points or more before
+// `last` ends at least 11 - 4 points before it: the earlier ones cannot hold the maximum. So this is
+// the start the march carries after taking every point up to `last`, wherever it began (points before
+// the march's first are looked at too: they are the ray's samples all the same). Written out: no loop.
+float adaptive_point_end(Ray ray, float k) {
+  float level = level_of_cell(level_cell(ray, k));
+  return k >= ray.k_first && adaptive_member(k, level, ray.k_end) ? adaptive_segment_end(k, level, params.lattice.x)
+                                                                     : -3.0e38;
+}
+
+float adaptive_run_end(Ray ray, float last) {
+  float end = adaptive_point_end(ray, last);
+  end = max(end, adaptive_point_end(ray, last - 1.0));
+  end = max(end, adaptive_point_end(ray, last - 2.0));
+  end = max(end, adaptive_point_end(ray, last - 3.0));
+  end = max(end, adaptive_point_end(ray, last - 4.0));
+  end = max(end, adaptive_point_end(ray, last - 5.0));
+  end = max(end, adaptive_point_end(ray, last - 6.0));
+  end = max(end, adaptive_point_end(ray, last - 7.0));
+  end = max(end, adaptive_point_end(ray, last - 8.0));
+  end = max(end, adaptive_point_end(ray, last - 9.0));
+  end = max(end, adaptive_point_end(ray, last - 10.0));
+  return end;
+}
+
 // Passes n >= 4 samples of sigma 0 without taking them, leaving the march exactly as taking them
 // would: the segment start is the same clamp chain (lattice_segment_end is monotonic in k, so the
 // chain collapses to one clamp), and the depth gets the zero-depth updates the samples would make.
@@ -169,13 +247,18 @@ float empty_run(March m, Ray ray) {
 // change by more than one tie), so four updates are as good as n; test_optics.cpp checks this. The
 // compensated radiance sum needs none: adding 0 changes neither of its parts (optics.h).
 // Returns false once the ray is done.
-bool skip_samples(inout March m, vec3 o, vec3 d, float n, float t_exit, float k_last) {
-  m.segment_start = clamp(lattice_segment_end(m.k + n - 1.0, params.lattice.x), m.segment_start, t_exit);
+bool skip_samples(inout March m, Ray ray, float n) {
+  vec3 o = ray.o, d = ray.d;
+  float t_exit = ray.t_exit, k_last = ray.k_last;
+  m.segment_start = clamp(kAdaptive ? adaptive_run_end(ray, m.k + n - 1.0) : lattice_segment_end(m.k + n - 1.0, params.lattice.x),
+                          m.segment_start, t_exit);
   m.k += n;
   // The value the last skipped segment would have left: fetched at the same float position.
   if (kPreintegration) m.front = value_at(texture_coordinate(o + m.segment_start * d));
   // Each zero update would leave the transmittance at exp(-depth): one exp after the four is the same.
   float termination = params.lattice.y;
+  // Adaptive: the skipped segments have depth 0, which leaves the march as it is (march_sample).
+  if (kAdaptive) return m.k <= k_last && !ray_terminated(m.depth, termination);
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
@@ -197,11 +280,17 @@ bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
   if (!intersect_box(ray.o, ray.d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return false;
   float step = params.lattice.x;
   float k_first = lattice_index_of(ray.t_enter, step);
+  ray.k_first = k_first;
+  ray.k_end = lattice_index_of(ray.t_exit, step);
   // The samples that can lie in the brick: from one before the march box's entry to one after its
-  // exit (the ownership test is exact; this range only bounds the work).
-  float k = max(k_first, lattice_index_of(max(march_enter, ray.t_enter), step) - 1.0);
-  ray.k_last = min(lattice_index_of(ray.t_exit, step), lattice_index_of(march_exit, step) + 1.0);
-  float start = lattice_segment(k, k_first, step, ray.t_enter, ray.t_exit).x;
+  // exit (the ownership test is exact; this range only bounds the work). Adaptive: from
+  // STRATA_ADAPTIVE_BACKOFF points earlier, starting at t_enter: the multiple of 8 (a sample) the walk
+  // meets before the brick's first sample ends after every sample before the march began, so from
+  // there on the carried start is the single-device start, bit for bit (docs/optics.md).
+  float k = max(k_first, lattice_index_of(max(march_enter, ray.t_enter), step) - 1.0 -
+                             (kAdaptive && kBricked ? float(STRATA_ADAPTIVE_BACKOFF) : 0.0));
+  ray.k_last = min(ray.k_end, lattice_index_of(march_exit, step) + 1.0);
+  float start = kAdaptive ? ray.t_enter : lattice_segment(k, k_first, step, ray.t_enter, ray.t_exit).x;
   float front = kPreintegration ? value_at(texture_coordinate(ray.o + start * ray.d)) : 0.0;
   m = March(vec3(0.0), vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
   return true;
@@ -209,10 +298,7 @@ bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
 
 // Four samples. False once the ray is done.
 bool march_run(inout March m, Ray ray) {
-  return march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
-         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
-         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
-         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last);
+  return march_sample(m, ray) && march_sample(m, ray) && march_sample(m, ray) && march_sample(m, ray);
 }
 
 // One trip of the march loop: a skip past an empty macro cell, or four samples; either way at least
@@ -220,7 +306,7 @@ bool march_run(inout March m, Ray ray) {
 bool march_trip(inout March m, Ray ray) {
   if (kSkipping) {
     float n = empty_run(m, ray);
-    if (n >= float(STRATA_SAMPLES_PER_TRIP)) return skip_samples(m, ray.o, ray.d, n, ray.t_exit, ray.k_last);
+    if (n >= float(STRATA_SAMPLES_PER_TRIP)) return skip_samples(m, ray, n);
   }
   return march_run(m, ray);
 }

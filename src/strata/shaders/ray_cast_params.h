@@ -34,13 +34,20 @@ using ivec4 = glm::ivec4;
 #define STRATA_BINDING_SAMPLE_COUNTS 4
 #define STRATA_BINDING_OCCUPANCY 5
 #define STRATA_BINDING_PREINTEGRATED 6
-#define STRATA_BINDING_COUNT 7
+#define STRATA_BINDING_SAMPLE_LEVELS 7
+#define STRATA_BINDING_COUNT 8
 #define STRATA_CONSTANT_BRICKED 0
 #define STRATA_CONSTANT_SKIPPING 1
 #define STRATA_CONSTANT_SHADING 2
 #define STRATA_CONSTANT_PREINTEGRATION 3
 #define STRATA_CONSTANT_CUBIC 4
-#define STRATA_CONSTANT_COUNT 5
+#define STRATA_CONSTANT_ADAPTIVE 5
+#define STRATA_CONSTANT_COUNT 6
+// Adaptive sampling's bounds for max_level <= 3 (optics.h; ray_cast.comp): a brick begins its march
+// this many lattice points before the first it can own, and a skip looks back over this many points
+// for the largest segment end.
+#define STRATA_ADAPTIVE_BACKOFF 14
+#define STRATA_ADAPTIVE_LOOKBACK 11
 
 struct EyeRays {
   vec4 origin;
@@ -71,6 +78,9 @@ struct RayCastParams {
   vec4 gradient_delta;   // xyz: one voxel in texture coordinates per axis
   vec4 gradient_scale;   // xyz: texel differences to the gradient in units of epsilon (shading.h)
   vec4 preintegration;   // x: n - 1 for the n x n pre-integrated table
+  vec4 adaptive;         // adaptive sampling: x max level in effect, y the level tolerance
+  vec4 level_cells;      // xyz: global macro cells per axis (the volume's box, not the brick's)
+  vec4 level_from_world; // xyz: global macro-cell coordinate = (p - volume_lo) * this
 };
 
 #ifdef __cplusplus
