@@ -9,6 +9,7 @@
 #include "strata/core/errors.hpp"
 #include "strata/core/render_error.hpp"
 #include "strata/core/ray_cast_setup.hpp"
+#include "strata/partition/sample_levels.hpp"
 #include "strata/partition/screen_footprint.hpp"
 #include "strata/partition/visibility_order.hpp"
 #include "strata/render/gpu_compositor.hpp"
@@ -138,6 +139,7 @@ MultiDeviceOptions Renderer::device_options() const {
 }
 
 void Renderer::build_devices() {
+  sample_levels_set_ = false;
   gpu_->compositor.reset();
   devices_.reset();  // the old devices go before the new ones are made: half the memory at the peak
   const MultiDeviceOptions options = device_options();
@@ -163,6 +165,13 @@ void Renderer::hold_reach_of(const RenderSettings& settings) {
   build_devices();
 }
 
+// One grid serves every time step: step 0's (docs/optics.md, "Adaptive sampling").
+void Renderer::hold_sample_levels_of(const RenderSettings& settings) {
+  if (settings.max_level <= 0 || sample_levels_set_) return;
+  devices_->set_sample_levels(sample_level_grid(*sequence_.load(0), *transfer_function_));
+  sample_levels_set_ = true;
+}
+
 double Renderer::ert_error_bound(const RenderSettings& settings) const {
   return strata::ert_error_bound(*transfer_function_, settings.ert_transmittance,
                                  int(devices_->partition().bricks().size()));
@@ -172,6 +181,7 @@ MultiDeviceFrame Renderer::render_partials(const View& view) {
   try {
     if (cancel_) throw Cancelled();
     hold_reach_of(view.settings);
+    hold_sample_levels_of(view.settings);
     return devices_->render_step(view.step, rays_of(eye_views(view)), view.width, view.height, view.settings);
   } catch (const Cancelled&) {
     cancel_ = false;  // said once: the next frame renders
@@ -245,6 +255,7 @@ void Renderer::render_steps(std::span<const int> steps, const View& view, const 
   try {
     if (cancel_) throw Cancelled();
     hold_reach_of(view.settings);
+    hold_sample_levels_of(view.settings);
     play(steps, view, on_frame);
   } catch (const Cancelled&) {
     cancel_ = false;

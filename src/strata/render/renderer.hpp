@@ -163,6 +163,9 @@ class Renderer {
   MultiDeviceOptions device_options() const;
   void build_devices();
   void hold_reach_of(const RenderSettings& settings);
+  // Adaptive sampling: the global level grid on every device, built once (from step 0) at the first
+  // render that asks for it.
+  void hold_sample_levels_of(const RenderSettings& settings);
   void play(std::span<const int> steps, const View& view, const FrameCallback& on_frame);
   void composite_eye(MultiDeviceFrame& partials, const EyeView& eye, int index, const View& view,
                      Communicator* across, Image& into);
@@ -174,6 +177,7 @@ class Renderer {
   std::optional<BrickPartition> given_partition_;
   RendererOptions options_;
   SampleReach reach_;
+  bool sample_levels_set_ = false;
   std::atomic<bool> cancel_ = false;
   std::unique_ptr<MultiDeviceRenderer> devices_;
   struct Blender;  // the GPU compositor, on whichever device holds the final image

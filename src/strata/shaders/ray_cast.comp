@@ -107,6 +107,8 @@ struct March {
   float front;  // pre-integration: the value at segment_start
   float k;
   uint samples;
+  vec3 cell;    // adaptive: the global macro cell of the last point looked up (-1: none yet),
+  float level;  // and its level, fetched again only when the cell changes
 };
 
 // A ray being cast: its geometry and the range of lattice samples that can lie in this brick.
@@ -139,6 +141,7 @@ float level_of_cell(vec3 cell) {
 // levels 1 to 3: no loop (llvmpipe counts every loop's trips against one limit).
 float next_candidate(Ray ray, float k, float level, vec3 cell) {
   float next = k + 1.0;
+  if (level < 1.0) return next;  // a branch: where no lane is coarse, none pays for the cell tests
   float c1 = adaptive_jump_target(k, 2.0, ray.k_end);
   float c2 = adaptive_jump_target(k, 4.0, ray.k_end);
   float c3 = adaptive_jump_target(k, 8.0, ray.k_end);
@@ -162,7 +165,12 @@ bool march_sample(inout March m, Ray ray) {
   float own_end = lattice_segment_end(m.k, step);
   if (kAdaptive) {
     cell = level_cell(ray, m.k);
-    level = level_of_cell(cell);
+    // A cell's level is a function of the cell: fetched once per cell crossed.
+    if (any(notEqual(cell, m.cell))) {
+      m.cell = cell;
+      m.level = level_of_cell(cell);
+    }
+    level = m.level;
     member = adaptive_member(m.k, level, ray.k_end);
     own_end = adaptive_segment_end(m.k, level, step);
   }
@@ -212,31 +220,35 @@ float empty_run(March m, Ray ray) {
   return max(min(last, ray.k_last) - m.k + 1.0, 0.0);
 }
 
-// Adaptive: the largest segment end of the ray's samples up to lattice point `last`, from the
-// STRATA_ADAPTIVE_LOOKBACK points ending there. Every multiple of 8 is a sample, and one lies in the
-// last 8 points, ending at most 7 - 1/2 points before `last`, while a sample 11 points or more before
-// `last` ends at least 11 - 4 points before it: the earlier ones cannot hold the maximum. So this is
-// the start the march carries after taking every point up to `last`, wherever it began (points before
-// the march's first are looked at too: they are the ray's samples all the same). Written out: no loop.
-float adaptive_point_end(Ray ray, float k) {
-  float level = level_of_cell(level_cell(ray, k));
-  return k >= ray.k_first && adaptive_member(k, level, ray.k_end) ? adaptive_segment_end(k, level, params.lattice.x)
-                                                                     : -3.0e38;
+// Adaptive: passes the points from m.k to `last` (all of sigma 0: inside an empty cell), where
+// `last` is a multiple of P = 2^max_level (a sample). Its segment ends after every earlier sample's:
+// a sample d < P points before it is a multiple of at most 2^v (2^v the largest power of 2 dividing
+// d), so it ends at most 2^(v-1) <= d/2 points past itself, before `last`; one P or more points
+// before ends at most P/2 past itself. So the start it leaves, clamp(its end, start, t_exit), is the
+// one taking every point up to it leaves, whatever the march took before. The march goes on from the walk's next candidate after it.
+// A depth-0 segment leaves the march untouched (march_sample), so no depth update is due.
+bool skip_to_sample(inout March m, Ray ray, float last, float level, vec3 cell) {
+  m.segment_start = clamp(adaptive_segment_end(last, level, params.lattice.x), m.segment_start, ray.t_exit);
+  m.k = next_candidate(ray, last, level, cell);
+  m.cell = cell;
+  m.level = level;
+  return m.k <= ray.k_last && !ray_terminated(m.depth, params.lattice.y);
 }
 
-float adaptive_run_end(Ray ray, float last) {
-  float end = adaptive_point_end(ray, last);
-  end = max(end, adaptive_point_end(ray, last - 1.0));
-  end = max(end, adaptive_point_end(ray, last - 2.0));
-  end = max(end, adaptive_point_end(ray, last - 3.0));
-  end = max(end, adaptive_point_end(ray, last - 4.0));
-  end = max(end, adaptive_point_end(ray, last - 5.0));
-  end = max(end, adaptive_point_end(ray, last - 6.0));
-  end = max(end, adaptive_point_end(ray, last - 7.0));
-  end = max(end, adaptive_point_end(ray, last - 8.0));
-  end = max(end, adaptive_point_end(ray, last - 9.0));
-  end = max(end, adaptive_point_end(ray, last - 10.0));
-  return end;
+// Adaptive: passes the points from m.k to `last` (all of sigma 0), which lie in one level cell (cells
+// are monotone along the ray): its samples are the multiples of 2^L there (and k_end), and the last
+// of them ends after the others, so the start they leave is clamp(its end, start, t_exit), exactly.
+bool skip_run(inout March m, Ray ray, float last, vec3 cell) {
+  if (any(notEqual(cell, m.cell))) {
+    m.cell = cell;
+    m.level = level_of_cell(cell);
+  }
+  float stride = adaptive_stride(m.level);
+  float sample_k = last == ray.k_end ? last : stride * floor(last / stride);
+  if (sample_k >= m.k)
+    m.segment_start = clamp(adaptive_segment_end(sample_k, m.level, params.lattice.x), m.segment_start, ray.t_exit);
+  m.k = last + 1.0;
+  return m.k <= ray.k_last && !ray_terminated(m.depth, params.lattice.y);
 }
 
 // Passes n >= 4 samples of sigma 0 without taking them, leaving the march exactly as taking them
@@ -250,15 +262,12 @@ float adaptive_run_end(Ray ray, float last) {
 bool skip_samples(inout March m, Ray ray, float n) {
   vec3 o = ray.o, d = ray.d;
   float t_exit = ray.t_exit, k_last = ray.k_last;
-  m.segment_start = clamp(kAdaptive ? adaptive_run_end(ray, m.k + n - 1.0) : lattice_segment_end(m.k + n - 1.0, params.lattice.x),
-                          m.segment_start, t_exit);
+  m.segment_start = clamp(lattice_segment_end(m.k + n - 1.0, params.lattice.x), m.segment_start, t_exit);
   m.k += n;
   // The value the last skipped segment would have left: fetched at the same float position.
   if (kPreintegration) m.front = value_at(texture_coordinate(o + m.segment_start * d));
   // Each zero update would leave the transmittance at exp(-depth): one exp after the four is the same.
   float termination = params.lattice.y;
-  // Adaptive: the skipped segments have depth 0, which leaves the march as it is (march_sample).
-  if (kAdaptive) return m.k <= k_last && !ray_terminated(m.depth, termination);
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
   if (!ray_terminated(m.depth, termination)) accumulate_empty_segment(m.depth, m.depth_error);
@@ -292,7 +301,7 @@ bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
   ray.k_last = min(ray.k_end, lattice_index_of(march_exit, step) + 1.0);
   float start = kAdaptive ? ray.t_enter : lattice_segment(k, k_first, step, ray.t_enter, ray.t_exit).x;
   float front = kPreintegration ? value_at(texture_coordinate(ray.o + start * ray.d)) : 0.0;
-  m = March(vec3(0.0), vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
+  m = March(vec3(0.0), vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u, vec3(-1.0), 0.0);
   return true;
 }
 
@@ -306,7 +315,20 @@ bool march_run(inout March m, Ray ray) {
 bool march_trip(inout March m, Ray ray) {
   if (kSkipping) {
     float n = empty_run(m, ray);
-    if (n >= float(STRATA_SAMPLES_PER_TRIP)) return skip_samples(m, ray, n);
+    if (!kAdaptive && n >= float(STRATA_SAMPLES_PER_TRIP)) return skip_samples(m, ray, n);
+    // Adaptive: the whole run when it lies in one level cell (skip_run), else to its last multiple of
+    // 2^max_level when that passes four points or more (skip_to_sample), else the trip samples.
+    if (kAdaptive && n >= float(STRATA_SAMPLES_PER_TRIP)) {
+      float last_point = m.k + n - 1.0;
+      vec3 first_cell = level_cell(ray, m.k);
+      if (all(equal(level_cell(ray, last_point), first_cell))) return skip_run(m, ray, last_point, first_cell);
+      float stride = adaptive_stride(params.adaptive.x);
+      float last = stride * floor(last_point / stride);
+      if (last >= m.k + float(STRATA_SAMPLES_PER_TRIP - 1)) {
+        vec3 cell = level_cell(ray, last);
+        return skip_to_sample(m, ray, last, level_of_cell(cell), cell);
+      }
+    }
   }
   return march_run(m, ray);
 }

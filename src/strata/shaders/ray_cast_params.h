@@ -43,11 +43,9 @@ using ivec4 = glm::ivec4;
 #define STRATA_CONSTANT_CUBIC 4
 #define STRATA_CONSTANT_ADAPTIVE 5
 #define STRATA_CONSTANT_COUNT 6
-// Adaptive sampling's bounds for max_level <= 3 (optics.h; ray_cast.comp): a brick begins its march
-// this many lattice points before the first it can own, and a skip looks back over this many points
-// for the largest segment end.
+// Adaptive sampling (max_level <= 3; optics.h, ray_cast.comp): a brick begins its march this many
+// lattice points before the first it can own.
 #define STRATA_ADAPTIVE_BACKOFF 14
-#define STRATA_ADAPTIVE_LOOKBACK 11
 
 struct EyeRays {
   vec4 origin;
