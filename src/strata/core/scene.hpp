@@ -68,8 +68,9 @@ struct RenderSettings {
   int max_level = 0;
   // The level rule's threshold theta: a cell takes spacing h = step 2^L only while h^2 times the bound
   // on how fast sigma and colour * sigma change along a ray there (per world unit squared) stays below
-  // it, i.e. roughly the optical depth one segment can be off by from treating its integrand as
-  // constant. Smaller is finer; 0.01 keeps ml256's RMSE near the fixed lattice's (docs/optics.md).
+  // it (and step 2^L sigma_max <= 1), i.e. a loose bound on the optical depth one segment can be off
+  // by from treating its integrand as constant. Smaller is finer; at 0.01 ml256 keeps the fixed
+  // lattice's RMSE (it barely coarsens), while constant regions still coarsen (docs/optics.md).
   double level_tolerance = 0.01;
 };
 
