@@ -48,6 +48,7 @@ void RayCaster::set_sample_levels(const SampleLevelGrid& grid) {
   dispatch_.wait_idle();  // the old image may still be read by the last frame
   upload_levels(grid);
   has_levels_ = true;
+  level_cells_ = grid.cells;
 }
 
 void RayCaster::set_sample_levels(const Volume& volume) { set_sample_levels(sample_level_grid(volume, transfer_function_)); }
@@ -103,6 +104,8 @@ DispatchJob RayCaster::dispatch_job(const BrickJob& job, std::span<const CameraR
   d.pipeline = pipelines_.pipeline(PipelineCache::variant(!brick.whole(), settings));
   d.set = bindings_.set(job.brick, job.slot);
   d.params = make_ray_cast_params(info, brick.region, eyes, width, height, job.footprints, settings);
+  if (settings.max_level > 0 && glm::ivec3(glm::vec3(d.params.level_cells)) != level_cells_)
+    throw std::invalid_argument("RayCaster: the sample-level grid is of another volume's macro cells");
   d.footprints = job.footprints;
   d.uploaded = state.uploaded;
   return d;

@@ -125,6 +125,7 @@ class RayCaster {
   TransferFunction transfer_function_;
   vk::Image levels_;  // R32G32 per global macro cell; a 1 x 1 x 1 stand-in until set
   bool has_levels_ = false;
+  glm::ivec3 level_cells_{1};  // the grid's cells: a volume of other dims is refused
   SlotBindings bindings_;
   BrickDispatch dispatch_;  // declared last: destroyed first, after its last submission is done
   bool warmed_up_[PipelineCache::kVariants] = {};
