@@ -25,7 +25,7 @@ strata_library(core
 target_compile_definitions(strata_core PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
 
 strata_library(partition
-  SOURCES brick_emptiness.cpp brick_partition.cpp coarse_cost_grid.cpp macro_cells.cpp residency.cpp
+  SOURCES brick_emptiness.cpp brick_partition.cpp coarse_cost_grid.cpp macro_cells.cpp residency.cpp sample_levels.cpp
           screen_footprint.cpp transparency.cpp value_ranges.cpp visibility_order.cpp
   PUBLIC strata_core)
 
@@ -48,7 +48,7 @@ strata_library(io
   PRIVATE PNG::PNG OpenEXR::OpenEXR ZLIB::ZLIB netCDF::netcdf strata_nifti)
 
 strata_library(reference SOURCES reference_renderer.cpp exact_reference.cpp exact_pieces.cpp converged_reference.cpp
-  PUBLIC strata_core)
+  PUBLIC strata_core PRIVATE strata_partition)
 
 strata_library(vk
   SOURCES compute_pipeline.cpp device.cpp gpu_resources.cpp instance.cpp queue_selection.cpp swapchain.cpp

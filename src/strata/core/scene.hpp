@@ -62,6 +62,16 @@ struct RenderSettings {
   bool preintegration = false;       // pre-integrated transfer function over each segment's value ramp
   Filter filter = Filter::linear;
   Lighting lighting;
+  // Adaptive sampling on the nested lattice (docs/optics.md, "Adaptive sampling"): each global macro
+  // cell samples every 2^L-th point of the step's lattice, L = 0 .. max_level (0: off, at most 3),
+  // chosen by partition/sample_levels.hpp. Not combinable with pre-integration (yet).
+  int max_level = 0;
+  // The level rule's threshold theta: a cell takes spacing h = step 2^L only while h^2 times the bound
+  // on how fast sigma and colour * sigma change along a ray there (per world unit squared) stays below
+  // it (and step 2^L sigma_max <= 1), i.e. a loose bound on the optical depth one segment can be off
+  // by from treating its integrand as constant. Smaller is finer; at 0.01 ml256 keeps the fixed
+  // lattice's RMSE (it barely coarsens), while constant regions still coarsen (docs/optics.md).
+  double level_tolerance = 0.01;
   // render.tolerance: > 0 asks for the cheapest step, termination and pre-integration whose image is
   // within this RMSE of the converged reference (render/tolerance.hpp chooses them); 0: as given.
   double tolerance = 0.0;

@@ -20,6 +20,8 @@ layout(constant_id = STRATA_CONSTANT_SHADING) const bool kShading = false;
 layout(constant_id = STRATA_CONSTANT_PREINTEGRATION) const bool kPreintegration = false;
 // The tricubic B-spline filter (render.filter "cubic"): eight trilinear fetches a sample instead of one.
 layout(constant_id = STRATA_CONSTANT_CUBIC) const bool kCubic = false;
+// Adaptive sampling (render.max_level > 0): the nested lattice of optics.h. Off, none of its lookups.
+layout(constant_id = STRATA_CONSTANT_ADAPTIVE) const bool kAdaptive = false;
 
 layout(binding = STRATA_BINDING_VOLUME) uniform sampler3D volume;
 layout(binding = STRATA_BINDING_TRANSFER_FUNCTION) uniform sampler1D transfer_function;
@@ -29,6 +31,8 @@ layout(binding = STRATA_BINDING_SAMPLE_COUNTS, std430) writeonly buffer SampleCo
 // Per macro cell: 0 where every segment has sigma 0, 0.5 where only point samples do (macro_cells.hpp).
 layout(binding = STRATA_BINDING_OCCUPANCY) uniform sampler3D occupancy;
 layout(binding = STRATA_BINDING_PREINTEGRATED) uniform sampler2D preintegrated;  // x: front value, y: back value (preintegration.hpp)
+// Per GLOBAL macro cell: (rate, sigma_max) of the level rule (partition/sample_levels.hpp).
+layout(binding = STRATA_BINDING_SAMPLE_LEVELS) uniform sampler3D sample_levels;
 
 shared uint workgroup_samples;
 
@@ -103,18 +107,79 @@ struct March {
   float front;  // pre-integration: the value at segment_start
   float k;
   uint samples;
+  vec3 cell;    // adaptive: the global macro cell of the last point looked up (-1: none yet),
+  float level;  // and its level, fetched again only when the cell changes
 };
 
+// A ray being cast: its geometry and the range of lattice samples that can lie in this brick.
+struct Ray {
+  vec3 o;
+  vec3 d;
+  float t_enter;
+  float t_exit;
+  float k_last;
+  float k_first;      // the ray's first lattice point in the volume, lattice_index_of(t_enter)
+  float k_end;        // the ray's last lattice point in the volume, lattice_index_of(t_exit): a sample
+  vec3 cell_origin;   // empty-space skipping: o in macro-cell coordinates,
+  vec3 cell_inverse;  // and 1 / d in them (infinite along an axis d is parallel to)
+};
+
+// Adaptive sampling: the global macro cell of lattice point k (optics.h, sample_levels.hpp). The same
+// float operations in every brick, so every brick puts a point in the same cell.
+vec3 level_cell(Ray ray, float k) {
+  vec3 p = ray.o + lattice_sample_t(k, params.lattice.x, ray.t_enter, ray.t_exit) * ray.d;
+  return clamp(floor((p - params.volume_lo.xyz) * params.level_from_world.xyz), vec3(0.0), params.level_cells.xyz - 1.0);
+}
+
+float level_of_cell(vec3 cell) {
+  vec2 rates = texelFetch(sample_levels, ivec3(cell), 0).rg;
+  return adaptive_level(rates.x, rates.y, params.lattice.x, params.adaptive.x, params.adaptive.y);
+}
+
+// The next candidate after lattice point k of `level` in `cell`: the farthest jump target whose
+// point before still lies in the cell (optics.h, adaptive_jump_target), else k + 1. Written out for
+// levels 1 to 3: no loop (llvmpipe counts every loop's trips against one limit).
+float next_candidate(Ray ray, float k, float level, vec3 cell) {
+  float next = k + 1.0;
+  if (level < 1.0) return next;  // a branch: where no lane is coarse, none pays for the cell tests
+  float c1 = adaptive_jump_target(k, 2.0, ray.k_end);
+  float c2 = adaptive_jump_target(k, 4.0, ray.k_end);
+  float c3 = adaptive_jump_target(k, 8.0, ray.k_end);
+  if (level >= 1.0 && all(equal(level_cell(ray, c1 - 1.0), cell))) next = max(next, c1);
+  if (level >= 2.0 && all(equal(level_cell(ray, c2 - 1.0), cell))) next = max(next, c2);
+  if (level >= 3.0 && all(equal(level_cell(ray, c3 - 1.0), cell))) next = max(next, c3);
+  return next;
+}
+
 // Takes sample k and advances; false once the ray is done (past its last sample, or terminated).
-bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, float k_last) {
-  if (m.k > k_last) return false;
+// Adaptive: m.k is a candidate of the walk (optics.h); a candidate that is no sample weighs nothing and
+// leaves the segment start, like a sample of another brick.
+bool march_sample(inout March m, Ray ray) {
+  if (m.k > ray.k_last) return false;
+  vec3 o = ray.o, d = ray.d;
+  float t_enter = ray.t_enter, t_exit = ray.t_exit;
   float step = params.lattice.x;
+  float level = 0.0;
+  vec3 cell = vec3(0.0);
+  bool member = true;
+  float own_end = lattice_segment_end(m.k, step);
+  if (kAdaptive) {
+    cell = level_cell(ray, m.k);
+    // A cell's level is a function of the cell: fetched once per cell crossed.
+    if (any(notEqual(cell, m.cell))) {
+      m.cell = cell;
+      m.level = level_of_cell(cell);
+    }
+    level = m.level;
+    member = adaptive_member(m.k, level, ray.k_end);
+    own_end = adaptive_segment_end(m.k, level, step);
+  }
   // Carrying the start gives the same values as lattice_segment (see optics.h), one product cheaper.
-  float segment_end = clamp(lattice_segment_end(m.k, step), m.segment_start, t_exit);
+  float segment_end = member ? clamp(own_end, m.segment_start, t_exit) : m.segment_start;
   vec3 p = o + lattice_sample_t(m.k, step, t_enter, t_exit) * d;
   // A sample of another brick weighs nothing. Branch-free: lavapipe runs a divergent branch around a
   // texture fetch slower than the fetch itself.
-  bool mine = !kBricked || owned(p);
+  bool mine = (!kBricked || owned(p)) && member;
   // Pre-integration reads the field at the segment's end (its start is the previous end): still one
   // fetch a sample, and the same points in every brick. The ownership stays with the lattice point.
   vec3 u = texture_coordinate(kPreintegration ? o + segment_end * d : p);
@@ -124,24 +189,18 @@ bool march_sample(inout March m, vec3 o, vec3 d, float t_enter, float t_exit, fl
   // A sample of sigma 0 adds nothing, shaded or not: its six gradient fetches are skipped.
   if (kShading && optical.a > 0.0)
     optical.rgb = shade_blinn_phong(optical.rgb, gradient_at(u), d, params.lighting);
-  accumulate_segment(m.radiance, m.radiance_error, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
-                     mine ? segment_end - m.segment_start : 0.0);
+  float segment_length = mine ? segment_end - m.segment_start : 0.0;
+  // Adaptive: a segment of optical depth exactly 0 (sigma 0, or length 0: another brick's sample, a
+  // point that is no sample) leaves the march exactly as it is, so a skip needs no updates at all and
+  // the march's state does not depend on how many such points it passed (optics.h).
+  if (!kAdaptive || optical.a * segment_length != 0.0)
+    accumulate_segment(m.radiance, m.radiance_error, m.depth, m.depth_error, m.transmittance, optical.rgb, optical.a,
+                       segment_length);
   m.samples += mine ? 1u : 0u;
   m.segment_start = segment_end;
-  m.k += 1.0;
+  m.k = kAdaptive ? next_candidate(ray, m.k, level, cell) : m.k + 1.0;
   return !ray_terminated(m.depth, params.lattice.y);
 }
-
-// A ray being cast: its geometry and the range of lattice samples that can lie in this brick.
-struct Ray {
-  vec3 o;
-  vec3 d;
-  float t_enter;
-  float t_exit;
-  float k_last;
-  vec3 cell_origin;   // empty-space skipping: o in macro-cell coordinates,
-  vec3 cell_inverse;  // and 1 / d in them (infinite along an axis d is parallel to)
-};
 
 // How many samples from m.k on can be skipped: those before the ray leaves the macro cell of sample
 // m.k's point when that cell is empty (engine/macro_cells.hpp), else 0. The count is exact up to the
@@ -161,6 +220,37 @@ float empty_run(March m, Ray ray) {
   return max(min(last, ray.k_last) - m.k + 1.0, 0.0);
 }
 
+// Adaptive: passes the points from m.k to `last` (all of sigma 0: inside an empty cell), where
+// `last` is a multiple of P = 2^max_level (a sample). Its segment ends after every earlier sample's:
+// a sample d < P points before it is a multiple of at most 2^v (2^v the largest power of 2 dividing
+// d), so it ends at most 2^(v-1) <= d/2 points past itself, before `last`; one P or more points
+// before ends at most P/2 past itself. So the start it leaves, clamp(its end, start, t_exit), is the
+// one taking every point up to it leaves, whatever the march took before. The march goes on from the walk's next candidate after it.
+// A depth-0 segment leaves the march untouched (march_sample), so no depth update is due.
+bool skip_to_sample(inout March m, Ray ray, float last, float level, vec3 cell) {
+  m.segment_start = clamp(adaptive_segment_end(last, level, params.lattice.x), m.segment_start, ray.t_exit);
+  m.k = next_candidate(ray, last, level, cell);
+  m.cell = cell;
+  m.level = level;
+  return m.k <= ray.k_last && !ray_terminated(m.depth, params.lattice.y);
+}
+
+// Adaptive: passes the points from m.k to `last` (all of sigma 0), which lie in one level cell (cells
+// are monotone along the ray): its samples are the multiples of 2^L there (and k_end), and the last
+// of them ends after the others, so the start they leave is clamp(its end, start, t_exit), exactly.
+bool skip_run(inout March m, Ray ray, float last, vec3 cell) {
+  if (any(notEqual(cell, m.cell))) {
+    m.cell = cell;
+    m.level = level_of_cell(cell);
+  }
+  float stride = adaptive_stride(m.level);
+  float sample_k = last == ray.k_end ? last : stride * floor(last / stride);
+  if (sample_k >= m.k)
+    m.segment_start = clamp(adaptive_segment_end(sample_k, m.level, params.lattice.x), m.segment_start, ray.t_exit);
+  m.k = last + 1.0;
+  return m.k <= ray.k_last && !ray_terminated(m.depth, params.lattice.y);
+}
+
 // Passes n >= 4 samples of sigma 0 without taking them, leaving the march exactly as taking them
 // would: the segment start is the same clamp chain (lattice_segment_end is monotonic in k, so the
 // chain collapses to one clamp), and the depth gets the zero-depth updates the samples would make.
@@ -169,7 +259,9 @@ float empty_run(March m, Ray ray) {
 // change by more than one tie), so four updates are as good as n; test_optics.cpp checks this. The
 // compensated radiance sum needs none: adding 0 changes neither of its parts (optics.h).
 // Returns false once the ray is done.
-bool skip_samples(inout March m, vec3 o, vec3 d, float n, float t_exit, float k_last) {
+bool skip_samples(inout March m, Ray ray, float n) {
+  vec3 o = ray.o, d = ray.d;
+  float t_exit = ray.t_exit, k_last = ray.k_last;
   m.segment_start = clamp(lattice_segment_end(m.k + n - 1.0, params.lattice.x), m.segment_start, t_exit);
   m.k += n;
   // The value the last skipped segment would have left: fetched at the same float position.
@@ -197,22 +289,25 @@ bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
   if (!intersect_box(ray.o, ray.d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return false;
   float step = params.lattice.x;
   float k_first = lattice_index_of(ray.t_enter, step);
+  ray.k_first = k_first;
+  ray.k_end = lattice_index_of(ray.t_exit, step);
   // The samples that can lie in the brick: from one before the march box's entry to one after its
-  // exit (the ownership test is exact; this range only bounds the work).
-  float k = max(k_first, lattice_index_of(max(march_enter, ray.t_enter), step) - 1.0);
-  ray.k_last = min(lattice_index_of(ray.t_exit, step), lattice_index_of(march_exit, step) + 1.0);
-  float start = lattice_segment(k, k_first, step, ray.t_enter, ray.t_exit).x;
+  // exit (the ownership test is exact; this range only bounds the work). Adaptive: from
+  // STRATA_ADAPTIVE_BACKOFF points earlier, starting at t_enter: the multiple of 8 (a sample) the walk
+  // meets before the brick's first sample ends after every sample before the march began, so from
+  // there on the carried start is the single-device start, bit for bit (docs/optics.md).
+  float k = max(k_first, lattice_index_of(max(march_enter, ray.t_enter), step) - 1.0 -
+                             (kAdaptive && kBricked ? float(STRATA_ADAPTIVE_BACKOFF) : 0.0));
+  ray.k_last = min(ray.k_end, lattice_index_of(march_exit, step) + 1.0);
+  float start = kAdaptive ? ray.t_enter : lattice_segment(k, k_first, step, ray.t_enter, ray.t_exit).x;
   float front = kPreintegration ? value_at(texture_coordinate(ray.o + start * ray.d)) : 0.0;
-  m = March(vec3(0.0), vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u);
+  m = March(vec3(0.0), vec3(0.0), 0.0, 0.0, 1.0, start, front, k, 0u, vec3(-1.0), 0.0);
   return true;
 }
 
 // Four samples. False once the ray is done.
 bool march_run(inout March m, Ray ray) {
-  return march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
-         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
-         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last) &&
-         march_sample(m, ray.o, ray.d, ray.t_enter, ray.t_exit, ray.k_last);
+  return march_sample(m, ray) && march_sample(m, ray) && march_sample(m, ray) && march_sample(m, ray);
 }
 
 // One trip of the march loop: a skip past an empty macro cell, or four samples; either way at least
@@ -220,7 +315,20 @@ bool march_run(inout March m, Ray ray) {
 bool march_trip(inout March m, Ray ray) {
   if (kSkipping) {
     float n = empty_run(m, ray);
-    if (n >= float(STRATA_SAMPLES_PER_TRIP)) return skip_samples(m, ray.o, ray.d, n, ray.t_exit, ray.k_last);
+    if (!kAdaptive && n >= float(STRATA_SAMPLES_PER_TRIP)) return skip_samples(m, ray, n);
+    // Adaptive: the whole run when it lies in one level cell (skip_run), else to its last multiple of
+    // 2^max_level when that passes four points or more (skip_to_sample), else the trip samples.
+    if (kAdaptive && n >= float(STRATA_SAMPLES_PER_TRIP)) {
+      float last_point = m.k + n - 1.0;
+      vec3 first_cell = level_cell(ray, m.k);
+      if (all(equal(level_cell(ray, last_point), first_cell))) return skip_run(m, ray, last_point, first_cell);
+      float stride = adaptive_stride(params.adaptive.x);
+      float last = stride * floor(last_point / stride);
+      if (last >= m.k + float(STRATA_SAMPLES_PER_TRIP - 1)) {
+        vec3 cell = level_cell(ray, last);
+        return skip_to_sample(m, ray, last, level_of_cell(cell), cell);
+      }
+    }
   }
   return march_run(m, ray);
 }
