@@ -102,7 +102,7 @@ SampleLevelGrid sample_level_grid(const Volume& volume, const TransferFunction& 
 
   // The GPU's table, as transfer_function_at reads it: texels floor(x) and floor(x) + 1 at x = v (n - 1),
   // with a texel of margin for float rounding.
-  const int n = kTransferTableSize;
+  const int n = transfer_table_size(transfer_function);
   const std::vector<glm::vec4> table = transfer_function.table(n);
   grid.rates.resize(count);
   for (std::size_t c = 0; c < count; ++c) {
