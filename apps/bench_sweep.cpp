@@ -86,6 +86,8 @@ ToleranceMeasurement measure_tolerance(const vk::Instance& instance, RayCaster& 
     t.estimated_rmse = choice.estimated_rmse;
     t.choose_ms = choice.choose_ms;
     t.preintegration = choice.settings.preintegration;
+    t.max_level = choice.settings.max_level;
+    if (t.max_level > 0) caster.set_sample_levels(volume);  // the nested lattice's level grid, once
     t.measurement = measure(caster, s, rays, choice.settings, {}, frames, reference);
   } catch (const InputError& e) {
     t.why = e.what();

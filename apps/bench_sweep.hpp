@@ -71,6 +71,7 @@ struct ToleranceMeasurement {
   double estimated_rmse = 0.0;
   double choose_ms = 0.0;  // the pilot, outside the frame time
   bool preintegration = false;
+  int max_level = 0;  // adaptive sampling's, 0 off
   Measurement measurement;
 };
 

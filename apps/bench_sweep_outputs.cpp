@@ -107,6 +107,7 @@ void write_results_json(const SweepResults& results, const std::filesystem::path
         point["estimated_rmse"] = t.estimated_rmse;
         point["choose_ms"] = t.choose_ms;
         point["preintegration"] = t.preintegration;
+        point["max_level"] = t.max_level;
         point["result"] = measurement_json(results, t.measurement);
       } else {
         point["why"] = t.why;
@@ -143,6 +144,7 @@ void write_summary(const SweepResults& results, const std::filesystem::path& pat
       }
       const Measurement& m = t.measurement;
       out << "step " << m.step / s.voxel << " voxel, ERT " << m.ert << (t.preintegration ? ", pre-integrated" : "")
+          << (t.max_level > 0 ? ", adaptive to level " + std::to_string(t.max_level) : "")
           << ": " << m.frame_ms << " ms, RMSE " << m.linear.rmse << " (estimated " << t.estimated_rmse
           << "; the pilot took " << t.choose_ms << " ms)\n";
     }

@@ -31,7 +31,8 @@ struct RenderOptions {
   std::string scene;
   std::vector<std::string> outputs;
   std::optional<int> width, height;
-  std::optional<double> step, ert_transmittance, tolerance;
+  std::optional<double> step, ert_transmittance, tolerance, level_tolerance;
+  std::optional<int> max_level;
   std::string frames = "1";  // a count, or "all" time steps
   std::string residency = "auto";
   std::string partition = "bricks";
@@ -61,9 +62,13 @@ Scene prepared_scene(const RenderOptions& options) {
   if (options.height) scene.height = *options.height;
   if (options.step) scene.render.step = *options.step;
   if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
+  if (options.max_level) scene.render.max_level = *options.max_level;
+  if (options.level_tolerance) scene.render.level_tolerance = *options.level_tolerance;
   if (options.tolerance) scene.render.tolerance = *options.tolerance;
   // A flag that fixes what a scene's tolerance would choose turns the choice off: flags beat the file.
-  if (options.step || options.ert_transmittance || !options.preintegration.empty()) scene.render.tolerance = 0.0;
+  if (options.step || options.ert_transmittance || !options.preintegration.empty() || options.max_level ||
+      options.level_tolerance)
+    scene.render.tolerance = 0.0;
   if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
   if (!options.shading.empty()) scene.render.shading = options.shading == "on";
   if (!options.preintegration.empty()) scene.render.preintegration = options.preintegration == "on";
@@ -88,6 +93,8 @@ SettingNames setting_names(const RenderOptions& options) {
   if (options.step) names.set_by_flag("render.step", "--step");
   if (options.ert_transmittance) names.set_by_flag("render.ert_transmittance", "--ert-transmittance");
   if (options.tolerance) names.set_by_flag("render.tolerance", "--tolerance");
+  if (options.max_level) names.set_by_flag("render.max_level", "--max-level");
+  if (options.level_tolerance) names.set_by_flag("render.level_tolerance", "--level-tolerance");
   if (options.eye_separation) names.set_by_flag("stereo.eye_separation", "--eye-separation");
   if (options.convergence) names.set_by_flag("stereo.convergence", "--convergence");
   return names;
@@ -279,7 +286,9 @@ void choose_settings(Scene& scene, const VolumeSequence& sequence, const FramePl
   if (!options.quiet)
     std::cerr << "strata: tolerance " << number_text(scene.render.tolerance) << ": step "
               << number_text(scene.render.step) << ", ert " << number_text(scene.render.ert_transmittance)
-              << (scene.render.preintegration ? ", pre-integrated" : "") << " (estimated RMSE "
+              << (scene.render.preintegration ? ", pre-integrated" : "")
+              << (scene.render.max_level > 0 ? ", adaptive to level " + std::to_string(scene.render.max_level) : "")
+              << " (estimated RMSE "
               << number_text(report.tolerance->estimated_rmse) << ", " << report.tolerance->tried.size()
               << " pilot renders in " << int(report.tolerance->choose_ms) << " ms)\n";
 }
@@ -355,6 +364,13 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--ert-transmittance", options->ert_transmittance,
                   "Stop a ray once its transmittance is below this (0: never)")
       ->check(finite_in(0.0, 1.0, true));
+  sub->add_option("--max-level", options->max_level,
+                  "Adaptive sampling: cells sample every 2^L-th point of the step's lattice, L up to this "
+                  "(0: off; render.max_level)")
+      ->check(CLI::Range(0, 3));
+  sub->add_option("--level-tolerance", options->level_tolerance,
+                  "Adaptive sampling's threshold: smaller keeps finer levels (render.level_tolerance)")
+      ->check(finite_positive());
   sub->add_option("--skipping", options->skipping, "Empty-space skipping, lossless (default: the scene's, on)")
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--preintegration", options->preintegration,
@@ -421,6 +437,8 @@ Command add_render_command(CLI::App& app) {
       ->excludes("--step")
       ->excludes("--ert-transmittance")
       ->excludes("--preintegration")
+      ->excludes("--max-level")
+      ->excludes("--level-tolerance")
       ->excludes("--reference");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
   sub->add_flag("--mpi", options->mpi,

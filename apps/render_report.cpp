@@ -42,8 +42,11 @@ namespace {
 // The settings --tolerance chose, its estimate, and every pilot candidate (docs/accuracy.md).
 nlohmann::json tolerance_json(const ToleranceChoice& choice) {
   auto settings = [](const RenderSettings& s) {
-    return nlohmann::json{{"step", s.step}, {"ert_transmittance", s.ert_transmittance},
-                          {"preintegration", s.preintegration}};
+    return nlohmann::json{{"step", s.step},
+                          {"ert_transmittance", s.ert_transmittance},
+                          {"preintegration", s.preintegration},
+                          {"max_level", s.max_level},
+                          {"level_tolerance", s.level_tolerance}};
   };
   nlohmann::json tried = nlohmann::json::array();
   for (const ToleranceCandidate& c : choice.tried) {

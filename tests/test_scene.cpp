@@ -150,9 +150,10 @@ TEST(SceneParse, BuiltJsonWithSignedIntegers) {
 TEST(SceneParse, ToleranceAndWhatItChooses) {
   json j = {{"volume", {{"generator", "constant"}, {"dims", {3, 4, 5}}}}, {"render", {{"tolerance", 1e-3}}}};
   EXPECT_EQ(parse_scene(j, "built").render.tolerance, 1e-3);
-  for (const char* chosen : {"step", "ert_transmittance", "preintegration"}) {
+  for (const char* chosen : {"step", "ert_transmittance", "preintegration", "max_level", "level_tolerance"}) {
     json both = j;
-    both["render"][chosen] = std::string(chosen) == "preintegration" ? json(true) : json(0.5);
+    const std::string key = chosen;
+    both["render"][chosen] = key == "preintegration" ? json(true) : key == "max_level" ? json(2) : json(0.5);
     try {
       parse_scene(both, "s.json");
       ADD_FAILURE() << chosen << " with a tolerance was accepted";
@@ -165,6 +166,19 @@ TEST(SceneParse, ToleranceAndWhatItChooses) {
     j["render"]["tolerance"] = bad;
     EXPECT_THROW(parse_scene(j, "built"), InputError) << bad;
   }
+}
+
+TEST(SceneParse, AdaptiveSamplingKeys) {
+  json j = {{"volume", {{"generator", "constant"}, {"dims", {3, 4, 5}}}},
+            {"render", {{"max_level", 3}, {"level_tolerance", 0.5}}}};
+  Scene scene = parse_scene(j, "built");
+  EXPECT_EQ(scene.render.max_level, 3);
+  EXPECT_EQ(scene.render.level_tolerance, 0.5);
+  j["render"]["max_level"] = 4;
+  EXPECT_THROW(parse_scene(j, "built"), InputError);
+  j["render"]["max_level"] = 1;
+  j["render"]["level_tolerance"] = 0.0;
+  EXPECT_THROW(parse_scene(j, "built"), InputError);
 }
 
 TEST(SceneFilePaths, RelativeToSceneFolder) {

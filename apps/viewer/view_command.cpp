@@ -82,7 +82,9 @@ RenderSettings chosen_settings(const vk::Instance& instance, const Scene& scene,
     if (!options.quiet)
       std::cerr << "strata: tolerance " << number_text(choice.tolerance) << ": step " << number_text(choice.settings.step)
                 << ", ert " << number_text(choice.settings.ert_transmittance)
-                << (choice.settings.preintegration ? ", pre-integrated" : "") << " (estimated RMSE "
+                << (choice.settings.preintegration ? ", pre-integrated" : "")
+                << (choice.settings.max_level > 0 ? ", adaptive to level " + std::to_string(choice.settings.max_level) : "")
+                << " (estimated RMSE "
                 << number_text(choice.estimated_rmse) << ")\n";
     return choice.settings;
   } catch (const InputError& e) {

@@ -333,12 +333,13 @@ bool parse_switch(const Reader& r, const json& j, const char* key, const std::st
 
 RenderSettings parse_render(const Reader& r, const json& j) {
   r.allow_keys(j, "render",
-               {"step", "ert_transmittance", "background", "skipping", "preintegration", "filter", "tolerance"});
+               {"step", "ert_transmittance", "background", "skipping", "preintegration", "filter", "tolerance",
+                "max_level", "level_tolerance"});
   RenderSettings render;
   if (j.contains("tolerance")) {
     render.tolerance = r.positive(j["tolerance"], "render.tolerance");
     // The tolerance chooses these itself: a scene that also fixes one would have it silently ignored.
-    for (const char* chosen : {"step", "ert_transmittance", "preintegration"})
+    for (const char* chosen : {"step", "ert_transmittance", "preintegration", "max_level", "level_tolerance"})
       if (j.contains(chosen))
         r.fail("render.tolerance", std::string("chooses render.") + chosen + " itself; give one of the two");
   }
@@ -350,6 +351,8 @@ RenderSettings parse_render(const Reader& r, const json& j) {
     for (std::size_t i = 0; i < 4; ++i)
       render.background[int(i)] = r.in_range(b[i], index("render.background", i), 0.0, 1.0);
   }
+  if (j.contains("max_level")) render.max_level = r.integer(j["max_level"], "render.max_level", 0, 3);
+  if (j.contains("level_tolerance")) render.level_tolerance = r.positive(j["level_tolerance"], "render.level_tolerance");
   render.skipping = parse_switch(r, j, "skipping", "render.skipping", render.skipping);
   render.preintegration = parse_switch(r, j, "preintegration", "render.preintegration", render.preintegration);
   if (j.contains("filter")) {

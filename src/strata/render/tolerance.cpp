@@ -20,24 +20,35 @@ namespace {
 constexpr double kStepsInVoxels[] = {4.0, 3.0, 2.0, 1.5, 1.0, 0.7, 0.5, 0.35, 0.25, 0.18, 0.125};
 constexpr double kTerminations[] = {1e-2, 1e-3, 1e-4};
 
-// What one sample costs relative to a plain trilinear sample, measured on lavapipe (ml256 at 384^2,
-// 2-voxel step, three interleaved pairs: 1.3x to 1.8x, docs/accuracy.md): pre-integration reads a 2D
-// table with four fetches instead of a 1D one with two, and one more value per segment.
+// What one sample costs relative to a plain trilinear sample, measured on lavapipe (docs/accuracy.md):
+// pre-integration reads a 2D table with four fetches instead of a 1D one with two, and one more value
+// per segment (ml256 at 384^2, 2-voxel step, three interleaved pairs: 1.3x to 1.8x); adaptive
+// sampling walks the nested lattice point by point (1.7x on ml256, docs/optics.md).
 constexpr double kPreintegratedSampleCost = 1.5;
+constexpr double kAdaptiveSampleCost = 1.7;
+// Adaptive sampling's family: the coarsest levels, with a threshold that coarsens where the rates
+// allow (at the default 0.01 ml256 barely coarsens; the pilot measures what 1 costs in error).
+constexpr int kAdaptiveLevels = 3;
+constexpr double kAdaptiveLevelTolerance = 1.0;
 
 struct Family {
   double ert;
   bool preintegration;
+  int max_level;  // adaptive sampling (not combinable with pre-integration)
 };
 
 std::vector<Family> families() {
   std::vector<Family> all;
-  for (double ert : kTerminations)
-    for (bool preintegration : {false, true}) all.push_back({ert, preintegration});
+  for (double ert : kTerminations) {
+    all.push_back({ert, false, 0});
+    all.push_back({ert, true, 0});
+    all.push_back({ert, false, kAdaptiveLevels});
+  }
   return all;
 }
 
 double sample_cost(const RenderSettings& settings) {
+  if (settings.max_level > 0) return kAdaptiveSampleCost;
   return settings.preintegration ? kPreintegratedSampleCost : 1.0;
 }
 
@@ -57,7 +68,8 @@ View pilot_view(const View& view) {
 std::string describe(const RenderSettings& s) {
   std::ostringstream text;
   text << "step " << number_text(s.step) << ", ert " << number_text(s.ert_transmittance)
-       << (s.preintegration ? ", pre-integrated" : "");
+       << (s.preintegration ? ", pre-integrated" : "")
+       << (s.max_level > 0 ? ", adaptive to level " + std::to_string(s.max_level) : "");
   return text.str();
 }
 
@@ -96,6 +108,8 @@ void search(Renderer& renderer, const View& pilot, const Image& reference, doubl
     RenderSettings settings = pilot.settings;
     settings.ert_transmittance = family.ert;
     settings.preintegration = family.preintegration;
+    settings.max_level = family.max_level;
+    settings.level_tolerance = family.max_level > 0 ? kAdaptiveLevelTolerance : pilot.settings.level_tolerance;
     auto& tried = choice.tried;
     int coarser = -1;
     for (double steps : kStepsInVoxels) {
