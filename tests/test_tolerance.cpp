@@ -56,9 +56,10 @@ TEST_P(Tolerance, FullImageMeetsItAndTheEstimateHoldsWithin2x) {
   ConvergedReference truth = render_converged_reference(volume, scene.transfer_function, eye_views(view).front().rays,
                                                         view.width, view.height, scene.render);
   const double error = image_difference(frame.eyes.front(), truth.image).rmse;
-  std::printf("%s E %g: step %g ert %g preintegration %d; estimated %.3g, true %.3g (%s reference), %zu pilot "
+  std::printf("%s E %g: step %g ert %g preintegration %d max_level %d; estimated %.3g, true %.3g (%s reference), %zu pilot "
               "renders\n", c.scene.c_str(), c.tolerance, choice.settings.step, choice.settings.ert_transmittance,
-              int(choice.settings.preintegration), choice.estimated_rmse, error, truth.kind.c_str(), choice.tried.size());
+              int(choice.settings.preintegration), choice.settings.max_level, choice.estimated_rmse, error, truth.kind.c_str(),
+              choice.tried.size());
   EXPECT_EQ(choice.reference, truth.kind);
   EXPECT_LE(error, c.tolerance);
   EXPECT_LE(error, 2.0 * choice.estimated_rmse);
