@@ -129,8 +129,10 @@ SceneResult sweep_scene(const vk::Instance& instance, vk::Device& device, const 
     progress.update(int(i + 1), std::to_string(int(m.frame_ms)) + " ms, rmse " + std::to_string(m.linear.rmse));
   }
   // The tolerance series renders the model of the first combination (the axes that change the model at
-  // their first values), against its reference.
+  // their first values), against its reference, with the scene's skipping (lossless: the sweep's first
+  // value, off, would only slow it down).
   RenderSettings model = settings_of(s, volume, axes, settings.front());
+  model.skipping = s.scene.render.skipping;
   for (double tolerance : tolerance_list(options))
     result.tolerance_series.push_back(
         measure_tolerance(instance, caster, s, volume, rays, model, tolerance, frames, reference_for(settings.front())));

@@ -23,9 +23,12 @@ constexpr double kTerminations[] = {1e-2, 1e-3, 1e-4};
 // What one sample costs relative to a plain trilinear sample, measured on lavapipe (docs/accuracy.md):
 // pre-integration reads a 2D table with four fetches instead of a 1D one with two, and one more value
 // per segment (ml256 at 384^2, 2-voxel step, three interleaved pairs: 1.3x to 1.8x); adaptive
-// sampling walks the nested lattice point by point (1.7x on ml256, docs/optics.md).
+// sampling walks the nested lattice point by point: 1.7x per sample on ml256 (docs/optics.md), and
+// 3.3x on sparse, where the points it walks past are many and uncounted (bench sweep --quick: at the
+// same step it took 12.1 ms for 6.3 ms with fewer samples). The larger is used: a wrong choice of
+// adaptive sampling costs the frame, a missed one only what it would have saved.
 constexpr double kPreintegratedSampleCost = 1.5;
-constexpr double kAdaptiveSampleCost = 1.7;
+constexpr double kAdaptiveSampleCost = 3.3;
 // Adaptive sampling's family: the coarsest levels, with a threshold that coarsens where the rates
 // allow (at the default 0.01 ml256 barely coarsens; the pilot measures what 1 costs in error).
 constexpr int kAdaptiveLevels = 3;
