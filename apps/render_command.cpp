@@ -16,6 +16,7 @@
 #include <strata/render/tolerance.hpp>
 #include <strata/render/views.hpp>
 #include <strata/reference/exact_reference.hpp>
+#include <strata/reference/converged_reference.hpp>
 #include <strata/reference/reference_renderer.hpp>
 #include "render_report.hpp"
 #include <strata/core/scene.hpp>
@@ -116,10 +117,11 @@ bool use_exact_reference(const RenderOptions& options, const RenderSettings& set
 }
 
 // One eye of one frame on the chosen reference, its time and work into `record`, its bound into
-// `report`.
-Image render_reference_eye(const Volume& volume, const Scene& scene, const CameraRays& rays, bool exact,
+// `report`. `lattice` forces the point-sampled reference; otherwise the converged one decides (the
+// exact reference wherever it applies, use_exact_reference has refused the rest for "exact").
+Image render_reference_eye(const Volume& volume, const Scene& scene, const CameraRays& rays, bool lattice,
                            FrameRecord& record, RenderReport& report) {
-  if (!exact) {
+  if (lattice) {
     ReferenceStats stats;
     Image image = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
                                    converged_settings(volume, scene.render), &stats);
@@ -127,12 +129,12 @@ Image render_reference_eye(const Volume& volume, const Scene& scene, const Camer
     record.samples += stats.samples;
     return image;
   }
-  ExactReference result = render_exact_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
-                                                 scene.render);
-  record.render_ms += result.stats.render_ms;
-  record.samples += result.stats.pieces;
-  report.reference_max_bound = std::max(report.reference_max_bound, result.stats.max_bound);
-  report.reference_rms_bound = std::max(report.reference_rms_bound, result.stats.rms_bound);
+  ConvergedReference result =
+      render_converged_reference(volume, scene.transfer_function, rays, scene.width, scene.height, scene.render);
+  record.render_ms += result.render_ms;
+  record.samples += result.work;
+  report.reference_max_bound = std::max(report.reference_max_bound, result.max_bound);
+  report.reference_rms_bound = std::max(report.reference_rms_bound, result.rms_bound);
   return std::move(result.image);
 }
 
@@ -160,7 +162,8 @@ RenderedViews render_on_reference(const Scene& scene, const VolumeSequence& sequ
     record.step = plan.steps[std::size_t(i)];
     std::shared_ptr<const Volume> volume = sequence.load(record.step);
     for (std::size_t e = 0; e < eyes.size(); ++e)
-      views.eyes[e] = render_reference_eye(*volume, scene, eyes[e], exact, record, report);
+      views.eyes[e] = render_reference_eye(*volume, scene, eyes[e], options.reference_kind == "lattice", record,
+                                           report);
     report.frames.push_back(record);
     sink(i, record.step, views);
     progress.update(i + 1, std::to_string(int(record.render_ms)) + " ms");

@@ -41,6 +41,14 @@ Volume x_field(const std::vector<double>& values, double spacing = 0.25) {
   return float_volume({int(values.size()), 3, 4}, spacing, [&](int i, int, int) { return values[i]; });
 }
 
+// The linear ramp 0.1, 0.2, .. 0.9 along x: the field most hard cases below cut with a sharp
+// transfer function.
+Volume x_ramp() {
+  std::vector<double> values;
+  for (int i = 0; i < 9; ++i) values.push_back(0.1 + 0.1 * i);
+  return x_field(values);
+}
+
 // The integral of a piecewise-linear sigma(v) over v in [a, b] (a < b): trapezoids between control
 // points, exact for a linear integrand.
 double sigma_integral(const TransferFunction& tf, double a, double b) {
@@ -163,9 +171,7 @@ TEST(ExactReference, HomogeneousBoxIsTheClosedFormWithinItsBound) {
 
 TEST(ExactReference, LinearRampWithLinearSigmaIsTheClosedForm) {
   // v from 0.1 to 0.9 along x, sigma = 2 + 6 v: sigma is linear in t between the clamp planes.
-  std::vector<double> values;
-  for (int i = 0; i < 9; ++i) values.push_back(0.1 + 0.1 * i);
-  Volume volume = x_field(values);
+  Volume volume = x_ramp();
   TransferFunction tf({{0.0, glm::dvec3(0.7, 0.5, 0.2), 2.0}, {1.0, glm::dvec3(0.7, 0.5, 0.2), 8.0}});
   for (glm::dvec3 direction : {glm::dvec3(1, 0, 0), glm::dvec3(1, 0.13, -0.07), glm::dvec3(-1, 0.2, 0.3)}) {
     Ray ray = ray_through({0.02, 0.03, 0.05}, direction);
@@ -179,9 +185,7 @@ TEST(ExactReference, LinearRampWithLinearSigmaIsTheClosedForm) {
 }
 
 TEST(ExactReference, LinearRampWithVaryingColourMatchesAFineMidpoint) {
-  std::vector<double> values;
-  for (int i = 0; i < 9; ++i) values.push_back(0.1 + 0.1 * i);
-  Volume volume = x_field(values);
+  Volume volume = x_ramp();
   TransferFunction tf({{0.0, glm::dvec3(0.0, 1.0, 0.2), 1.0}, {0.5, glm::dvec3(1.0, 0.2, 0.0), 3.0},
                        {1.0, glm::dvec3(0.3, 0.3, 1.0), 0.5}});
   ExactRay exact = expect_matches_midpoint(volume, tf, ray_through({0.0, 0.05, 0.1}, {1.0, 0.1, 0.02}));
@@ -191,9 +195,7 @@ TEST(ExactReference, LinearRampWithVaryingColourMatchesAFineMidpoint) {
 
 // A transfer function that jumps from sigma 0 to 5 within 1e-6 of v, on a ramp field.
 TEST(ExactReference, StepTransferFunctionIsTheClosedForm) {
-  std::vector<double> values;
-  for (int i = 0; i < 9; ++i) values.push_back(0.1 + 0.1 * i);
-  Volume volume = x_field(values);
+  Volume volume = x_ramp();
   glm::dvec3 c(0.8, 0.6, 0.4);
   TransferFunction tf({{0.0, c, 0.0}, {0.43, c, 0.0}, {0.43 + 1e-6, c, 5.0}, {1.0, c, 5.0}});
   for (glm::dvec3 direction : {glm::dvec3(1, 0, 0), glm::dvec3(1, 0.11, 0.05), glm::dvec3(-1, -0.07, 0.2)}) {
@@ -212,9 +214,7 @@ TEST(ExactReference, StepTransferFunctionIsTheClosedForm) {
 
 // Sigma 1e5 at one value only (a triangle 1e-6 wide): all of it lies between two lattice points.
 TEST(ExactReference, SpikeTransferFunctionIsTheClosedForm) {
-  std::vector<double> values;
-  for (int i = 0; i < 9; ++i) values.push_back(0.1 + 0.1 * i);
-  Volume volume = x_field(values);
+  Volume volume = x_ramp();
   glm::dvec3 c(0.2, 0.9, 0.5);
   TransferFunction tf({{0.0, c, 0.0}, {0.55 - 1e-6, c, 0.0}, {0.55, c, 1e5}, {0.55 + 1e-6, c, 0.0}, {1.0, c, 0.0}});
   Ray ray = ray_through({0.0, 0.05, 0.1}, {1.0, 0.1, 0.02});
@@ -229,9 +229,7 @@ TEST(ExactReference, SpikeTransferFunctionIsTheClosedForm) {
 // Sigma from 0 to 1e3 within half a voxel's value range, colour ramping with it: a boundary layer
 // a few thousandths of a voxel thick that the quadrature must resolve.
 TEST(ExactReference, SteepRampInsideOneVoxelMatchesClosedFormAndMidpoint) {
-  std::vector<double> values;
-  for (int i = 0; i < 9; ++i) values.push_back(0.1 + 0.1 * i);
-  Volume volume = x_field(values);
+  Volume volume = x_ramp();
   glm::dvec3 c(0.4, 0.7, 0.9);
   TransferFunction constant_colour({{0.0, c, 0.0}, {0.42, c, 0.0}, {0.47, c, 1e3}, {1.0, c, 1e3}});
   Ray ray = ray_through({0.0, 0.05, 0.1}, {1.0, 0.1, 0.02});
