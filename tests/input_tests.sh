@@ -18,7 +18,9 @@ expect_error() {
 # AddressSanitizer reserves terabytes of shadow address space at start, so a sanitizer build cannot run
 # under ulimit -v or -d at all; there ASan's own cap on one allocation stands in for the limit (an
 # attempt to allocate more aborts, exit 134), which still proves the refusal comes before the allocation.
-if ldd "$strata" 2>/dev/null | grep -q libasan; then sanitized=1; else sanitized=0; fi
+# The list is read whole (grep -q would stop at the match, and ldd, still writing, would die of SIGPIPE:
+# under pipefail that read as "not sanitized" once in a loaded CI run).
+if ldd "$strata" 2>/dev/null | grep libasan >/dev/null; then sanitized=1; else sanitized=0; fi
 expect_limited_error() {
   local name="$1" seconds="$2" kib="$3" pattern="$4"; shift 4
   if [ "$sanitized" = 1 ]; then
