@@ -9,14 +9,25 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# The Python package (python/, docs/python.md): on in scripts/setup.sh's build, and under pip
+# (scikit-build-core sets SKBUILD), where only the engine and the module are built.
+if(SKBUILD)
+  set(STRATA_PYTHON ON)
+  set(STRATA_PROGRAMS OFF)
+endif()
+option(STRATA_PYTHON "Build the strata Python module (needs nanobind in the Python that CMake finds)" OFF)
+option(STRATA_PROGRAMS "Build the strata command, the viewer, the tests and the tools" ON)
+
 find_package(Vulkan REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
+if(STRATA_PROGRAMS)
+  find_package(CLI11 REQUIRED)
+  find_package(GTest REQUIRED)
+endif()
 find_package(PNG REQUIRED)
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
-find_package(GTest REQUIRED)
 # Volume file formats (src/strata/io/): zlib for gzip and zlib streams, the NetCDF C library, and
 # niftilib. Debian's NIFTIConfig.cmake names files that its packages do not install (/usr/lib/libznz.so.3.0.0),
 # so NIfTI is found by its header and libraries instead.
@@ -39,6 +50,12 @@ if(STRATA_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link ${STRATA_FUZZ_FLAGS})
 endif()
 add_subdirectory(src)
+if(STRATA_PYTHON)
+  add_subdirectory(python)
+endif()
+if(NOT STRATA_PROGRAMS)
+  return()
+endif()
 add_subdirectory(apps)
 
 enable_testing()

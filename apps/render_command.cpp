@@ -14,6 +14,7 @@
 #include <strata/core/number_text.hpp>
 #include <strata/render/preflight.hpp>
 #include <strata/render/tolerance.hpp>
+#include <strata/io/scene_overrides.hpp>
 #include <strata/render/views.hpp>
 #include <strata/reference/exact_reference.hpp>
 #include <strata/reference/converged_reference.hpp>
@@ -57,48 +58,43 @@ struct RenderOptions {
   std::string debug;           // bricks: each brick's partial tinted by its colour
 };
 
-Scene prepared_scene(const RenderOptions& options) {
-  Scene scene = options.scene.empty() ? default_scene() : load_scene_file(options.scene);
-  if (options.width) scene.width = *options.width;
-  if (options.height) scene.height = *options.height;
-  if (options.step) scene.render.step = *options.step;
-  if (options.ert_transmittance) scene.render.ert_transmittance = *options.ert_transmittance;
-  if (options.max_level) scene.render.max_level = *options.max_level;
-  if (options.level_tolerance) scene.render.level_tolerance = *options.level_tolerance;
-  if (options.tolerance) scene.render.tolerance = *options.tolerance;
-  // A flag that fixes what a scene's tolerance would choose turns the choice off: flags beat the file.
-  if (options.step || options.ert_transmittance || !options.preintegration.empty() || options.max_level ||
-      options.level_tolerance)
-    scene.render.tolerance = 0.0;
-  if (!options.skipping.empty()) scene.render.skipping = options.skipping == "on";
-  if (!options.shading.empty()) scene.render.shading = options.shading == "on";
-  if (!options.preintegration.empty()) scene.render.preintegration = options.preintegration == "on";
-  if (!options.filter.empty()) scene.render.filter = options.filter == "cubic" ? Filter::cubic : Filter::linear;
+std::optional<bool> on_off(const std::string& value) {
+  if (value.empty()) return std::nullopt;
+  return value == "on";
+}
+
+SceneOverrides scene_overrides(const RenderOptions& options) {
+  SceneOverrides o;
+  o.width = options.width;
+  o.height = options.height;
+  o.step = options.step;
+  o.ert_transmittance = options.ert_transmittance;
+  o.max_level = options.max_level;
+  o.level_tolerance = options.level_tolerance;
+  o.tolerance = options.tolerance;
+  o.skipping = on_off(options.skipping);
+  o.shading = on_off(options.shading);
+  o.preintegration = on_off(options.preintegration);
+  if (!options.filter.empty()) o.filter = options.filter == "cubic" ? Filter::cubic : Filter::linear;
   try {
-    if (!options.stereo.empty()) scene.stereo.mode = parse_stereo_mode(options.stereo);
+    if (!options.stereo.empty()) o.stereo = parse_stereo_mode(options.stereo);
   } catch (const std::invalid_argument& e) {
     throw InputError(std::string("--stereo: ") + e.what());
   }
-  if (options.eye_separation) scene.stereo.eye_separation = *options.eye_separation;
-  if (options.convergence) scene.stereo.convergence = *options.convergence;
-  if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
-    throw InputError("--stereo: stereo needs a perspective camera");
+  o.eye_separation = options.eye_separation;
+  o.convergence = options.convergence;
+  return o;
+}
+
+Scene prepared_scene(const RenderOptions& options) {
+  Scene scene = options.scene.empty() ? default_scene() : load_scene_file(options.scene);
+  apply_overrides(scene, scene_overrides(options), OverrideStyle::flag);
   return scene;
 }
 
 // How messages name the prepared scene's settings: by the flag that overrode one, else the scene's key.
 SettingNames setting_names(const RenderOptions& options) {
-  SettingNames names(options.scene);
-  if (options.width) names.set_by_flag("image.width", "--width");
-  if (options.height) names.set_by_flag("image.height", "--height");
-  if (options.step) names.set_by_flag("render.step", "--step");
-  if (options.ert_transmittance) names.set_by_flag("render.ert_transmittance", "--ert-transmittance");
-  if (options.tolerance) names.set_by_flag("render.tolerance", "--tolerance");
-  if (options.max_level) names.set_by_flag("render.max_level", "--max-level");
-  if (options.level_tolerance) names.set_by_flag("render.level_tolerance", "--level-tolerance");
-  if (options.eye_separation) names.set_by_flag("stereo.eye_separation", "--eye-separation");
-  if (options.convergence) names.set_by_flag("stereo.convergence", "--convergence");
-  return names;
+  return override_setting_names(options.scene, scene_overrides(options), OverrideStyle::flag);
 }
 
 double ms_since(std::chrono::steady_clock::time_point start) {
@@ -108,29 +104,25 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 // Which reference --reference renders: the exact one where it models the scene's settings
 // (exact_reference_supports), else the point-sampled one on its converged lattice. "lattice" keeps
 // that point reference reachable where the exact one would serve too.
+ReferenceKind reference_kind(const RenderOptions& options) {
+  return parse_reference_kind(options.reference_kind, "--reference-kind");
+}
+
 bool use_exact_reference(const RenderOptions& options, const RenderSettings& settings) {
-  if (options.reference_kind == "lattice") return false;
+  const ReferenceKind kind = reference_kind(options);
+  if (kind == ReferenceKind::lattice) return false;
   bool supported = exact_reference_supports(settings);
-  if (options.reference_kind == "exact" && !supported)
+  if (kind == ReferenceKind::exact && !supported)
     throw InputError("--reference-kind exact: not supported with shading or the cubic filter (use lattice)");
   return supported;
 }
 
 // One eye of one frame on the chosen reference, its time and work into `record`, its bound into
-// `report`. `lattice` forces the point-sampled reference; otherwise the converged one decides (the
-// exact reference wherever it applies, use_exact_reference has refused the rest for "exact").
-Image render_reference_eye(const Volume& volume, const Scene& scene, const CameraRays& rays, bool lattice,
+// `report`.
+Image render_reference_eye(const Volume& volume, const Scene& scene, const CameraRays& rays, ReferenceKind kind,
                            FrameRecord& record, RenderReport& report) {
-  if (lattice) {
-    ReferenceStats stats;
-    Image image = render_reference(volume, scene.transfer_function, rays, scene.width, scene.height,
-                                   converged_settings(volume, scene.render), &stats);
-    record.render_ms += stats.render_ms;
-    record.samples += stats.samples;
-    return image;
-  }
-  ConvergedReference result =
-      render_converged_reference(volume, scene.transfer_function, rays, scene.width, scene.height, scene.render);
+  ConvergedReference result = render_converged_reference(volume, scene.transfer_function, rays, scene.width,
+                                                         scene.height, scene.render, {}, kind);
   record.render_ms += result.render_ms;
   record.samples += result.work;
   report.reference_max_bound = std::max(report.reference_max_bound, result.max_bound);
@@ -162,8 +154,7 @@ RenderedViews render_on_reference(const Scene& scene, const VolumeSequence& sequ
     record.step = plan.steps[std::size_t(i)];
     std::shared_ptr<const Volume> volume = sequence.load(record.step);
     for (std::size_t e = 0; e < eyes.size(); ++e)
-      views.eyes[e] = render_reference_eye(*volume, scene, eyes[e], options.reference_kind == "lattice", record,
-                                           report);
+      views.eyes[e] = render_reference_eye(*volume, scene, eyes[e], reference_kind(options), record, report);
     report.frames.push_back(record);
     sink(i, record.step, views);
     progress.update(i + 1, std::to_string(int(record.render_ms)) + " ms");

@@ -28,7 +28,19 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-if [ ! -f build/build.ninja ]; then
-  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+# The Python module's build tools and test runner (python/requirements.txt, pinned) come from PyPI
+# into a virtual environment of the build's own, never into the system's Python.
+python_env=build/python-env
+if ! cmp -s python/requirements.txt "$python_env/requirements.txt"; then
+  echo "setup: installing python/requirements.txt into $python_env"
+  mkdir -p build
+  python3 -m venv "$python_env"
+  "$python_env/bin/python" -m pip install -q --disable-pip-version-check -r python/requirements.txt
+  cp python/requirements.txt "$python_env/requirements.txt"
+fi
+
+if [ ! -f build/build.ninja ] || ! grep -q '^STRATA_PYTHON:BOOL=ON' build/CMakeCache.txt; then
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTRATA_PYTHON=ON \
+        -DPython_EXECUTABLE="$PWD/$python_env/bin/python" >/dev/null
 fi
 cmake --build build

@@ -42,7 +42,7 @@ strata_library(io
   SOURCES checked_file.cpp coarse_rows_scan.cpp declared_volume.cpp default_scene.cpp exr_output.cpp
           file_series.cpp image_files.cpp input_file.cpp invesalius_reader.cpp metaimage_reader.cpp
           netcdf_classic_header.cpp netcdf_reader.cpp nifti_reader.cpp nrrd_reader.cpp partial_files.cpp
-          reader_support.cpp region_reader.cpp scene_checks.cpp scene_json.cpp sidecar_reader.cpp
+          reader_support.cpp region_reader.cpp scene_checks.cpp scene_json.cpp scene_overrides.cpp sidecar_reader.cpp
           stereo_images.cpp strict_json.cpp volume_file.cpp volume_sequence.cpp voxel_decode.cpp voxel_stream.cpp
   PUBLIC strata_composite nlohmann_json::nlohmann_json
   PRIVATE PNG::PNG OpenEXR::OpenEXR ZLIB::ZLIB netCDF::netcdf strata_nifti)
@@ -83,4 +83,7 @@ add_library(strata::compositor ALIAS strata_compositor)
 set_target_properties(strata_compositor PROPERTIES EXPORT_NAME compositor)
 target_link_libraries(strata_compositor INTERFACE strata_composite)
 
-include(${PROJECT_SOURCE_DIR}/cmake/Install.cmake)
+# The C++ package (docs/api.md); a Python wheel holds the module alone.
+if(NOT SKBUILD)
+  include(${PROJECT_SOURCE_DIR}/cmake/Install.cmake)
+endif()

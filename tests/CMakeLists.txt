@@ -175,3 +175,13 @@ set_tests_properties(output_files_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATIO
 add_test(NAME install_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_tests.sh ${CMAKE_BINARY_DIR}
          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:strata>)
 set_tests_properties(install_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 900)
+
+# The Python module (python/tests, pytest in scripts/setup.sh's virtual environment): the same scenes
+# through strata.render and `strata render`, compared bit for bit; bad input; the GIL released.
+if(STRATA_PYTHON)
+  add_test(NAME python_tests
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_tests PROPERTIES
+    ENVIRONMENT "STRATA_VALIDATION=1;PYTHONPATH=${CMAKE_BINARY_DIR}/python;STRATA_COMMAND=$<TARGET_FILE:strata>"
+    TIMEOUT 600)
+endif()

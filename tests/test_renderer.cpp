@@ -73,6 +73,59 @@ TEST_F(RendererTest, ANewTransferFunctionEqualsARendererMadeWithIt) {
   EXPECT_FALSE(bit_identical(after, before));  // the check can fail
 }
 
+// A block of 1 in one corner of a volume of 0, in 16 bricks: bricks away from it hold only 0, so a
+// transfer function opaque at 1 leaves them empty and one opaque at 0 fills them.
+TEST_F(RendererTest, ANewTransferFunctionUploadsOnlyTheBricksItFills) {
+  const Scene scene = scene_for_tests();
+  Volume volume;
+  volume.dims = glm::ivec3(24);
+  volume.spacing = glm::dvec3(2.0 / 24);
+  volume.data.assign(volume.voxel_count(), std::byte{0});
+  for (int z = 16; z < 24; ++z)
+    for (int y = 16; y < 24; ++y)
+      for (int x = 12; x < 24; ++x) volume.data[volume.index(x, y, z)] = std::byte{255};
+  const TransferFunction inside({{0.0, glm::dvec3(0.0), 0.0}, {0.5, glm::dvec3(0.0), 0.0}, {1.0, {1.0, 0.5, 0.2}, 8.0}});
+  const TransferFunction warmer({{0.0, glm::dvec3(0.0), 0.0}, {0.5, glm::dvec3(0.0), 0.0}, {1.0, {0.9, 0.8, 0.1}, 4.0}});
+  const TransferFunction outside({{0.0, {0.1, 0.3, 0.9}, 0.6}, {0.5, {0.1, 0.3, 0.9}, 0.6}, {1.0, glm::dvec3(1.0), 8.0}});
+  RendererOptions options = options_for(scene, 2);
+  options.bricks_per_device = 8;
+  Renderer changed(testing::test_instance(), volume, inside, options);
+  const View view = view_of(scene);
+  const Image first = changed.render(view).eyes[0];
+  const int uploads = changed.devices().uploads();
+  const int empty = changed.devices().empty_bricks();
+  ASSERT_GT(empty, 0) << "the scene must have empty bricks for this test";
+
+  // With the same bricks empty, a new renderer builds the same partition, and the image is the same
+  // bit for bit; otherwise its partition differs, and sort-last promises the image to 1e-5.
+  auto render_like_a_new_renderer = [&](const TransferFunction& tf, bool same_partition) {
+    Renderer made(testing::test_instance(), volume, tf, options);
+    const Frame frame = changed.render(view);
+    const Image fresh = made.render(view).eyes[0];
+    if (same_partition) EXPECT_TRUE(bit_identical(frame.eyes[0], fresh));
+    EXPECT_LE(image_difference(frame.eyes[0], fresh).max_abs, 1e-5);
+    return frame;
+  };
+  changed.set_transfer_function(warmer);  // the same bricks empty: nothing uploads
+  const Frame warm = render_like_a_new_renderer(warmer, true);
+  EXPECT_FALSE(bit_identical(warm.eyes[0], first));
+  EXPECT_EQ(warm.stats.uploaded_bytes, 0u);
+  EXPECT_EQ(changed.devices().uploads(), uploads);
+  EXPECT_EQ(changed.devices().empty_bricks(), empty);
+
+  changed.set_transfer_function(outside);  // every brick shows: the empty ones upload, once each
+  render_like_a_new_renderer(outside, false);
+  EXPECT_EQ(changed.devices().empty_bricks(), 0);
+  EXPECT_EQ(changed.devices().uploads(), uploads + empty);
+
+  changed.set_transfer_function(inside);  // back: the filled bricks stay resident, skipped
+  const Frame back = render_like_a_new_renderer(inside, true);
+  EXPECT_TRUE(bit_identical(back.eyes[0], first));
+  EXPECT_EQ(back.stats.uploaded_bytes, 0u);
+  EXPECT_EQ(changed.devices().uploads(), uploads + empty);
+  EXPECT_EQ(changed.devices().empty_bricks(), empty);
+}
+
 TEST_F(RendererTest, ACancelledFrameThrowsAndTheNextRendersTheSameImage) {
   const Scene scene = scene_for_tests();
   const Volume volume = make_volume(scene);

@@ -2,6 +2,7 @@
 // A scene: the volume (or how to make it), the transfer function, the camera, the image and the
 // render settings. Parsed from JSON (docs/scene.md); every field has the default listed there.
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -20,7 +21,7 @@ namespace strata {
 enum class Generator { marschner_lobb, constant, sphere, blobs };
 
 struct VolumeSource {
-  // Exactly one of generator, file or files is set.
+  // Exactly one of generator, file, files or given is set.
   std::optional<Generator> generator;
   std::filesystem::path file;  // absolute, resolved against the scene file's folder
   // A time-varying volume, one file per step: a printf-style pattern with one integer conversion
@@ -39,6 +40,9 @@ struct VolumeSource {
   std::string variable;                     // NetCDF: the variable to render; empty: the only gridded one
   int time_step = 0;                        // the time step of a time-varying file or series of files
   bool time_step_given = false;             // "time_step" was in the scene: render that step alone
+  // The application's voxels (a Python array; parse_scene with a VoxelArray, io/scene_file.hpp): a
+  // volume that borrows them, checked when the scene was parsed. One static step, as a raw file is.
+  std::shared_ptr<const Volume> given;
 };
 
 // Blinn-Phong coefficients of gradient shading (shaders/shading.h); the light is a headlight.

@@ -12,6 +12,13 @@ DeclaredVolume declared_volume(const Scene& scene) {
   const VolumeSource& source = scene.volume;
   DeclaredVolume declared;
   declared.steps = count_time_steps(scene);
+  if (source.given) {
+    declared.dims = source.given->dims;
+    declared.type = source.given->type;
+    declared.spacing = source.given->spacing;
+    declared.name = "volume";
+    return declared;
+  }
   if (source.generator) {
     declared.dims = source.dims;
     declared.type = source.type;

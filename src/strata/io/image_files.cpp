@@ -187,10 +187,22 @@ void on_png_flush(png_structp png) {
   if (!static_cast<CheckedFile*>(png_get_io_ptr(png))->flush()) png_error(png, "write failed");
 }
 
+// Into memory: libpng is C, so no exception may cross it; a failed allocation is its error instead.
+void on_png_append(png_structp png, png_bytep data, std::size_t bytes) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(png_get_io_ptr(png));
+  try {
+    out->insert(out->end(), data, data + bytes);
+  } catch (const std::bad_alloc&) {
+    png_error(png, "out of memory");
+  }
+}
+
+void on_png_no_flush(png_structp) {}
+
 // The only frame libpng may longjmp out of: it holds nothing with a destructor, which is why the
 // buffers are prepared by the caller. Returns false with `error` set on failure.
-bool write_png_rows(CheckedFile& file, png_uint_32 width, png_uint_32 height, png_bytepp rows,
-                    PngError& error) noexcept {
+bool write_png_rows(void* sink, png_rw_ptr write, png_flush_ptr flush, png_uint_32 width, png_uint_32 height,
+                    png_bytepp rows, PngError& error) noexcept {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &error, on_png_error, on_png_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
@@ -202,7 +214,7 @@ bool write_png_rows(CheckedFile& file, png_uint_32 width, png_uint_32 height, pn
     png_destroy_write_struct(&png, &info);
     return false;
   }
-  png_set_write_fn(png, &file, on_png_write, on_png_flush);
+  png_set_write_fn(png, sink, write, flush);
   png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);  // says how the bytes are encoded
@@ -292,10 +304,26 @@ void write_png(const Image& image, glm::dvec4 background, const std::filesystem:
 
   CheckedFile file(path);
   PngError error;
-  if (!write_png_rows(file, png_uint_32(image.width), png_uint_32(image.height), rows.data(), error) &&
+  if (!write_png_rows(&file, on_png_write, on_png_flush, png_uint_32(image.width), png_uint_32(image.height),
+                      rows.data(), error) &&
       !file.failed())
     throw std::runtime_error(path_message(path, std::string("PNG write failed: ") + error.message));
   file.close();  // throws the first failed write's reason; buffered data may only fail to reach the disk here
+}
+
+std::vector<std::uint8_t> png_file_bytes(const Image& image, glm::dvec4 background) {
+  const std::filesystem::path name = "<png in memory>";
+  require_valid_image(image, name);
+  check_finite(image, name);
+  std::vector<std::uint8_t> bytes = encode_png_pixels(image, background);
+  std::vector<png_bytep> rows(std::size_t(image.height));
+  for (std::size_t y = 0; y < rows.size(); ++y) rows[y] = bytes.data() + y * std::size_t(image.width) * 4;
+  std::vector<std::uint8_t> file;
+  PngError error;
+  if (!write_png_rows(&file, on_png_append, on_png_no_flush, png_uint_32(image.width), png_uint_32(image.height),
+                      rows.data(), error))
+    throw std::runtime_error(std::string("PNG encoding failed: ") + error.message);
+  return file;
 }
 
 Image read_png(const std::filesystem::path& path) {

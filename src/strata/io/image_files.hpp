@@ -51,6 +51,10 @@ ExrImage read_exr(const std::filesystem::path& path);
 // "<path>: <reason>" when the file cannot be opened or a write or the close fails, as write_exr.
 void write_png(const Image& image, glm::dvec4 background, const std::filesystem::path& path);
 
+// The PNG file write_png writes, in memory (an inline image in a notebook). Throws as write_png does,
+// with no path to name.
+std::vector<std::uint8_t> png_file_bytes(const Image& image, glm::dvec4 background);
+
 // The bytes write_png stores, without the file: straight 8-bit sRGB RGBA over `background`, 4 per
 // pixel, row-major. For measuring errors on what people see (strata bench sweep).
 std::vector<std::uint8_t> srgb8_pixels(const Image& image, glm::dvec4 background);

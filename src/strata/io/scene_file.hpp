@@ -13,6 +13,21 @@ namespace strata {
 // Throws InputError naming `origin` (a file path, or "<built-in>") and the key path, e.g.
 // "scene.json: render.step: must be > 0, got -1".
 Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin);
+
+// The application's voxels, for a scene that names no volume of its own: dims.x * dims.y * dims.z
+// voxels of `type`, x fastest, as Volume::data holds them. Borrowed, not copied: the memory must
+// outlive every scene, volume and renderer made from it, and stay unchanged while they exist.
+struct VoxelArray {
+  const void* voxels = nullptr;
+  glm::ivec3 dims{0};
+  VoxelType type = VoxelType::uint8;
+};
+// A scene whose volume is `array` (VolumeSource::given), as a raw file of the same voxels would be:
+// the scene's spacing, float32 data mapping the scene's volume.range (default [0, 1]) to [0, 1].
+// "volume" may be absent or hold "range" alone. Throws InputError naming `origin` and the key as
+// parse_scene does; for the array, "volume: " and what is wrong (dims out of range, a misaligned
+// pointer, a range for integer voxels, the first NaN or Inf voxel and its position).
+Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin, const VoxelArray& array);
 Scene load_scene_file(const std::filesystem::path& path);
 // The built-in default scene of `strata render` without --scene.
 Scene default_scene();

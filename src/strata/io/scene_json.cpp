@@ -397,15 +397,8 @@ glm::dvec3 parse_spacing(const Reader& r, const json& j) {
   return {r.positive(j[0], "spacing[0]"), r.positive(j[1], "spacing[1]"), r.positive(j[2], "spacing[2]")};
 }
 
-}  // namespace
-
-Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin) {
-  Reader r(origin.string());
-  if (!json.is_object()) r.fail("", std::string("expected a JSON object, got ") + json.type_name());
-  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render", "stereo", "lighting"});
-  if (!json.contains("volume")) r.fail("volume", "missing (required)");
-  Scene scene;
-  scene.volume = parse_volume(r, json["volume"], origin);
+// Everything but the volume's source.
+void parse_scene_settings(const Reader& r, const json& json, Scene& scene) {
   if (json.contains("spacing")) scene.spacing = parse_spacing(r, json["spacing"]);
   scene.spacing_from_scene = json.contains("spacing");
   if (json.contains("transfer_function"))
@@ -418,6 +411,57 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   scene.render.shading = json.contains("lighting");
   if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
     r.fail("stereo.mode", "stereo needs a perspective camera");
+}
+
+void check_top_level(const Reader& r, const json& json) {
+  if (!json.is_object()) r.fail("", std::string("expected a JSON object, got ") + json.type_name());
+  r.allow_keys(json, "", {"volume", "spacing", "transfer_function", "camera", "image", "render", "stereo", "lighting"});
+}
+
+}  // namespace
+
+Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin) {
+  Reader r(origin.string());
+  check_top_level(r, json);
+  if (!json.contains("volume")) r.fail("volume", "missing (required)");
+  Scene scene;
+  scene.volume = parse_volume(r, json["volume"], origin);
+  parse_scene_settings(r, json, scene);
+  return scene;
+}
+
+Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin, const VoxelArray& array) {
+  Reader r(origin.string());
+  check_top_level(r, json);
+  Scene scene;
+  scene.volume.type = array.type;
+  scene.volume.dims = array.dims;
+  if (json.contains("volume")) {
+    const nlohmann::json& volume = json["volume"];
+    r.expect_object(volume, "volume");
+    for (const char* source : {"generator", "file", "files"})
+      if (volume.contains(source))
+        r.fail(join("volume", source), "the voxels are given as an array, so the scene must not name a volume");
+    for (const auto& item : volume.items())
+      if (item.key() != "range")
+        r.fail(join("volume", item.key()), "not a key of an array's volume, which may hold \"range\" alone");
+    if (volume.contains("range")) scene.volume.range = parse_range(r, volume["range"], array.type);
+  }
+  parse_scene_settings(r, json, scene);
+  const std::string where = "volume";
+  if (array.voxels == nullptr) throw InputError(where + ": the voxel pointer is null");
+  if (reinterpret_cast<std::uintptr_t>(array.voxels) % voxel_size(array.type) != 0)
+    throw InputError(where + ": the voxels are not aligned to " + std::to_string(voxel_size(array.type)) +
+                     " bytes, as " + to_string(array.type) + " voxels need");
+  auto given = std::make_shared<Volume>();
+  given->dims = array.dims;
+  given->spacing = scene.spacing;
+  given->type = array.type;
+  given->value_range = scene.volume.range.value_or(glm::dvec2(0.0, 1.0));  // a raw file's rule
+  check_volume_shape(*given, where);
+  given->borrowed = {static_cast<const std::byte*>(array.voxels), std::size_t(volume_bytes(array.dims, array.type))};
+  check_voxel_values(*given, where);
+  scene.volume.given = std::move(given);
   return scene;
 }
 
@@ -439,6 +483,7 @@ namespace {
 
 Volume make_volume_unchecked(const Scene& scene) {
   const VolumeSource& source = scene.volume;
+  if (source.given) return *source.given;  // a copy that borrows the same voxels
   if (source.generator) return generate_volume(source, scene.spacing, source.time_step);
   return load_volume_file(single_file_source(source), scene.spacing, scene.spacing_from_scene);
 }

@@ -67,6 +67,7 @@ namespace {
 std::pair<int, int> scene_steps(const Scene& scene) {
   const VolumeSource& source = scene.volume;
   if (source.time_step_given) return {1, (source.files.empty() ? 0 : source.file_steps.x) + source.time_step};
+  if (source.given) return {1, 0};
   if (source.generator) return {source.steps, 0};
   if (!source.files.empty()) {
     for (int t = 0; t < source.steps; ++t)

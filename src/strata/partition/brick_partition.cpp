@@ -354,6 +354,19 @@ BrickPartition BrickPartition::build(const Volume& volume, const TransferFunctio
   return partition;
 }
 
+std::vector<bool> BrickPartition::empty_bricks(const Volume& volume, const TransferFunction& tf) const {
+  if (nodes_.empty() || volume.dims != nodes_.front().hi || volume.held_dims() != volume.dims)
+    throw std::invalid_argument("BrickPartition::empty_bricks: the volume is not the partition's, held whole");
+  const VoxelFlags flags(volume.dims, counting_voxels(volume, Transparency(tf)));
+  std::vector<bool> empty;
+  for (const Brick& brick : bricks_) {
+    std::int64_t flagged = 0;
+    for (std::int64_t n : flags.slice_counts(brick.lo, brick.hi, 2)) flagged += n;
+    empty.push_back(flagged == 0);
+  }
+  return empty;
+}
+
 BrickPartition BrickPartition::build(const CoarseCostGrid& grid, glm::dvec3 spacing, const TransferFunction& tf,
                                      int brick_count, int group_size) {
   const glm::ivec3 d = grid.volume_dims;

@@ -80,6 +80,11 @@ class BrickPartition {
   static BrickPartition build(const CoarseCostGrid& grid, glm::dvec3 spacing, const TransferFunction& tf,
                               int brick_count, int group_size = 1);
 
+  // Each brick judged again as build(volume, ...) judges it, for another transfer function and the
+  // same tree: empty when none of its voxels counts. By brick id. `volume` holds every voxel. Throws
+  // std::invalid_argument if its dims are not the partition's.
+  std::vector<bool> empty_bricks(const Volume& volume, const TransferFunction& tf) const;
+
   const std::vector<KdNode>& nodes() const { return nodes_; }
   const std::vector<Brick>& bricks() const { return bricks_; }
   int root() const { return 0; }

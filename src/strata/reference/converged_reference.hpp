@@ -27,8 +27,16 @@ struct ConvergedReference {
   double render_ms = 0.0;
 };
 
+// Which reference: the rule above (automatic), or one of the two forced, for cross-checks: the
+// point-sampled reference where the exact one would serve too, or the exact one (InputError where it
+// does not model the settings).
+enum class ReferenceKind { automatic, exact, lattice };
+// "auto", "exact" or "lattice"; throws InputError "<name>: ..." for another.
+ReferenceKind parse_reference_kind(const std::string& text, const std::string& name);
+
 ConvergedReference render_converged_reference(const Volume& volume, const TransferFunction& transfer_function,
                                               const CameraRays& rays, int width, int height,
-                                              const RenderSettings& settings, const WorkControl& control = {});
+                                              const RenderSettings& settings, const WorkControl& control = {},
+                                              ReferenceKind kind = ReferenceKind::automatic);
 
 }  // namespace strata

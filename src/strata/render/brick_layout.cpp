@@ -12,19 +12,38 @@ BrickLayout::BrickLayout(const VolumeSequence& sequence, const TransferFunction&
       partition_(std::move(partition)),
       reach_(reach) {
   for (const Brick& brick : partition_.bricks()) empty_.push_back(brick.empty);
-  if (!time_varying_ && reach_.values > 1 && judged.first < judged.second) judge_again(*sequence.load(0), judged);
+  if (!time_varying_ && reach_.values > 1 && judged.first < judged.second) {
+    std::vector<bool> cells_empty;
+    for (const Brick& brick : partition_.bricks()) cells_empty.push_back(brick.empty);
+    judge_again(*sequence.load(0), judged, cells_empty);
+  }
 }
 
 // The partition's judgement is exact for samples that read the trilinear cell past a face; settings
 // that read further (cubic, pre-integration) are judged again on the values within their reach,
 // which can only turn empty bricks into non-empty ones.
-void BrickLayout::judge_again(const Volume& volume, std::pair<int, int> bricks) {
+void BrickLayout::judge_again(const Volume& volume, std::pair<int, int> bricks, const std::vector<bool>& cells_empty) {
   for (int id = bricks.first; id < bricks.second; ++id) {
     const Brick& brick = partition_.bricks()[std::size_t(id)];
-    if (brick.empty)
+    if (cells_empty[std::size_t(id)])
       empty_[std::size_t(id)] =
           step_brick_empty(volume, transparency_, brick_region(volume_, brick.lo, brick.hi, reach_.values));
   }
+}
+
+std::vector<int> BrickLayout::set_transfer_function(const TransferFunction& transfer_function, const Volume& volume,
+                                                    std::pair<int, int> judged) {
+  transparency_ = Transparency(transfer_function);
+  std::vector<int> filled;
+  if (time_varying_) return filled;
+  // As the constructor judges: the partition's cell count, then the reach's second look.
+  const std::vector<bool> cells_empty = partition_.empty_bricks(volume, transfer_function);
+  const std::vector<bool> before = empty_;
+  for (int id = judged.first; id < judged.second; ++id) empty_[std::size_t(id)] = cells_empty[std::size_t(id)];
+  if (reach_.values > 1) judge_again(volume, judged, cells_empty);
+  for (int id = judged.first; id < judged.second; ++id)
+    if (before[std::size_t(id)] && !empty_[std::size_t(id)]) filled.push_back(id);
+  return filled;
 }
 
 BrickRegion BrickLayout::region(int id) const {

@@ -36,13 +36,20 @@ class BrickLayout {
   bool empty(int brick) const { return !time_varying_ && empty_.at(std::size_t(brick)); }
   // Whether the brick of this step can contribute to the image (static: as judged at construction).
   bool empty_at(int brick, const Volume& step) const;
+  // Another transfer function for the same partition: the static volume's bricks [first, last) are
+  // judged again on `volume` (held whole) as the constructor judges them, the others keep their
+  // judgement. Returns the bricks that were empty and are not.
+  // Not while another thread reads the layout (between frames, uploads finished).
+  std::vector<int> set_transfer_function(const TransferFunction& transfer_function, const Volume& volume,
+                                         std::pair<int, int> judged);
 
  private:
-  void judge_again(const Volume& volume, std::pair<int, int> bricks);
+  // `cells_empty`: the partition's judgement of each brick for the current transfer function.
+  void judge_again(const Volume& volume, std::pair<int, int> bricks, const std::vector<bool>& cells_empty);
 
   const Volume& volume_;
   const bool time_varying_;
-  const Transparency transparency_;
+  Transparency transparency_;
   BrickPartition partition_;
   SampleReach reach_;
   std::vector<bool> empty_;  // static volumes, by brick id

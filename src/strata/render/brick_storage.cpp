@@ -10,7 +10,24 @@ namespace strata {
 
 BrickStorage::BrickStorage(vk::Device& device, const TransferFunction& transfer_function, VolumeStorage storage,
                            VkDeviceSize staging_slot_bytes)
-    : device_(device), storage_(storage), classifier_(transfer_function), transfer_(device, staging_slot_bytes) {}
+    : device_(device),
+      storage_(storage),
+      classifier_(std::make_unique<const OccupancyClassifier>(transfer_function)),
+      transfer_(device, staging_slot_bytes) {}
+
+void BrickStorage::set_transfer_function(const TransferFunction& transfer_function) {
+  std::lock_guard one_upload_at_a_time(transfer_mutex_);
+  classifier_ = std::make_unique<const OccupancyClassifier>(transfer_function);
+}
+
+// The occupancy's old contents are discarded (the barrier from UNDEFINED), so no queue family has to
+// hand it over: the compute queue writes it where it reads it.
+void BrickStorage::reclassify(int brick_handle, int slot_index, const Volume& volume) {
+  std::lock_guard one_upload_at_a_time(transfer_mutex_);
+  const StoredBrick& brick = this->brick(brick_handle);  // its images and region never change
+  const std::vector<std::uint8_t> occupancy = classifier_->classify(volume, brick.region);
+  vk::upload_image(device_, brick.slots.at(std::size_t(slot_index)).occupancy, std::as_bytes(std::span(occupancy)));
+}
 
 int BrickStorage::add(const Volume& volume, const BrickRegion& region, int slots) {
   uint32_t max_3d = device_.limits().maxImageDimension3D;
@@ -108,7 +125,7 @@ vk::SyncPoint BrickStorage::upload(int brick_handle, int slot_index, const Volum
 // queue's timeline, so one wait covers both.
 vk::SyncPoint BrickStorage::upload_occupancy(const StoredBrick& brick, const StoredSlot& slot, const Volume& volume,
                                              const vk::SyncPoint& last_read) {
-  std::vector<std::uint8_t> occupancy = classifier_.classify(volume, brick.region);
+  std::vector<std::uint8_t> occupancy = classifier_->classify(volume, brick.region);
   VkExtent3D cells = slot.occupancy.extent();
   std::size_t slice = std::size_t(cells.width) * std::size_t(cells.height);
   return transfer_.upload(

@@ -61,6 +61,11 @@ class BrickStorage {
   // The brick's resident voxels of `volume` (same dims and type) into `slot`: returns at once with the
   // point the upload reaches on the transfer queue. Thread-safe against rendering.
   vk::SyncPoint upload(int brick, int slot, const Volume& volume);
+  // Another transfer function judges the macro cells of uploads from now on. Not while an upload runs.
+  void set_transfer_function(const TransferFunction& transfer_function);
+  // The slot's occupancy judged again from `volume` (the step the slot holds) and written on the
+  // compute queue, blocking: the texels stay. Call only while no submitted work reads the slot.
+  void reclassify(int brick, int slot, const Volume& volume);
 
   int size() const;
   const StoredBrick& brick(int handle) const;  // its images and region never change; its points do
@@ -80,7 +85,7 @@ class BrickStorage {
 
   vk::Device& device_;
   VolumeStorage storage_;
-  OccupancyClassifier classifier_;
+  std::unique_ptr<const OccupancyClassifier> classifier_;  // replaced by set_transfer_function
   std::vector<std::unique_ptr<StoredBrick>> bricks_;
   // slots_mutex_ guards the slots' points and the brick list (held briefly); transfer_mutex_ keeps
   // uploads one at a time (held for a whole upload).

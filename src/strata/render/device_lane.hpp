@@ -45,6 +45,10 @@ class DeviceLane {
   // Start-up: the steps the residency keeps from the start (every step: cache; the first slots'
   // worth: async, stream), and the pipeline compiled.
   void fill_initial_slots();
+  // Another transfer function, uploading no brick again (StepRing::set_transfer_function).
+  void set_transfer_function(const TransferFunction& transfer_function) { ring_.set_transfer_function(transfer_function); }
+  // The bricks of `step` not in their slots yet (one added since), uploaded now.
+  void upload_missing(int step) { ring_.upload_step(step); }
   // Its bricks of `step` into `frame` (indexed by brick id), skipping bricks already there (rendered
   // before a device failed): waits for (or makes) the step's uploads, starts the next steps' uploads,
   // then renders every brick in one submission. Throws Cancelled when the options' flag is set.

@@ -112,8 +112,8 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
       progress_(std::make_unique<UploadProgress>(options.on_upload)) {
   BrickPartition bricks = partition ? std::move(*partition) : build_partition(sequence_, transfer_function, options);
   check_options(options, int(bricks.bricks().size()));
-  auto judged = options.partition == Partition::bricks ? rank_bricks(options, options.rank) : std::pair(0, 0);
-  layout_ = std::make_unique<BrickLayout>(sequence_, transfer_function, std::move(bricks), options.reach, judged);
+  judged_ = options.partition == Partition::bricks ? rank_bricks(options, options.rank) : std::pair(0, 0);
+  layout_ = std::make_unique<BrickLayout>(sequence_, transfer_function, std::move(bricks), options.reach, judged_);
   pool_ = std::make_unique<DevicePool>(instance, options.devices, options.fault, options.adopted_devices);
   plan_ = plan_slots(*layout_, sequence_.steps(), options, pool_->device(0).device_local_bytes());
   if (!plan_.note.empty() && sequence_.steps() > 1) notes_.push_back(plan_.note);
@@ -138,9 +138,35 @@ void MultiDeviceRenderer::create_lanes(const TransferFunction& transfer_function
 // Empty bricks of a static volume are never assigned: neither uploaded nor dispatched.
 void MultiDeviceRenderer::assign_initial_bricks(const MultiDeviceOptions& options) {
   std::vector<std::vector<int>> bricks = bricks_by_device(options, sequence_.steps());
+  owner_.assign(std::size_t(layout_->size()), -1);
   for (int d = 0; d < options.devices; ++d)
-    for (int id : bricks[std::size_t(d)])
+    for (int id : bricks[std::size_t(d)]) {
+      owner_[std::size_t(id)] = d;
       if (!layout_->empty(id)) pool_->lane(d)->add_brick(id);
+    }
+}
+
+bool MultiDeviceRenderer::set_transfer_function(const TransferFunction& transfer_function) {
+  if (sequence_.steps() > 1 || partition_mode_ != Partition::bricks) return false;
+  const std::shared_ptr<const Volume> volume = sequence_.load(0);
+  if (volume->held_dims() != volume->dims) return false;  // a rank's share: its bricks were judged elsewhere
+  const std::vector<int> alive = pool_->alive_devices();
+  if (alive.empty()) throw std::runtime_error("no device is left");
+  const std::vector<int> filled = layout_->set_transfer_function(transfer_function, *volume, judged_);
+  for (int d : alive) pool_->lane(d)->set_transfer_function(transfer_function);
+  std::vector<int> held;  // a brick once filled and emptied again keeps its slot
+  for (int d : alive)
+    for (int id : pool_->lane(d)->bricks()) held.push_back(id);
+  std::vector<int> receivers;
+  for (int id : filled) {
+    if (std::find(held.begin(), held.end(), id) != held.end()) continue;
+    const int owner = owner_[std::size_t(id)];
+    const int device = std::find(alive.begin(), alive.end(), owner) != alive.end() ? owner : alive.front();
+    pool_->lane(device)->add_brick(id);
+    if (std::find(receivers.begin(), receivers.end(), device) == receivers.end()) receivers.push_back(device);
+  }
+  for (int d : receivers) pool_->lane(d)->upload_missing(0);
+  return true;
 }
 
 // Start-up uploads, counted ahead so that on_upload's first report has the whole total.

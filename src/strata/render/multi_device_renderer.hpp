@@ -84,6 +84,14 @@ class MultiDeviceRenderer {
   // render.max_level > 0 need it. Call between frames. Time-varying volumes: the caller's choice of
   // grid (one step's, or built from a volume standing for all of them) serves every step.
   void set_sample_levels(const SampleLevelGrid& grid);
+  // Another transfer function on the same partition and the same resident bricks: each device's
+  // tables and occupancy grids are rewritten, the bricks are judged again, and only bricks that were
+  // empty and now are not are uploaded (to the device the partition gave them, or the first device
+  // alive). The image equals a new renderer's with this function (sort-last is exact for any
+  // partition); only the load balance may be worse. Static volumes under Partition::bricks only:
+  // returns false, changing nothing, for the others (make a new renderer). The transfer function must
+  // stay where the one given at construction was (the devices refer to it). Between frames.
+  bool set_transfer_function(const TransferFunction& transfer_function);
   int steps() const { return sequence_.steps(); }
   Partition partition_mode() const { return partition_mode_; }
   const ResidencyPlan& residency() const { return plan_; }
@@ -120,6 +128,8 @@ class MultiDeviceRenderer {
   const VolumeSequence& sequence_;
   Partition partition_mode_ = Partition::bricks;
   std::unique_ptr<BrickLayout> layout_;
+  std::pair<int, int> judged_{0, 0};  // this rank's bricks that the layout judges (static volumes)
+  std::vector<int> owner_;            // by brick id: the device the partition gave it
   ResidencyPlan plan_;
   std::vector<std::string> notes_;
   std::unique_ptr<UploadProgress> progress_;

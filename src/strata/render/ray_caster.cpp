@@ -51,6 +51,18 @@ void RayCaster::set_sample_levels(const SampleLevelGrid& grid) {
   level_cells_ = grid.cells;
 }
 
+void RayCaster::set_transfer_function(const TransferFunction& transfer_function, const SlotVoxels& step_of) {
+  dispatch_.wait_idle();  // the tables and occupancy grids may still be read by the last frame
+  transfer_function_ = transfer_function;
+  tables_.set(transfer_function);
+  bindings_.write_transfer_tables(tables_);
+  storage_.set_transfer_function(transfer_function);
+  for (int brick = 0; brick < storage_.size(); ++brick)
+    for (int slot = 0; slot < int(storage_.brick(brick).slots.size()); ++slot)
+      if (std::shared_ptr<const Volume> voxels = step_of(brick, slot)) storage_.reclassify(brick, slot, *voxels);
+  has_levels_ = false;
+}
+
 void RayCaster::set_sample_levels(const Volume& volume) { set_sample_levels(sample_level_grid(volume, transfer_function_)); }
 
 RayCaster::RayCaster(vk::Device& device, const Volume& volume, const TransferFunction& transfer_function,

@@ -14,6 +14,8 @@
 // uploader thread while another thread renders; everything else is used from one host thread at a
 // time.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -83,6 +85,14 @@ class RayCaster {
   // The grid of `volume`, which holds every voxel, built and set.
   void set_sample_levels(const Volume& volume);
   bool has_sample_levels() const { return has_levels_; }
+
+  // Another transfer function, without uploading any brick again: new tables, and each slot's
+  // occupancy judged again from `step_of(brick, slot)`, the voxels the slot holds (null: the slot
+  // holds nothing yet). The sample-level grid is dropped (it was judged against the old function):
+  // set a new one before a render with max_level > 0. Call between frames; it waits for this
+  // device's last frame.
+  using SlotVoxels = std::function<std::shared_ptr<const Volume>(int brick, int slot)>;
+  void set_transfer_function(const TransferFunction& transfer_function, const SlotVoxels& step_of);
 
   // Compiles the brick's pipeline with a one-pixel render from `slot` (lavapipe compiles at the first
   // dispatch): start-up pays for it, not the first frame. Done by the renders when not done before.

@@ -151,8 +151,10 @@ void Renderer::build_devices() {
 }
 
 void Renderer::set_transfer_function(const TransferFunction& transfer_function) {
-  devices_.reset();
   *transfer_function_ = transfer_function;
+  sample_levels_set_ = false;  // the level grid was judged against the old function
+  if (devices_->set_transfer_function(*transfer_function_)) return;
+  devices_.reset();
   build_devices();
 }
 

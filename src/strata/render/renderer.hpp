@@ -139,8 +139,10 @@ class Renderer {
   MultiDeviceFrame render_partials(const View& view);
   void composite(MultiDeviceFrame& partials, const View& view, Frame& frame);
 
-  // Another transfer function: the bricks' emptiness and every device's tables depend on it, so the
-  // devices are set up again (the old ones are released first).
+  // Another transfer function. A static volume keeps its partition and resident bricks: each device's
+  // tables and occupancy grids are rewritten, and only bricks it turns from empty to non-empty are
+  // uploaded (MultiDeviceRenderer::set_transfer_function). A time-varying volume, or the time
+  // partition, sets the devices up again (the old ones are released first).
   void set_transfer_function(const TransferFunction& transfer_function);
   // Stops the frame in progress at its next brick or upload (it throws Cancelled); the renderer stays
   // usable. Any thread. A cancel with no frame in progress applies to the next one.

@@ -50,6 +50,17 @@ void SlotBindings::write_preintegrated(const TransferTables& tables) {
     for (const vk::DescriptorSet& slot : brick) write_preintegrated(slot.set, tables);
 }
 
+void SlotBindings::write_transfer_tables(const TransferTables& tables) {
+  for (const auto& brick : sets_)
+    for (const vk::DescriptorSet& slot : brick) {
+      VkDescriptorImageInfo transfer{tables.sampler(), tables.point_table(), kSampled};
+      VkWriteDescriptorSet write = descriptor_write(slot.set, STRATA_BINDING_TRANSFER_FUNCTION);
+      write.pImageInfo = &transfer;
+      vkUpdateDescriptorSets(device_, 1, &write, 0, nullptr);
+      write_preintegrated(slot.set, tables);
+    }
+}
+
 void SlotBindings::write_sample_levels(VkSampler sampler, VkImageView levels) {
   sampler_ = sampler;
   levels_ = levels;

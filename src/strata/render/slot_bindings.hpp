@@ -31,6 +31,8 @@ class SlotBindings {
   void add_brick(int handle, const StoredBrick& brick, const TransferTables& tables, const FrameBindings& frame);
   VkDescriptorSet set(int brick, int slot) const { return sets_.at(std::size_t(brick)).at(std::size_t(slot)).set; }
   void write_preintegrated(const TransferTables& tables);
+  // Both tables in every set, after TransferTables::set.
+  void write_transfer_tables(const TransferTables& tables);
   // Adaptive sampling's global level grid (one image per device, every slot's set names it).
   // Before the first brick: a stand-in, as the pre-integrated table has (every pipeline declares it).
   void write_sample_levels(VkSampler sampler, VkImageView levels);

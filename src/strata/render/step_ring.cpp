@@ -18,6 +18,29 @@ void StepRing::add_brick(int brick, int handle) {
   resident_[brick] = std::vector<Resident>(std::size_t(info_.slots));
 }
 
+void StepRing::set_transfer_function(const TransferFunction& transfer_function) {
+  finish_prefetch();
+  std::map<int, int> id_of;  // caster handle -> brick id
+  for (const auto& [id, handle] : bricks_) id_of[handle] = id;
+  caster_.set_transfer_function(transfer_function, [&](int handle, int slot) -> std::shared_ptr<const Volume> {
+    auto found = id_of.find(handle);
+    if (found == id_of.end()) return nullptr;
+    Resident held;
+    {
+      std::lock_guard lock(mutex_);
+      held = resident_.at(found->second).at(std::size_t(slot));
+    }
+    return held.step >= 0 && held.held ? info_.sequence->load(held.step) : nullptr;
+  });
+  std::lock_guard lock(mutex_);
+  for (auto& [id, slots] : resident_)
+    for (Resident& slot : slots) {
+      if (slot.step < 0) continue;
+      slot.empty = info_.layout->empty_at(id, *info_.sequence->load(slot.step));
+      if (!slot.empty && !slot.held) slot.step = -1;  // never uploaded: missing() asks for it
+    }
+}
+
 int StepRing::slot_of(int step) const {
   const int slots = info_.slots;
   return ((step - info_.steps.first) % slots + slots) % slots;
@@ -54,7 +77,7 @@ void StepRing::upload_step(int step) {
     if (!empty) caster_.upload(bricks_.at(id), slot, *volume);
     {
       std::lock_guard lock(mutex_);
-      resident_.at(id)[std::size_t(slot)] = {step, empty};
+      resident_.at(id)[std::size_t(slot)] = {step, empty, !empty};
     }
     batch.uploaded();
   }

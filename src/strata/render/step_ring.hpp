@@ -45,6 +45,7 @@ class StepRing {
   struct Resident {
     int step = -1;  // -1: none yet
     bool empty = false;
+    bool held = false;  // the step's voxels are in the slot (not when it was empty as it came)
   };
 
   // Uploads through `caster`, which must outlive the ring.
@@ -57,6 +58,10 @@ class StepRing {
   int slots() const { return info_.slots; }
   int slot_of(int step) const;
   Resident resident(int brick, int step) const;
+  // Another transfer function (the layout judged with it already): the caster's tables and every held
+  // slot's occupancy, and each resident step judged again; a step that was empty as it came and is
+  // not now is uploaded when next needed. Waits for the uploader first. Between frames.
+  void set_transfer_function(const TransferFunction& transfer_function);
 
   // Uploads the bricks of `step` that are not resident yet (empty ones are only marked).
   void upload_step(int step);

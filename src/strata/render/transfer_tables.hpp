@@ -22,13 +22,17 @@ class TransferTables {
   // pay). Returns true when it was built now: the descriptors naming the stand-in must be written
   // again, which the caller may do only while no submitted work reads them.
   bool ensure_preintegration();
+  // Another transfer function: a new point table, and the pre-integrated one back to its stand-in
+  // until a render asks for it again. The sampler stays. Call only while no submitted work reads the
+  // tables; the descriptors naming them must be written again (SlotBindings::write_transfer_tables).
+  void set(const TransferFunction& transfer_function);
 
  private:
   void upload_preintegrated(const std::vector<glm::vec4>& texels, int n);
 
   vk::Device& device_;
   TransferFunction transfer_function_;
-  int point_texels_;
+  int point_texels_ = 0;
   vk::Image point_table_;
   vk::Image preintegrated_;
   bool preintegration_ready_ = false;
