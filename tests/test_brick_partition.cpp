@@ -459,3 +459,30 @@ TEST(BrickCount, AtMostFourVoxelsASidePerAxis) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// A kept partition judged for another transfer function (Renderer::set_transfer_function) says of
+// each brick what the voxel build says, and both agree with the naive cell-by-cell count.
+TEST(BrickPartition, EmptyBricksForAnotherTransferFunctionAreTheBuildsJudgement) {
+  const TransferFunction high({{0.0, glm::dvec3(0.0), 0.0}, {0.7, glm::dvec3(0.0), 0.0}, {1.0, glm::dvec3(1.0), 5.0}});
+  const TransferFunction low({{0.0, glm::dvec3(1.0), 2.0}, {0.2, glm::dvec3(1.0), 0.0}, {1.0, glm::dvec3(0.0), 0.0}});
+  for (unsigned seed : {3u, 7u, 11u})
+    for (glm::ivec3 dims : {glm::ivec3(37, 20, 11), glm::ivec3(24, 1, 9), glm::ivec3(16, 16, 16)}) {
+      const Volume v = blob_volume(dims, seed, 2);
+      const BrickPartition kept = BrickPartition::build(v, high, 12);
+      for (const TransferFunction* tf : {&high, &low}) {
+        const std::vector<bool> judged = kept.empty_bricks(v, *tf);
+        const BrickPartition built = BrickPartition::build(v, *tf, 12);
+        for (const Brick& b : kept.bricks())
+          EXPECT_EQ(judged[std::size_t(b.id)], brute_cost(v, *tf, b.lo, b.hi).counting == 0)
+              << "seed " << seed << ", brick " << b.id;
+        if (tf == &high)
+          for (const Brick& b : built.bricks()) EXPECT_EQ(judged[std::size_t(b.id)], b.empty) << "brick " << b.id;
+      }
+    }
+}
+
+}  // namespace
+}  // namespace strata

@@ -354,16 +354,41 @@ BrickPartition BrickPartition::build(const Volume& volume, const TransferFunctio
   return partition;
 }
 
+namespace {
+
+// Whether any trilinear cell with a corner in voxels [lo, hi) can contribute: exactly when some voxel
+// of the box counts (counting_voxels), found without flagging the whole volume. The cells are those
+// from lo - 1 to hi - 1 along each axis, clamped; scanned a few slabs at a time, stopping at the first.
+bool box_counts(const Volume& volume, const Transparency& transparent, glm::ivec3 lo, glm::ivec3 hi) {
+  constexpr int chunk = 4;
+  const glm::ivec3 d = volume.dims;
+  std::array<std::vector<VoxelSpan>, 3> spans;
+  std::array<std::pair<int, int>, 3> cells;
+  for (int a = 0; a < 3; ++a) {
+    cells[a] = {std::max(lo[a] - 1, 0), std::min(hi[a] - 1, cell_count(d[a]) - 1)};
+    if (a < 2) {
+      const std::vector<VoxelSpan> all = cell_spans(d[a]);
+      spans[a].assign(all.begin() + cells[a].first, all.begin() + cells[a].second + 1);
+    }
+  }
+  const std::vector<VoxelSpan> slabs = cell_spans(d.z);
+  for (int k0 = cells[2].first; k0 <= cells[2].second; k0 += chunk) {
+    spans[2].assign(slabs.begin() + k0, slabs.begin() + std::min(k0 + chunk, cells[2].second + 1));
+    const BoxValueRanges ranges = value_ranges(volume, spans);
+    for (std::size_t c = 0; c < ranges.lo.size(); ++c)
+      if (!transparent.transparent(ranges.lo[c], ranges.hi[c])) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::vector<bool> BrickPartition::empty_bricks(const Volume& volume, const TransferFunction& tf) const {
   if (nodes_.empty() || volume.dims != nodes_.front().hi || volume.held_dims() != volume.dims)
     throw std::invalid_argument("BrickPartition::empty_bricks: the volume is not the partition's, held whole");
-  const VoxelFlags flags(volume.dims, counting_voxels(volume, Transparency(tf)));
+  const Transparency transparent(tf);
   std::vector<bool> empty;
-  for (const Brick& brick : bricks_) {
-    std::int64_t flagged = 0;
-    for (std::int64_t n : flags.slice_counts(brick.lo, brick.hi, 2)) flagged += n;
-    empty.push_back(flagged == 0);
-  }
+  for (const Brick& brick : bricks_) empty.push_back(!box_counts(volume, transparent, brick.lo, brick.hi));
   return empty;
 }
 
