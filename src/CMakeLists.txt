@@ -19,7 +19,7 @@ function(strata_library name)
 endfunction()
 
 strata_library(core
-  SOURCES byte_size.cpp camera.cpp host_memory.cpp image_difference.cpp preintegration.cpp ray_cast_setup.cpp
+  SOURCES byte_size.cpp camera.cpp clipping.cpp host_memory.cpp image_difference.cpp preintegration.cpp ray_cast_setup.cpp
           stereo.cpp transfer_function.cpp version.cpp volume.cpp volume_generators.cpp
   PUBLIC glm::glm Threads::Threads)
 target_compile_definitions(strata_core PRIVATE STRATA_VERSION="${PROJECT_VERSION}")

@@ -43,6 +43,22 @@ double smallest_sample_step(const Volume& volume) {
 
 }  // namespace
 
+static_assert(kMaxClipPlanes == STRATA_MAX_CLIP_PLANES);
+
+void set_clipping(shared::RayCastParams& p, const Volume& volume, const Clipping& clip) {
+  if (std::string problem = clipping_problem(clip); !problem.empty()) throw InputError(problem);
+  p.crop_lo = v4(clip.crop ? clip.crop->lo : volume.box_lo());
+  p.crop_hi = v4(clip.crop ? clip.crop->hi : volume.box_hi());
+  for (int i = 0; i < STRATA_MAX_CLIP_PLANES; ++i) {
+    if (std::size_t(i) >= clip.planes.size()) {
+      p.clip_plane[i] = glm::vec4(0.0f, 0.0f, 0.0f, -1.0f);
+      continue;
+    }
+    ClipPlane plane = unit_plane(clip.planes[std::size_t(i)]);
+    p.clip_plane[i] = v4(plane.normal, plane.offset);
+  }
+}
+
 std::string lattice_range_problem(const Volume& volume, const CameraRays& rays, double step) {
   if (!std::isfinite(step) || !(step > 0.0)) return number_text(step) + " is not a finite number > 0";
   double farthest = farthest_reach(volume, rays);
@@ -92,6 +108,13 @@ BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int
 
 std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi) {
   return {volume.box_lo() + glm::dvec3(lo) * volume.spacing, volume.box_lo() + glm::dvec3(hi) * volume.spacing};
+}
+
+bool brick_clipped_away(const Clipping& clip, const Volume& volume, glm::ivec3 lo, glm::ivec3 hi) {
+  if (!clip.active()) return false;
+  auto [box_lo, box_hi] = world_box(volume, lo, hi);
+  const double margin = 0.5 * std::max({volume.spacing.x, volume.spacing.y, volume.spacing.z});
+  return box_clipped_away(clip, box_lo, box_hi, margin);
 }
 
 int transfer_table_size(const TransferFunction& transfer_function) {
@@ -163,6 +186,7 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
   glm::ivec3 level_cells = (volume.dims + STRATA_MACRO_CELL_SIZE - 1) / STRATA_MACRO_CELL_SIZE;
   p.level_cells = glm::vec4(glm::max(level_cells, glm::ivec3(1)), 0.0f);
   p.level_from_world = v4(1.0 / (double(STRATA_MACRO_CELL_SIZE) * volume.spacing));
+  set_clipping(p, volume, settings.clip);
   return p;
 }
 

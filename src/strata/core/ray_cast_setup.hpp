@@ -63,6 +63,11 @@ BrickRegion brick_region(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi, int
 // The brick's world box: its voxels' cells.
 std::pair<glm::dvec3, glm::dvec3> world_box(const Volume& volume, glm::ivec3 lo, glm::ivec3 hi);
 
+// Whether `clip` removes every sample the brick [lo, hi) of `volume` could own: box_clipped_away
+// with a margin of half the largest spacing, far beyond the float rounding of a sample's point, so
+// a brick so judged is transparent in every view (render/brick_layout.hpp, the composite order).
+bool brick_clipped_away(const Clipping& clip, const Volume& volume, glm::ivec3 lo, glm::ivec3 hi);
+
 // What is wrong with `step` for rays from `rays` through `volume`'s box, or empty: lattice indices
 // are floats in the shader (k = t / step is exact below 2^24), and a ray takes at most
 // STRATA_MAX_SAMPLES_PER_RAY samples. The text starts with the step: "1e-09 is too small for ...".
@@ -77,6 +82,9 @@ shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegi
 shared::RayCastParams make_ray_cast_params(const Volume& volume, const BrickRegion& region,
                                            std::span<const CameraRays> eyes, int width, int height,
                                            std::span<const Rect> footprints, const RenderSettings& settings);
+// The crop box and planes of `clip` into `p` (its volume's box as the crop box when there is none,
+// unused planes that keep every ray). Throws InputError with clipping_problem's text.
+void set_clipping(shared::RayCastParams& p, const Volume& volume, const Clipping& clip);
 // The smallest step make_ray_cast_params accepts for `rays` on `volume` (smaller ones throw): lattice
 // indices stay below 2^24 at the box's farthest point from any ray origin, and a ray through the box
 // takes at most STRATA_MAX_SAMPLES_PER_RAY samples. The viewer clamps its step keys to it.

@@ -9,6 +9,7 @@
 #include <glm/glm.hpp>
 
 #include "strata/core/camera.hpp"
+#include "strata/core/clipping.hpp"
 #include "strata/core/errors.hpp"
 #include "strata/core/stereo.hpp"
 #include "strata/core/transfer_function.hpp"
@@ -75,6 +76,9 @@ struct RenderSettings {
   // render.tolerance: > 0 asks for the cheapest step, termination and pre-integration whose image is
   // within this RMSE of the converged reference (render/tolerance.hpp chooses them); 0: as given.
   double tolerance = 0.0;
+  // render.crop and render.clip (core/clipping.hpp): the part of the volume that is drawn. Off (the
+  // default), the ray caster's pipeline has no clipping code at all.
+  Clipping clip;
 };
 
 struct Scene {

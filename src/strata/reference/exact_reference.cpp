@@ -199,6 +199,7 @@ class ExactRayCaster {
   ExactRay cast(const Ray& ray, std::vector<double>& planes) const {
     double t_enter, t_exit;
     if (!shared::intersect_box(ray.origin, ray.direction, lo_, hi_, t_enter, t_exit)) return {};
+    if (options_.clip.active() && !clip_ray(options_.clip, ray.origin, ray.direction, t_enter, t_exit)) return {};
     crossings(ray, t_enter, t_exit, planes);
     ExactIntegrator integrator(tf_, options_, t_exit - t_enter);
     RayState state;
@@ -325,7 +326,9 @@ ExactRay integrate_exact_ray(const Volume& volume, const TransferFunction& trans
 
 ExactReference render_exact_reference(const Volume& volume, const TransferFunction& transfer_function,
                                       const CameraRays& rays, int width, int height, const RenderSettings& settings,
-                                      const ExactReferenceOptions& options, const WorkControl& control) {
+                                      const ExactReferenceOptions& given, const WorkControl& control) {
+  ExactReferenceOptions options = given;
+  options.clip = settings.clip;
   if (!exact_reference_supports(settings))
     throw std::invalid_argument("exact reference: only the linear filter without shading is supported");
   // Refuses what the point-sampled reference refuses (the GPU's value mapping, its converged

@@ -56,6 +56,9 @@ struct ExactReferenceOptions {
   // Bisections of one sub-piece at most: 2^max_depth panels. A panel that has not met its share of
   // the budget by then still counts its estimate in the bound.
   int max_depth = 16;
+  // The crop box and clipping planes (core/clipping.hpp): the integral runs over the ray's one interval
+  // inside the visible region. render_exact_reference takes the settings' clipping instead.
+  Clipping clip;
 };
 
 struct ExactRay {

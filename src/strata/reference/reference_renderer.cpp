@@ -93,6 +93,7 @@ struct RayMarcher {
   glm::dvec3 gradient_scale;  // shading_gradient_scale: texel differences to the gradient shading.h takes
   bool preintegration;
   Filter filter;
+  const Clipping* clip = nullptr;  // render.crop and render.clip (core/clipping.hpp)
   // Adaptive sampling: the global level grid (null: off), its map, and the level rule's floats, as
   // the shader has them (optics.h adaptive_level).
   const SampleLevelGrid* levels = nullptr;
@@ -156,6 +157,7 @@ struct RayMarcher {
   glm::dvec4 march(const Ray& ray, uint64_t& samples) const {
     double t_enter, t_exit;
     if (!shared::intersect_box(ray.origin, ray.direction, lo, hi, t_enter, t_exit)) return glm::dvec4(0.0);
+    if (clip->active() && !clip_ray(*clip, ray.origin, ray.direction, t_enter, t_exit)) return glm::dvec4(0.0);
     if (levels != nullptr) return march_adaptive(ray, t_enter, t_exit, samples);
     glm::dvec3 radiance(0.0), radiance_error(0.0);
     double depth = 0.0;
@@ -192,7 +194,7 @@ Image render_typed(const Volume& volume, const TransferFunction& tf, const Camer
                         termination_depth(settings.ert_transmittance), max_samples, settings.shading,
                         glm::dvec4(settings.lighting.ambient, settings.lighting.diffuse, settings.lighting.specular,
                                    settings.lighting.shininess),
-                        shading_gradient_scale(volume), settings.preintegration, settings.filter};
+                        shading_gradient_scale(volume), settings.preintegration, settings.filter, &settings.clip};
   SampleLevelGrid levels;
   if (settings.max_level > 0) {
     levels = sample_level_grid(volume, tf);

@@ -15,7 +15,8 @@ unsigned PipelineCache::variant(bool bricked, const RenderSettings& settings) {
   auto bit = [](bool on, unsigned constant) { return on ? 1u << constant : 0u; };
   return bit(bricked, STRATA_CONSTANT_BRICKED) | bit(settings.skipping, STRATA_CONSTANT_SKIPPING) |
          bit(settings.shading, STRATA_CONSTANT_SHADING) | bit(settings.preintegration, STRATA_CONSTANT_PREINTEGRATION) |
-         bit(settings.filter == Filter::cubic, STRATA_CONSTANT_CUBIC) | bit(settings.max_level > 0, STRATA_CONSTANT_ADAPTIVE);
+         bit(settings.filter == Filter::cubic, STRATA_CONSTANT_CUBIC) | bit(settings.max_level > 0, STRATA_CONSTANT_ADAPTIVE) |
+         bit(settings.clip.active(), STRATA_CONSTANT_CLIPPING);
 }
 
 VkPipeline PipelineCache::pipeline(unsigned variant) {

@@ -38,7 +38,7 @@ class PipelineCache {
   PipelineCache(const vk::Device& device, RayCastProgram program);
 
   // Bit i is specialization constant i (ray_cast_params.h): bricked, skipping, shading,
-  // pre-integration, cubic filter, adaptive sampling (max_level > 0).
+  // pre-integration, cubic filter, adaptive sampling (max_level > 0), clipping.
   static unsigned variant(bool bricked, const RenderSettings& settings);
   VkPipeline pipeline(unsigned variant);
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }

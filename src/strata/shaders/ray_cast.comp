@@ -22,6 +22,8 @@ layout(constant_id = STRATA_CONSTANT_PREINTEGRATION) const bool kPreintegration 
 layout(constant_id = STRATA_CONSTANT_CUBIC) const bool kCubic = false;
 // Adaptive sampling (render.max_level > 0): the nested lattice of optics.h. Off, none of its lookups.
 layout(constant_id = STRATA_CONSTANT_ADAPTIVE) const bool kAdaptive = false;
+// Clipping (render.crop, render.clip): off, the pipeline has no clipping code at all.
+layout(constant_id = STRATA_CONSTANT_CLIPPING) const bool kClipping = false;
 
 layout(binding = STRATA_BINDING_VOLUME) uniform sampler3D volume;
 layout(binding = STRATA_BINDING_TRANSFER_FUNCTION) uniform sampler1D transfer_function;
@@ -276,6 +278,20 @@ bool skip_samples(inout March m, Ray ray, float n) {
   return m.k <= k_last && !ray_terminated(m.depth, termination);
 }
 
+// The crop box and the planes narrow the ray's interval in the volume (rays.h): the same float
+// operations on the same parameters in every brick, so every brick clips each ray alike. Written out
+// per plane, not as a loop (llvmpipe's loop-trip limit, rays.h).
+bool clip_ray(inout Ray ray) {
+  bool crop = clip_to_crop(ray.o, ray.d, params.crop_lo.xyz, params.crop_hi.xyz, ray.t_enter, ray.t_exit);
+  bool p0 = clip_to_half_space(ray.o, ray.d, params.clip_plane[0].xyz, params.clip_plane[0].w, ray.t_enter, ray.t_exit);
+  bool p1 = clip_to_half_space(ray.o, ray.d, params.clip_plane[1].xyz, params.clip_plane[1].w, ray.t_enter, ray.t_exit);
+  bool p2 = clip_to_half_space(ray.o, ray.d, params.clip_plane[2].xyz, params.clip_plane[2].w, ray.t_enter, ray.t_exit);
+  bool p3 = clip_to_half_space(ray.o, ray.d, params.clip_plane[3].xyz, params.clip_plane[3].w, ray.t_enter, ray.t_exit);
+  bool p4 = clip_to_half_space(ray.o, ray.d, params.clip_plane[4].xyz, params.clip_plane[4].w, ray.t_enter, ray.t_exit);
+  bool p5 = clip_to_half_space(ray.o, ray.d, params.clip_plane[5].xyz, params.clip_plane[5].w, ray.t_enter, ray.t_exit);
+  return crop && p0 && p1 && p2 && p3 && p4 && p5 && ray.t_enter < ray.t_exit;
+}
+
 // Sets up the ray of `pixel` of `eye` and its march; false when it misses the brick's march box.
 bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
   vec2 uv = pixel_to_image_plane(vec2(pixel) + vec2(0.5), vec2(params.image.xy));
@@ -286,6 +302,7 @@ bool begin_ray(uint eye, ivec2 pixel, out Ray ray, out March m) {
   ray.cell_origin = (ray.o - params.texture_lo.xyz) * params.cell_from_world.xyz;
   ray.cell_inverse = 1.0 / (ray.d * params.cell_from_world.xyz);
   if (!intersect_box(ray.o, ray.d, params.volume_lo.xyz, params.volume_hi.xyz, ray.t_enter, ray.t_exit)) return false;
+  if (kClipping && !clip_ray(ray)) return false;
   if (!intersect_box(ray.o, ray.d, params.march_lo.xyz, params.march_hi.xyz, march_enter, march_exit)) return false;
   float step = params.lattice.x;
   float k_first = lattice_index_of(ray.t_enter, step);

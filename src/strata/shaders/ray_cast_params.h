@@ -42,7 +42,10 @@ using ivec4 = glm::ivec4;
 #define STRATA_CONSTANT_PREINTEGRATION 3
 #define STRATA_CONSTANT_CUBIC 4
 #define STRATA_CONSTANT_ADAPTIVE 5
-#define STRATA_CONSTANT_COUNT 6
+#define STRATA_CONSTANT_CLIPPING 6
+#define STRATA_CONSTANT_COUNT 7
+// Clipping planes a render takes at most (core/clipping.hpp, kMaxClipPlanes).
+#define STRATA_MAX_CLIP_PLANES 6
 // Adaptive sampling (max_level <= 3; optics.h, ray_cast.comp): a brick begins its march this many
 // lattice points before the first it can own.
 #define STRATA_ADAPTIVE_BACKOFF 14
@@ -79,6 +82,10 @@ struct RayCastParams {
   vec4 adaptive;         // adaptive sampling: x max level in effect, y the level tolerance
   vec4 level_cells;      // xyz: global macro cells per axis (the volume's box, not the brick's)
   vec4 level_from_world; // xyz: global macro-cell coordinate = (p - volume_lo) * this
+  vec4 crop_lo;          // clipping (rays.h, clip_to_crop): xyz the crop box; the volume's box without one
+  vec4 crop_hi;
+  vec4 clip_plane[STRATA_MAX_CLIP_PLANES];  // xyz unit normal, w offset: visible where dot(n, p) >= w;
+                                            // unused ones (0, 0, 0, -1) keep every ray
 };
 
 #ifdef __cplusplus

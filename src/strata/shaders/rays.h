@@ -49,6 +49,30 @@ STRATA_FN bool intersect_box(REAL3 o, REAL3 d, REAL3 lo, REAL3 hi, OUT(REAL) t_e
   return x && y && z && t_enter < t_exit;
 }
 
+// Clipping (core/clipping.hpp, docs/optics.md "Clipping"): narrows [t_enter, t_exit] to the visible
+// half-space dot(n, x) >= offset of a plane with unit normal n, or returns false when the ray runs
+// parallel to the plane on its cut side. The region is convex, so what remains is one interval; the
+// caller's lattice is untouched, only its first and last segments end at the new bounds. A ray along
+// the plane (dot(n, d) == 0) is decided by its origin alone, not through a division by 0.
+STRATA_FN bool clip_to_half_space(REAL3 o, REAL3 d, REAL3 n, REAL offset, INOUT(REAL) t_enter, INOUT(REAL) t_exit) {
+  REAL along = dot(n, d);
+  REAL above = dot(n, o) - offset;  // >= 0 where the origin is visible
+  if (along == REAL(0)) return above >= REAL(0);
+  REAL t = -above / along;
+  if (along > REAL(0)) t_enter = max(t_enter, t);
+  else t_exit = min(t_exit, t);
+  return true;
+}
+
+// The crop box's part of the rule: the slab test again, on [t_enter, t_exit] as the volume's box
+// left it, so a crop box equal to the volume's box leaves both bounds as they were, bit for bit.
+STRATA_FN bool clip_to_crop(REAL3 o, REAL3 d, REAL3 lo, REAL3 hi, INOUT(REAL) t_enter, INOUT(REAL) t_exit) {
+  bool x = clip_to_slab(o.x, d.x, lo.x, hi.x, t_enter, t_exit);
+  bool y = clip_to_slab(o.y, d.y, lo.y, hi.y, t_enter, t_exit);
+  bool z = clip_to_slab(o.z, d.z, lo.z, hi.z, t_enter, t_exit);
+  return x && y && z;
+}
+
 STRATA_NAMESPACE_END
 
 #endif
