@@ -147,6 +147,19 @@ Settings scene_settings(const Scene& scene) {
   s.add("render.shading", r.shading);
   s.add("render.preintegration", r.preintegration);
   s.add("render.filter", r.filter == Filter::cubic ? "cubic" : "linear");
+  if (r.clip.crop) {
+    const double crop[] = {r.clip.crop->lo.x, r.clip.crop->lo.y, r.clip.crop->lo.z,
+                           r.clip.crop->hi.x, r.clip.crop->hi.y, r.clip.crop->hi.z};
+    s.add("render.crop", std::span<const double>(crop));
+  } else {
+    s.add("render.crop", "none");
+  }
+  s.add("render.clip count", int(r.clip.planes.size()));
+  for (std::size_t i = 0; i < r.clip.planes.size(); ++i) {
+    const ClipPlane& p = r.clip.planes[i];
+    const double plane[] = {p.normal.x, p.normal.y, p.normal.z, p.offset};
+    s.add("render.clip[" + std::to_string(i) + "]", std::span<const double>(plane));
+  }
   s.add("lighting.ambient", r.lighting.ambient);
   s.add("lighting.diffuse", r.lighting.diffuse);
   s.add("lighting.specular", r.lighting.specular);

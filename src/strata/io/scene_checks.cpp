@@ -116,12 +116,29 @@ class Checker {
     double ert = render.ert_transmittance;
     if (!(ert >= 0.0 && ert < 1.0)) fail("render.ert_transmittance", number_text(ert) + " is not in [0, 1)");
     check_length("render.step", render.step);
+    check_clipping();
     Volume box = volume_.description();
     for (const CameraRays& rays : eyes())
       if (std::string problem = lattice_range_problem(box, rays, render.step); !problem.empty()) {
         fail("render.step", problem + "; use a larger step or a nearer eye (camera.eye " +
                                 vector_text(scene_.camera.eye) + ")");
       }
+  }
+
+  void check_clipping() const {
+    const Clipping& clip = scene_.render.clip;
+    if (std::string problem = clipping_problem(clip); !problem.empty()) {
+      std::size_t colon = problem.find(": ");
+      fail(problem.substr(0, colon), problem.substr(colon + 2));
+    }
+    if (clip.crop) {
+      check_coordinates("render.crop", clip.crop->lo);
+      check_coordinates("render.crop", clip.crop->hi);
+    }
+    for (const ClipPlane& plane : clip.planes)
+      if (std::abs(plane.offset) > kMaxWorldCoordinate * glm::length(plane.normal))
+        fail("render.clip", "offset " + number_text(plane.offset) + " puts a plane beyond " +
+                                number_text(kMaxWorldCoordinate) + " world units from the origin");
   }
 
   const Scene& scene_;

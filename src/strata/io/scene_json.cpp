@@ -331,10 +331,34 @@ bool parse_switch(const Reader& r, const json& j, const char* key, const std::st
   return j[key].get<bool>();
 }
 
+// render.crop: {"min": [x, y, z], "max": [x, y, z]}, world coordinates. Whether min < max is
+// clipping_problem's to say (scene_checks.cpp), for the flag and the key alike.
+CropBox parse_crop(const Reader& r, const json& j) {
+  r.allow_keys(j, "render.crop", {"min", "max"});
+  if (!j.contains("min") || !j.contains("max")) r.fail("render.crop", "needs both \"min\" and \"max\"");
+  return {r.vec3(j["min"], "render.crop.min"), r.vec3(j["max"], "render.crop.max")};
+}
+
+// render.clip: [{"normal": [x, y, z], "offset": d}, ...], each keeping dot(normal, x) >= d.
+std::vector<ClipPlane> parse_clip(const Reader& r, const json& j) {
+  if (!j.is_array()) r.fail("render.clip", std::string("expected an array of planes, got ") + j.type_name());
+  if (j.size() > std::size_t(kMaxClipPlanes))
+    r.fail("render.clip", std::to_string(j.size()) + " planes, at most " + std::to_string(kMaxClipPlanes));
+  std::vector<ClipPlane> planes;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string path = index("render.clip", i);
+    r.allow_keys(j[i], path, {"normal", "offset"});
+    if (!j[i].contains("normal") || !j[i].contains("offset"))
+      r.fail(path, "needs both \"normal\" and \"offset\"");
+    planes.push_back({r.vec3(j[i]["normal"], path + ".normal"), r.number(j[i]["offset"], path + ".offset")});
+  }
+  return planes;
+}
+
 RenderSettings parse_render(const Reader& r, const json& j) {
   r.allow_keys(j, "render",
                {"step", "ert_transmittance", "background", "skipping", "preintegration", "filter", "tolerance",
-                "max_level", "level_tolerance"});
+                "max_level", "level_tolerance", "crop", "clip"});
   RenderSettings render;
   if (j.contains("tolerance")) {
     render.tolerance = r.positive(j["tolerance"], "render.tolerance");
@@ -361,6 +385,8 @@ RenderSettings parse_render(const Reader& r, const json& j) {
       r.fail("render.filter", "must be \"linear\" or \"cubic\", got \"" + filter + "\"");
     render.filter = filter == "cubic" ? Filter::cubic : Filter::linear;
   }
+  if (j.contains("crop")) render.clip.crop = parse_crop(r, j["crop"]);
+  if (j.contains("clip")) render.clip.planes = parse_clip(r, j["clip"]);
   return render;
 }
 
