@@ -5,13 +5,17 @@
 namespace strata {
 
 BrickLayout::BrickLayout(const VolumeSequence& sequence, const TransferFunction& transfer_function,
-                         BrickPartition partition, SampleReach reach, std::pair<int, int> judged)
+                         BrickPartition partition, SampleReach reach, std::pair<int, int> judged, Clipping clip)
     : volume_(sequence.description()),
       time_varying_(sequence.steps() > 1),
       transparency_(transfer_function),
       partition_(std::move(partition)),
-      reach_(reach) {
-  for (const Brick& brick : partition_.bricks()) empty_.push_back(brick.empty);
+      reach_(reach),
+      clip_(std::move(clip)) {
+  for (const Brick& brick : partition_.bricks()) {
+    empty_.push_back(brick.empty);
+    clipped_.push_back(brick_clipped_away(clip_, volume_, brick.lo, brick.hi));
+  }
   if (!time_varying_ && reach_.values > 1 && judged.first < judged.second) judge_again(*sequence.load(0), judged);
 }
 
@@ -33,7 +37,7 @@ BrickRegion BrickLayout::region(int id) const {
 }
 
 bool BrickLayout::empty_at(int brick, const Volume& step) const {
-  if (!time_varying_) return empty(brick);
+  if (!time_varying_ || clipped(brick)) return empty(brick);
   return step_brick_empty(step, transparency_, region(brick));
 }
 

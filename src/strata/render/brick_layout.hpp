@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include "strata/core/clipping.hpp"
 #include "strata/core/ray_cast_setup.hpp"
 #include "strata/core/transfer_function.hpp"
 #include "strata/core/volume.hpp"
@@ -22,8 +23,9 @@ class BrickLayout {
  public:
   // `judged`: the bricks [first, last) of a static volume to judge again when the reach reads past
   // the trilinear cell (this rank's, under --partition bricks; none otherwise).
+  // `clip`: bricks it removes entirely are empty, for static and time-varying volumes alike.
   BrickLayout(const VolumeSequence& sequence, const TransferFunction& transfer_function, BrickPartition partition,
-              SampleReach reach, std::pair<int, int> judged);
+              SampleReach reach, std::pair<int, int> judged, Clipping clip = {});
 
   const BrickPartition& partition() const { return partition_; }
   const Volume& volume() const { return volume_; }  // the description of every step: no voxels
@@ -31,9 +33,11 @@ class BrickLayout {
   SampleReach reach() const { return reach_; }
   BrickRegion region(int brick) const;
   std::pair<glm::dvec3, glm::dvec3> bounds(int brick) const { return partition_.world_bounds(brick, volume_); }
-  // Static volumes: the brick is empty for the transfer function within the reach. False for
-  // time-varying volumes.
-  bool empty(int brick) const { return !time_varying_ && empty_.at(std::size_t(brick)); }
+  // The brick is clipped away, or (static volumes) empty for the transfer function within the reach.
+  bool empty(int brick) const { return clipped(brick) || (!time_varying_ && empty_.at(std::size_t(brick))); }
+  // The clipping removes every sample the brick could own (brick_clipped_away).
+  bool clipped(int brick) const { return clipped_.at(std::size_t(brick)); }
+  const Clipping& clip() const { return clip_; }
   // Whether the brick of this step can contribute to the image (static: as judged at construction).
   bool empty_at(int brick, const Volume& step) const;
 
@@ -46,6 +50,8 @@ class BrickLayout {
   BrickPartition partition_;
   SampleReach reach_;
   std::vector<bool> empty_;  // static volumes, by brick id
+  Clipping clip_;
+  std::vector<bool> clipped_;  // by brick id
 };
 
 }  // namespace strata

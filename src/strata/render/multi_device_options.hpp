@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "strata/core/clipping.hpp"
 #include "strata/core/ray_cast_setup.hpp"
 #include "strata/partition/residency.hpp"
 
@@ -45,6 +46,10 @@ struct MultiDeviceOptions {
   // How far past its box each brick is read and held (ghost layers): at least what the settings of
   // every render need, sample_reach(settings, spacing); render throws std::invalid_argument otherwise.
   SampleReach reach;
+  // The crop box and planes every render will use (core/clipping.hpp): bricks they remove entirely
+  // are empty, never uploaded nor dispatched. With clipping here, a render's settings must clip alike
+  // (render throws std::invalid_argument otherwise); without, a render may clip as it likes.
+  Clipping clip;
   // Set from any thread to abandon the frame (or the start-up uploads) in progress: checked before
   // each brick's dispatch and each step's upload, it makes the constructor or the render call throw
   // Cancelled (core/errors.hpp). Nothing is left half done: once the flag is cleared, the next render

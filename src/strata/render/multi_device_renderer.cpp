@@ -113,7 +113,8 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
   BrickPartition bricks = partition ? std::move(*partition) : build_partition(sequence_, transfer_function, options);
   check_options(options, int(bricks.bricks().size()));
   auto judged = options.partition == Partition::bricks ? rank_bricks(options, options.rank) : std::pair(0, 0);
-  layout_ = std::make_unique<BrickLayout>(sequence_, transfer_function, std::move(bricks), options.reach, judged);
+  layout_ = std::make_unique<BrickLayout>(sequence_, transfer_function, std::move(bricks), options.reach, judged,
+                                          options.clip);
   pool_ = std::make_unique<DevicePool>(instance, options.devices, options.fault, options.adopted_devices);
   plan_ = plan_slots(*layout_, sequence_.steps(), options, pool_->device(0).device_local_bytes());
   if (!plan_.note.empty() && sequence_.steps() > 1) notes_.push_back(plan_.note);
@@ -158,6 +159,8 @@ void MultiDeviceRenderer::fill_initial_slots() {
 const BrickPartition& MultiDeviceRenderer::partition() const { return layout_->partition(); }
 
 bool MultiDeviceRenderer::brick_empty(int brick) const { return layout_->empty(brick); }
+
+bool MultiDeviceRenderer::brick_clipped(int brick) const { return layout_->clipped(brick); }
 
 int MultiDeviceRenderer::empty_bricks() const {
   int empty = 0;
@@ -239,6 +242,9 @@ void MultiDeviceRenderer::check_request(std::span<const int> steps, const Render
     throw std::invalid_argument("MultiDeviceRenderer: these render settings read " + std::to_string(needed.ghosts) +
                                 " voxels past a brick, but it was built for " + std::to_string(built.ghosts) +
                                 " (MultiDeviceOptions::reach)");
+  if (layout_->clip().active() && settings.clip != layout_->clip())
+    throw std::invalid_argument("MultiDeviceRenderer: these render settings clip otherwise than the renderer was "
+                                "built for (MultiDeviceOptions::clip): its clipped-away bricks are not held");
   for (int step : steps)
     if (step < 0 || step >= sequence_.steps())
       throw std::out_of_range("MultiDeviceRenderer: step " + std::to_string(step) + " of " +

@@ -92,10 +92,12 @@ class MultiDeviceRenderer {
   std::vector<std::string> transfer_queue_descriptions() const;
 
   const BrickPartition& partition() const;
-  // Whether a brick of a static volume is empty for the transfer function within the options' reach:
-  // neither uploaded nor dispatched, its partial always empty. False for time-varying volumes, whose
-  // bricks are judged step by step.
+  // Whether a brick is clipped away (MultiDeviceOptions::clip) or, of a static volume, empty for the
+  // transfer function within the options' reach: neither uploaded nor dispatched, its partial always
+  // empty. A time-varying volume's bricks that are not clipped away are judged step by step.
   bool brick_empty(int brick) const;
+  // Whether the options' clipping removes the brick entirely (it is then empty, brick_empty).
+  bool brick_clipped(int brick) const;
   int empty_bricks() const;
   int devices_alive() const;
   int devices_lost() const;

@@ -46,7 +46,7 @@ CompositeOrder composite_order(const MultiDeviceRenderer& devices, const MultiDe
   for (const Brick& brick : partition.bricks()) {
     order.brick_rank.push_back(brick.id / per_rank);
     auto [lo, hi] = partition.world_bounds(brick.id, volume);
-    order.brick_active.push_back(!(emptiness_known && brick.empty) &&
+    order.brick_active.push_back(!(emptiness_known && brick.empty) && !devices.brick_clipped(brick.id) &&
                                  !screen_footprint(eye.rays, view.width, view.height, lo, hi).empty());
   }
   return order;
@@ -105,6 +105,7 @@ Renderer::Renderer(const vk::Instance& instance, std::unique_ptr<VolumeSequence>
       given_partition_(std::move(partition)),
       options_(std::move(options)),
       reach_(sample_reach(options_.settings, sequence_.description().spacing)),
+      clip_(options_.settings.clip),
       gpu_(std::make_unique<Blender>()) {
   if (options_.communicator) selector_ = std::make_unique<StrategySelector>(options_.strategy);
   build_devices();
@@ -132,6 +133,7 @@ MultiDeviceOptions multi_device_options(const RendererOptions& options) {
 MultiDeviceOptions Renderer::device_options() const {
   MultiDeviceOptions devices = multi_device_options(options_);
   devices.reach = reach_;
+  devices.clip = clip_;
   devices.cancel = &cancel_;
   if (options_.progress)
     devices.on_upload = [progress = options_.progress](int done, int total) { progress({"upload", done, total}); };
@@ -165,6 +167,14 @@ void Renderer::hold_reach_of(const RenderSettings& settings) {
   build_devices();
 }
 
+// A view that clips otherwise than the devices were built for may need bricks they do not hold: they
+// are made again for its clipping (the viewer's live clipping is a later step: issue 20).
+void Renderer::hold_clip_of(const RenderSettings& settings) {
+  if (!clip_.active() || settings.clip == clip_) return;
+  clip_ = settings.clip;
+  build_devices();
+}
+
 // One grid serves every time step: step 0's (docs/optics.md, "Adaptive sampling").
 void Renderer::hold_sample_levels_of(const RenderSettings& settings) {
   if (settings.max_level <= 0 || sample_levels_set_) return;
@@ -181,6 +191,7 @@ MultiDeviceFrame Renderer::render_partials(const View& view) {
   try {
     if (cancel_) throw Cancelled();
     hold_reach_of(view.settings);
+    hold_clip_of(view.settings);
     hold_sample_levels_of(view.settings);
     return devices_->render_step(view.step, rays_of(eye_views(view)), view.width, view.height, view.settings);
   } catch (const Cancelled&) {
@@ -255,6 +266,7 @@ void Renderer::render_steps(std::span<const int> steps, const View& view, const 
   try {
     if (cancel_) throw Cancelled();
     hold_reach_of(view.settings);
+    hold_clip_of(view.settings);
     hold_sample_levels_of(view.settings);
     play(steps, view, on_frame);
   } catch (const Cancelled&) {

@@ -163,6 +163,8 @@ class Renderer {
   MultiDeviceOptions device_options() const;
   void build_devices();
   void hold_reach_of(const RenderSettings& settings);
+  // Clipping: the devices hold the bricks of clip_; a view that clips otherwise makes them again.
+  void hold_clip_of(const RenderSettings& settings);
   // Adaptive sampling: the global level grid on every device, built once (from step 0) at the first
   // render that asks for it.
   void hold_sample_levels_of(const RenderSettings& settings);
@@ -177,6 +179,7 @@ class Renderer {
   std::optional<BrickPartition> given_partition_;
   RendererOptions options_;
   SampleReach reach_;
+  Clipping clip_;  // what the devices were built for: the bricks it removes are not held
   bool sample_levels_set_ = false;
   std::atomic<bool> cancel_ = false;
   std::unique_ptr<MultiDeviceRenderer> devices_;
