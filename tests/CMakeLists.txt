@@ -23,6 +23,7 @@ add_executable(strata_unit_tests
   test_borrowed_volume.cpp
   test_value_ranges.cpp
   test_sample_levels.cpp
+  test_clipping.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -52,6 +53,7 @@ add_executable(strata_vulkan_tests
   test_interop.cpp
   test_tolerance.cpp
   test_adaptive_sampling.cpp
+  test_clipping_gpu.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

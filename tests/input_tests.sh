@@ -224,5 +224,59 @@ scene dup-sidecar '{"volume": {"file": "dup.raw"}}'
 expect_error "a duplicate sidecar key is refused" 10 'dup\.raw\.json: type: appears twice in one object' \
   render --scene "$work/dup-sidecar.json" "${small[@]}"
 
+# ---------------------------------------------------------------- clipping: render.crop, render.clip, --crop, --clip
+expect_error "--crop with five numbers is refused" 10 '^strata: --crop: expected x0,y0,z0,x1,y1,z1, 6 finite numbers, got "1,2,3,4,5"$' \
+  render --crop 1,2,3,4,5 "${small[@]}"
+expect_error "--crop with a word is refused" 10 '^strata: --crop: expected .* got "0,0,0,1,1,x"$' \
+  render --crop 0,0,0,1,1,x "${small[@]}"
+expect_error "--crop with inf is refused" 10 '^strata: --crop: expected .* got "0,0,0,1,1,inf"$' \
+  render --crop 0,0,0,1,1,inf "${small[@]}"
+expect_error "--crop with min above max is refused" 10 '^strata: --crop: min \[0, 0, 5\] is not below max \[1, 1, 1\] in z$' \
+  render --crop 0,0,5,1,1,1 "${small[@]}"
+expect_error "--crop beyond float coordinates is refused" 10 '^strata: --crop: .* is beyond \+-1e\+18 world units' \
+  render --crop 0,0,0,1,1,1e30 "${small[@]}"
+expect_error "--clip with three numbers is refused" 10 '^strata: --clip: expected nx,ny,nz,d, 4 finite numbers, got "1,0,0"$' \
+  render --clip 1,0,0 "${small[@]}"
+expect_error "--clip with nan is refused" 10 '^strata: --clip: expected .* got "nan,0,0,1"$' \
+  render --clip nan,0,0,1 "${small[@]}"
+expect_error "--clip with a zero normal is refused" 10 "^strata: --clip: plane 0's normal \[0, 0, 0\] is not a finite, non-zero vector$" \
+  render --clip 0,0,0,1 "${small[@]}"
+expect_error "--clip seven times is refused" 10 '^strata: --clip: 7 planes, at most 6$' \
+  render --clip 1,0,0,0 --clip 1,0,0,0 --clip 1,0,0,0 --clip 1,0,0,0 --clip 1,0,0,0 --clip 1,0,0,0 --clip 1,0,0,0 \
+  "${small[@]}"
+expect_error "--clip offset beyond float coordinates is refused" 10 '^strata: --clip: offset 1e\+30 puts a plane beyond' \
+  render --clip 1,0,0,1e30 "${small[@]}"
+scene crop-shape "{$sphere, \"render\": {\"crop\": [0, 0, 0, 1, 1, 1]}}"
+expect_error "render.crop as an array is refused" 10 'crop-shape\.json: render\.crop: expected an object, got array$' \
+  render --scene "$work/crop-shape.json" "${small[@]}"
+scene crop-key "{$sphere, \"render\": {\"crop\": {\"min\": [0, 0, 0], \"max\": [1, 1, 1], \"mx\": 1}}}"
+expect_error "an unknown key in render.crop is refused" 10 'crop-key\.json: render\.crop\.mx: unknown key$' \
+  render --scene "$work/crop-key.json" "${small[@]}"
+scene crop-half "{$sphere, \"render\": {\"crop\": {\"min\": [0, 0, 0]}}}"
+expect_error "render.crop without max is refused" 10 'crop-half\.json: render\.crop: needs both "min" and "max"$' \
+  render --scene "$work/crop-half.json" "${small[@]}"
+scene crop-order "{$sphere, \"render\": {\"crop\": {\"min\": [0, 2, 0], \"max\": [1, 1, 1]}}}"
+expect_error "render.crop with min above max is refused" 10 'crop-order\.json: render\.crop: min \[0, 2, 0\] is not below max \[1, 1, 1\] in y$' \
+  render --scene "$work/crop-order.json" "${small[@]}"
+scene clip-shape "{$sphere, \"render\": {\"clip\": {\"normal\": [1, 0, 0], \"offset\": 0}}}"
+expect_error "render.clip as one object is refused" 10 'clip-shape\.json: render\.clip: expected an array of planes, got object$' \
+  render --scene "$work/clip-shape.json" "${small[@]}"
+scene clip-normal "{$sphere, \"render\": {\"clip\": [{\"normal\": [1, 0], \"offset\": 0}]}}"
+expect_error "a clip normal of two numbers is refused" 10 'clip-normal\.json: render\.clip\[0\]\.normal: expected \[x, y, z\], three numbers$' \
+  render --scene "$work/clip-normal.json" "${small[@]}"
+scene clip-offset "{$sphere, \"render\": {\"clip\": [{\"normal\": [1, 0, 0], \"offset\": \"1\"}]}}"
+expect_error "a clip offset as a string is refused" 10 'clip-offset\.json: render\.clip\[0\]\.offset: expected a number, got string$' \
+  render --scene "$work/clip-offset.json" "${small[@]}"
+scene clip-zero "{$sphere, \"render\": {\"clip\": [{\"normal\": [1, 0, 0], \"offset\": 0}, {\"normal\": [0, 0, 0], \"offset\": 1}]}}"
+expect_error "a zero clip normal in the scene is refused" 10 "clip-zero\.json: render\.clip: plane 1's normal \[0, 0, 0\] is not a finite, non-zero vector$" \
+  render --scene "$work/clip-zero.json" "${small[@]}"
+scene clip-many "{$sphere, \"render\": {\"clip\": [$(printf '{"normal": [1, 0, 0], "offset": 0},%.0s' 1 2 3 4 5 6){\"normal\": [1, 0, 0], \"offset\": 0}]}}"
+expect_error "seven planes in the scene are refused" 10 'clip-many\.json: render\.clip: 7 planes, at most 6$' \
+  render --scene "$work/clip-many.json" "${small[@]}"
+check "a crop that removes everything renders a transparent image" \
+  timeout 30 "$strata" render --crop 100,100,100,101,101,101 "${small[@]}"
+check "--clip takes a negative first number after a space" \
+  timeout 30 "$strata" render --clip -1,0,0,0 "${small[@]}"
+
 echo "input_tests: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]
