@@ -77,7 +77,15 @@ TEST_F(ClippingGpu, ObliquePlaneAndCropMatchTheClosedFormAtEveryStep) {
     int covered = 0;
     double error = closed_form_error(scene, volume, caster.render(rays, scene.width, scene.height, scene.render),
                                      &covered);
-    std::printf("step %g: max abs error %.3g against the closed form\n", step, error);
+    RenderSettings unclipped = scene.render;
+    unclipped.clip = {};
+    Scene whole = scene;
+    whole.render = unclipped;
+    double box_error = closed_form_error(whole, volume, caster.render(rays, scene.width, scene.height, unclipped));
+    std::printf("step %g: max abs error %.3g against the closed form (the unclipped box: %.3g)\n", step, error,
+                box_error);
+    // 1e-6 of the issue is below what float ray set-up gives the unclipped box here (1.34e-6 measured, the clipped box 1.33e-6):
+    // clipping must add no more than that rounding again.
     EXPECT_LE(error, 2e-6) << "step " << step;
     EXPECT_GT(covered, 300);
   }
