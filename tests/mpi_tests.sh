@@ -64,6 +64,18 @@ for strategy in direct binary-swap radix-k tree; do
     bash -c "[ \$(grep -c '\"bytes_sent\": 0.0' '$work/last.json') -ge 4 ]"
 done
 
+# ClippedRanksEqualOneDevice: a crop box and two planes; bricks they remove are on no rank's device.
+sed 's/"render": {/"render": {"crop": {"min": [-10, -16, -16], "max": [16, 12, 9]}, "clip": [{"normal": [1, 1, 0], "offset": -4}, {"normal": [0.3, -0.5, 0.8], "offset": 2}], /' \
+  "$work/oblique.json" >"$work/clipped.json"
+one clipped
+check "ClippedRanksEqualOneDevice: the clipping cuts" "$strata" compare "$work/oblique_one.exr" "$work/clipped_one.exr" \
+  --min-difference 0.05
+for r in 2 3 5; do
+  for strategy in direct binary-swap; do many "ClippedRanksEqualOneDevice" clipped "$r" "$strategy"; done
+done
+many "ClippedRanksEqualOneDevice, two devices and two bricks per device" clipped 3 radix-k --devices 2 \
+  --bricks-per-device 2
+
 # OddImageSizes: pieces narrower than the rank count, single-row and single-pixel images.
 for size in "1 1" "17 5" "1023 1"; do
   set -- $size
