@@ -79,6 +79,30 @@ TEST_F(TimeVarying, EveryResidencyAndPartitionGivesTheSameFrames) {
   expect_same_frames(cache, play(scene, sequence, bricks), 1e-5, "bricks, async");
 }
 
+TEST_F(TimeVarying, ClippedFramesAreTheSameUnderEveryPartition) {
+  Scene scene = blobs_scene(4);
+  scene.render.clip.planes = {{{1.0, 0.3, 0.0}, 0.0}};
+  scene.render.clip.crop = CropBox{glm::dvec3(-100.0), {100.0, 100.0, 0.25 * scene.spacing.z * 32}};
+  VolumeSequence sequence(scene);
+  auto clipped = [&](MultiDeviceOptions options) {
+    options.clip = scene.render.clip;
+    return options;
+  };
+  std::vector<Image> cache = play(scene, sequence, clipped(with(Residency::cache)));
+  Scene whole = scene;
+  whole.render.clip = {};
+  EXPECT_GT(compare(cache[1], play(whole, sequence, with(Residency::cache))[1]).max_abs, 0.05) << "the clip cuts";
+  expect_same_frames(cache, play(scene, sequence, clipped(with(Residency::async, 2, Partition::time))), 0.0, "time");
+  MultiDeviceOptions bricks = clipped(with(Residency::async, 3));
+  bricks.bricks_per_device = 2;
+  expect_same_frames(cache, play(scene, sequence, bricks), 1e-5, "bricks, async");
+  MultiDeviceRenderer renderer(testing::test_instance(), sequence, scene.transfer_function, bricks);
+  int clipped_bricks = 0;
+  for (int id = 0; id < 6; ++id) clipped_bricks += renderer.brick_clipped(id);
+  EXPECT_GT(clipped_bricks, 0);
+  EXPECT_LE(renderer.uploads(), (6 - clipped_bricks) * renderer.residency().slots) << "clipped bricks upload nothing";
+}
+
 TEST_F(TimeVarying, PlaybackLoopsAndTheAsyncRingWrapsAround) {
   Scene scene = blobs_scene(4);
   VolumeSequence sequence(scene);
