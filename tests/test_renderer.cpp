@@ -123,6 +123,46 @@ TEST_F(RendererTest, StereoEyesAreOrderedEachFromItsOwnEye) {
 
 // Ranks on threads, each with its own renderer over an InProcessHub: rank 0's image equals one process
 // with as many devices, bit for bit (every strategy composites exactly as composite_front_to_back).
+TEST_F(RendererTest, AnotherClippingEqualsARendererMadeForIt) {
+  Scene scene = scene_for_tests();
+  scene.render.clip.planes = {{{1.0, 0.2, 0.0}, 0.3}};
+  const Volume volume = make_volume(scene);
+  Renderer changed(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 2));
+  const Image first = changed.render(view_of(scene)).eyes[0];
+  // Another clipping needs bricks the first cut away: the bricks are made again.
+  scene.render.clip.planes = {{{-0.3, 1.0, 0.1}, -0.2}};
+  scene.render.clip.crop = CropBox{{-0.9, -1.0, -0.5}, {0.7, 1.0, 1.0}};
+  Renderer made(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 2));
+  const Image second = changed.render(view_of(scene)).eyes[0];
+  EXPECT_TRUE(bit_identical(second, made.render(view_of(scene)).eyes[0]));
+  EXPECT_FALSE(bit_identical(first, second));
+  // A renderer made without clipping holds every brick, and renders any clipping as well.
+  Scene plain = scene_for_tests();
+  Renderer unclipped(testing::test_instance(), volume, scene.transfer_function, options_for(plain, 2));
+  EXPECT_LE(testing::compare(unclipped.render(view_of(scene)).eyes[0], second).max_abs, 1e-6);
+}
+
+TEST_F(RendererTest, AcrossRanksWithClippingEqualsOneProcess) {
+  Scene scene = scene_for_tests();
+  scene.render.clip.planes = {{{1.0, 0.2, 0.0}, 0.1}, {{0.1, 0.3, -1.0}, -0.4}};
+  const Volume volume = make_volume(scene);
+  Renderer alone(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 4));
+  const Image expected = alone.render(view_of(scene)).eyes[0];
+  InProcessHub hub(4);
+  std::vector<Image> images(4);
+  std::vector<std::jthread> ranks;
+  for (int r = 0; r < 4; ++r)
+    ranks.emplace_back([&, r] {
+      RendererOptions options = options_for(scene, 1);
+      options.communicator = &hub.rank(r);
+      options.strategy = {StrategyKind::binary_swap, 4};
+      Renderer renderer(testing::test_instance(), volume, scene.transfer_function, options);
+      images[std::size_t(r)] = renderer.render(view_of(scene)).eyes[0];
+    });
+  ranks.clear();
+  EXPECT_TRUE(bit_identical(images[0], expected));
+}
+
 TEST_F(RendererTest, AcrossRanksEqualsOneProcess) {
   const Scene scene = scene_for_tests();
   const Volume volume = make_volume(scene);

@@ -59,7 +59,8 @@ struct RendererOptions {
   std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
   Blend blend = Blend::cpu;
   // The settings the frames will use, for the ghost layers each brick holds (sample_reach); a frame
-  // whose settings reach further makes the bricks again, once.
+  // whose settings reach further makes the bricks again, once. Their clipping (settings.clip) decides
+  // which bricks are held at all: a frame that clips otherwise makes the bricks again for its own.
   RenderSettings settings;
   // Sort-last across processes: every rank constructs a Renderer over the same communicator, with
   // the same options and view; rank 0's frames hold the image. Partition::bricks composites each
