@@ -5,13 +5,17 @@
 namespace strata {
 
 BrickLayout::BrickLayout(const VolumeSequence& sequence, const TransferFunction& transfer_function,
-                         BrickPartition partition, SampleReach reach, std::pair<int, int> judged)
+                         BrickPartition partition, SampleReach reach, std::pair<int, int> judged, Clipping clip)
     : volume_(sequence.description()),
       time_varying_(sequence.steps() > 1),
       transparency_(transfer_function),
       partition_(std::move(partition)),
-      reach_(reach) {
-  for (const Brick& brick : partition_.bricks()) empty_.push_back(brick.empty);
+      reach_(reach),
+      clip_(std::move(clip)) {
+  for (const Brick& brick : partition_.bricks()) {
+    empty_.push_back(brick.empty);
+    clipped_.push_back(brick_clipped_away(clip_, volume_, brick.lo, brick.hi));
+  }
   if (!time_varying_ && reach_.values > 1 && judged.first < judged.second) {
     std::vector<bool> cells_empty;
     for (const Brick& brick : partition_.bricks()) cells_empty.push_back(brick.empty);
@@ -42,7 +46,7 @@ std::vector<int> BrickLayout::set_transfer_function(const TransferFunction& tran
   for (int id = judged.first; id < judged.second; ++id) empty_[std::size_t(id)] = cells_empty[std::size_t(id)];
   if (reach_.values > 1) judge_again(volume, judged, cells_empty);
   for (int id = judged.first; id < judged.second; ++id)
-    if (before[std::size_t(id)] && !empty_[std::size_t(id)]) filled.push_back(id);
+    if (before[std::size_t(id)] && !empty_[std::size_t(id)] && !clipped(id)) filled.push_back(id);
   return filled;
 }
 
@@ -52,7 +56,7 @@ BrickRegion BrickLayout::region(int id) const {
 }
 
 bool BrickLayout::empty_at(int brick, const Volume& step) const {
-  if (!time_varying_) return empty(brick);
+  if (!time_varying_ || clipped(brick)) return empty(brick);
   return step_brick_empty(step, transparency_, region(brick));
 }
 

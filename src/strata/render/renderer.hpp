@@ -59,7 +59,8 @@ struct RendererOptions {
   std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
   Blend blend = Blend::cpu;
   // The settings the frames will use, for the ghost layers each brick holds (sample_reach); a frame
-  // whose settings reach further makes the bricks again, once.
+  // whose settings reach further makes the bricks again, once. Their clipping (settings.clip) decides
+  // which bricks are held at all: a frame that clips otherwise makes the bricks again for its own.
   RenderSettings settings;
   // Sort-last across processes: every rank constructs a Renderer over the same communicator, with
   // the same options and view; rank 0's frames hold the image. Partition::bricks composites each
@@ -165,6 +166,8 @@ class Renderer {
   MultiDeviceOptions device_options() const;
   void build_devices();
   void hold_reach_of(const RenderSettings& settings);
+  // Clipping: the devices hold the bricks of clip_; a view that clips otherwise makes them again.
+  void hold_clip_of(const RenderSettings& settings);
   // Adaptive sampling: the global level grid on every device, built once (from step 0) at the first
   // render that asks for it.
   void hold_sample_levels_of(const RenderSettings& settings);
@@ -179,6 +182,7 @@ class Renderer {
   std::optional<BrickPartition> given_partition_;
   RendererOptions options_;
   SampleReach reach_;
+  Clipping clip_;  // what the devices were built for: the bricks it removes are not held
   bool sample_levels_set_ = false;
   std::atomic<bool> cancel_ = false;
   std::unique_ptr<MultiDeviceRenderer> devices_;
