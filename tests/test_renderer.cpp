@@ -174,15 +174,13 @@ TEST_F(RendererTest, StereoEyesAreOrderedEachFromItsOwnEye) {
   EXPECT_FALSE(bit_identical(a.eyes[0], a.eyes[1]));
 }
 
-// Ranks on threads, each with its own renderer over an InProcessHub: rank 0's image equals one process
-// with as many devices, bit for bit (every strategy composites exactly as composite_front_to_back).
 TEST_F(RendererTest, AnotherClippingEqualsARendererMadeForIt) {
   Scene scene = scene_for_tests();
   scene.render.clip.planes = {{{1.0, 0.2, 0.0}, 0.3}};
   const Volume volume = make_volume(scene);
   Renderer changed(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 2));
   const Image first = changed.render(view_of(scene)).eyes[0];
-  // Another clipping needs bricks the first cut away: the bricks are made again.
+  // Another clipping needs bricks the first cut away: they are uploaded, the others stay.
   scene.render.clip.planes = {{{-0.3, 1.0, 0.1}, -0.2}};
   scene.render.clip.crop = CropBox{{-0.9, -1.0, -0.5}, {0.7, 1.0, 1.0}};
   Renderer made(testing::test_instance(), volume, scene.transfer_function, options_for(scene, 2));
@@ -193,6 +191,42 @@ TEST_F(RendererTest, AnotherClippingEqualsARendererMadeForIt) {
   Scene plain = scene_for_tests();
   Renderer unclipped(testing::test_instance(), volume, scene.transfer_function, options_for(plain, 2));
   EXPECT_LE(testing::compare(unclipped.render(view_of(scene)).eyes[0], second).max_abs, 1e-6);
+}
+
+// A plane keeping x >= 0.3, then one keeping x <= -0.3, in 16 bricks: the second shows bricks the
+// first cut away, which upload once; going back uploads nothing.
+TEST_F(RendererTest, AnotherClippingUploadsOnlyTheBricksItShows) {
+  Scene scene = scene_for_tests();
+  scene.render.clip.planes = {{{1.0, 0.0, 0.0}, 0.3}};
+  const Volume volume = make_volume(scene);
+  RendererOptions options = options_for(scene, 2);
+  options.bricks_per_device = 8;
+  Renderer changed(testing::test_instance(), volume, scene.transfer_function, options);
+  const Frame first = changed.render(view_of(scene));
+  const int uploads = changed.devices().uploads();
+  std::vector<bool> held;
+  for (int id = 0; id < 16; ++id) held.push_back(!changed.devices().brick_empty(id));
+
+  Scene other = scene;
+  other.render.clip.planes = {{{-1.0, 0.0, 0.0}, 0.3}};
+  RendererOptions other_options = options;
+  other_options.settings = other.render;
+  Renderer made(testing::test_instance(), volume, other.transfer_function, other_options);
+  const Frame second = changed.render(view_of(other));
+  EXPECT_TRUE(bit_identical(second.eyes[0], made.render(view_of(other)).eyes[0]));
+  int shown = 0, newly_shown = 0;
+  for (int id = 0; id < 16; ++id) {
+    shown += !changed.devices().brick_empty(id);
+    newly_shown += !changed.devices().brick_empty(id) && !held[std::size_t(id)];
+  }
+  ASSERT_GT(newly_shown, 0) << "the second plane must show bricks the first cut away";
+  EXPECT_EQ(made.devices().uploads(), shown);
+  EXPECT_EQ(changed.devices().uploads(), uploads + newly_shown);
+
+  const Frame back = changed.render(view_of(scene));
+  EXPECT_TRUE(bit_identical(back.eyes[0], first.eyes[0]));
+  EXPECT_EQ(back.stats.uploaded_bytes, 0u);
+  EXPECT_EQ(changed.devices().uploads(), uploads + newly_shown);
 }
 
 TEST_F(RendererTest, AcrossRanksWithClippingEqualsOneProcess) {

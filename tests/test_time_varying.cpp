@@ -103,6 +103,42 @@ TEST_F(TimeVarying, ClippedFramesAreTheSameUnderEveryPartition) {
   EXPECT_LE(renderer.uploads(), (6 - clipped_bricks) * renderer.residency().slots) << "clipped bricks upload nothing";
 }
 
+// A renderer that changes its clipping between playbacks (MultiDeviceRenderer::set_clip) plays the
+// frames of a renderer made for the new clipping, under the async ring.
+TEST_F(TimeVarying, AnotherClippingPlaysAsARendererMadeForIt) {
+  Scene scene = blobs_scene(5);
+  VolumeSequence sequence(scene);
+  MultiDeviceOptions options = with(Residency::async, 2);
+  options.bricks_per_device = 3;
+  Clipping first, second;
+  first.planes = {{{1.0, 0.0, 0.0}, 0.2}};
+  second.planes = {{{-1.0, 0.0, 0.0}, 0.2}};
+  options.clip = first;
+  MultiDeviceRenderer changed(testing::test_instance(), sequence, scene.transfer_function, options);
+  CameraRays rays = camera_rays(scene.camera, scene.width, scene.height);
+  std::vector<int> order = visibility_order(changed.partition(), sequence.description(), scene.camera);
+  auto frames = [&](MultiDeviceRenderer& renderer, const Clipping& clip) {
+    scene.render.clip = clip;
+    std::vector<Image> images;
+    for (int t = 0; t < sequence.steps(); ++t) {
+      MultiDeviceFrame frame = renderer.render_step(t, std::span(&rays, 1), scene.width, scene.height, scene.render);
+      std::vector<const PartialImage*> ordered;
+      for (int brick : order) ordered.push_back(&frame.partials[std::size_t(brick)]);
+      images.push_back(composite_front_to_back(ordered, scene.width, scene.height));
+    }
+    return images;
+  };
+  const std::vector<Image> before = frames(changed, first);
+  ASSERT_TRUE(changed.set_clip(second));
+  const std::vector<Image> after = frames(changed, second);
+  options.clip = second;
+  MultiDeviceRenderer made(testing::test_instance(), sequence, scene.transfer_function, options);
+  expect_same_frames(after, frames(made, second), 0.0, "the second clipping");
+  EXPECT_GT(compare(after[2], before[2]).max_abs, 0.05) << "the clippings differ";
+  ASSERT_TRUE(changed.set_clip(first));
+  expect_same_frames(frames(changed, first), before, 0.0, "the first clipping again");
+}
+
 TEST_F(TimeVarying, PlaybackLoopsAndTheAsyncRingWrapsAround) {
   Scene scene = blobs_scene(4);
   VolumeSequence sequence(scene);

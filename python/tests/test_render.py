@@ -107,3 +107,13 @@ def test_scene_file_path_and_relative_volume(tmp_path):
     from_path, _ = strata.render(path)
     from_array, _ = strata.render(for_array(dims), volume=field(dims, np.uint8))
     assert strata.compare(from_path, from_array)["max_abs"] == 0.0
+
+
+def test_crop_and_clip_as_the_command(run_strata, tmp_path):
+    scene = generated()
+    scene["render"]["crop"] = {"min": [-0.4, -0.5, -0.5], "max": [0.5, 0.3, 0.5]}
+    scene["render"]["clip"] = [{"normal": [1.0, 0.2, 0.0], "offset": -0.1}]
+    image, _ = strata.render(scene, devices=2)
+    assert strata.compare(image, cli_image(run_strata, scene, tmp_path, "--devices", 2))["max_abs"] == 0.0
+    whole, _ = strata.render(generated(), devices=2)
+    assert strata.compare(image, whole)["max_abs"] > 0.05, "the cut should show"

@@ -78,3 +78,19 @@ def test_the_gil_is_released_while_rendering():
     # throughout, at 0.1 to 0.2 of its idle rate (lavapipe's threads keep both cores busy).
     share = counted / (idle_rate * took["s"])
     assert share > 0.04, (counted, idle_rate, took["s"])
+
+
+def test_a_new_clipping_uploads_only_what_it_shows():
+    scene = generated()
+    scene["render"]["clip"] = [{"normal": [1.0, 0.0, 0.0], "offset": 0.2}]
+    renderer = strata.Renderer(scene, devices=2, bricks_per_device=4)
+    _, first = renderer.render()
+    other = dict(scene["render"], clip=[{"normal": [-1.0, 0.0, 0.0], "offset": 0.2}])
+    image, second = renderer.render(render=other)
+    assert second["uploads"] > first["uploads"], "the other half's bricks upload"
+    fresh_scene = generated()
+    fresh_scene["render"] = other
+    fresh, _ = strata.Renderer(fresh_scene, devices=2, bricks_per_device=4).render()
+    assert strata.compare(image, fresh)["max_abs"] == 0.0
+    _, back = renderer.render()
+    assert back["uploaded_bytes"] == 0 and back["uploads"] == second["uploads"]

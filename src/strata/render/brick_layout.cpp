@@ -50,6 +50,18 @@ std::vector<int> BrickLayout::set_transfer_function(const TransferFunction& tran
   return filled;
 }
 
+std::vector<int> BrickLayout::set_clip(Clipping clip) {
+  std::vector<bool> before;
+  for (int id = 0; id < size(); ++id) before.push_back(empty(id));
+  clip_ = std::move(clip);
+  for (const Brick& brick : partition_.bricks())
+    clipped_[std::size_t(brick.id)] = brick_clipped_away(clip_, volume_, brick.lo, brick.hi);
+  std::vector<int> shown;
+  for (int id = 0; id < size(); ++id)
+    if (before[std::size_t(id)] && !empty(id)) shown.push_back(id);
+  return shown;
+}
+
 BrickRegion BrickLayout::region(int id) const {
   const Brick& brick = partition_.bricks()[std::size_t(id)];
   return brick_region(volume_, brick.lo, brick.hi, reach_.ghosts);

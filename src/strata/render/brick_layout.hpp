@@ -46,6 +46,10 @@ class BrickLayout {
   // Not while another thread reads the layout (between frames, uploads finished).
   std::vector<int> set_transfer_function(const TransferFunction& transfer_function, const Volume& volume,
                                          std::pair<int, int> judged);
+  // Another clipping: each brick's clipped-away judgement made again. Returns the bricks that were
+  // empty and are not (static volumes; a time-varying volume's are judged step by step). Not while
+  // another thread reads the layout.
+  std::vector<int> set_clip(Clipping clip);
 
  private:
   // `cells_empty`: the partition's judgement of each brick for the current transfer function.

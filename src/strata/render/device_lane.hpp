@@ -47,6 +47,10 @@ class DeviceLane {
   void fill_initial_slots();
   // Another transfer function, uploading no brick again (StepRing::set_transfer_function).
   void set_transfer_function(const TransferFunction& transfer_function) { ring_.set_transfer_function(transfer_function); }
+  // Returns once the ring's uploader has finished what it was given (it reads the layout).
+  void wait_for_uploads() { ring_.finish_prefetch(); }
+  // The layout's judgement changed (another clipping): which resident steps render.
+  void judge_again() { ring_.judge_again(); }
   // The bricks of `step` not in their slots yet (one added since), uploaded now.
   void upload_missing(int step) { ring_.upload_step(step); }
   // Its bricks of `step` into `frame` (indexed by brick id), skipping bricks already there (rendered

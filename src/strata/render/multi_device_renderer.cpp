@@ -153,21 +153,40 @@ bool MultiDeviceRenderer::set_transfer_function(const TransferFunction& transfer
   if (volume->held_dims() != volume->dims) return false;  // a rank's share: its bricks were judged elsewhere
   const std::vector<int> alive = pool_->alive_devices();
   if (alive.empty()) throw std::runtime_error("no device is left");
+  for (int d : alive) pool_->lane(d)->wait_for_uploads();  // the uploaders read the layout
   const std::vector<int> filled = layout_->set_transfer_function(transfer_function, *volume, judged_);
   for (int d : alive) pool_->lane(d)->set_transfer_function(transfer_function);
-  std::vector<int> held;  // a brick once filled and emptied again keeps its slot
+  hold_shown_bricks(filled);
+  return true;
+}
+
+bool MultiDeviceRenderer::set_clip(const Clipping& clip) {
+  if (partition_mode_ != Partition::bricks) return false;
+  const std::vector<int> alive = pool_->alive_devices();
+  if (alive.empty()) throw std::runtime_error("no device is left");
+  for (int d : alive) pool_->lane(d)->wait_for_uploads();  // the uploaders read the layout
+  const std::vector<int> shown = layout_->set_clip(clip);
+  for (int d : alive) pool_->lane(d)->judge_again();
+  hold_shown_bricks(shown);
+  return true;
+}
+
+void MultiDeviceRenderer::hold_shown_bricks(const std::vector<int>& shown) {
+  const std::vector<int> alive = pool_->alive_devices();
+  std::vector<int> held;  // a brick once shown and hidden again keeps its slots
   for (int d : alive)
     for (int id : pool_->lane(d)->bricks()) held.push_back(id);
   std::vector<int> receivers;
-  for (int id : filled) {
+  for (int id : shown) {
     if (std::find(held.begin(), held.end(), id) != held.end()) continue;
     const int owner = owner_[std::size_t(id)];
+    if (owner < 0) continue;  // another rank's brick
     const int device = std::find(alive.begin(), alive.end(), owner) != alive.end() ? owner : alive.front();
     pool_->lane(device)->add_brick(id);
     if (std::find(receivers.begin(), receivers.end(), device) == receivers.end()) receivers.push_back(device);
   }
-  for (int d : receivers) pool_->lane(d)->upload_missing(0);
-  return true;
+  if (sequence_.steps() == 1)
+    for (int d : receivers) pool_->lane(d)->upload_missing(0);
 }
 
 // Start-up uploads, counted ahead so that on_upload's first report has the whole total.

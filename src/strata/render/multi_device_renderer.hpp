@@ -92,6 +92,11 @@ class MultiDeviceRenderer {
   // returns false, changing nothing, for the others (make a new renderer). The transfer function must
   // stay where the one given at construction was (the devices refer to it). Between frames.
   bool set_transfer_function(const TransferFunction& transfer_function);
+  // Another clipping (MultiDeviceOptions::clip) on the same partition: bricks it removes stay
+  // resident and are skipped; bricks it shows again are uploaded (a static volume's now, a
+  // time-varying one's with their steps). Partition::bricks only: returns false, changing nothing,
+  // under Partition::time. Between frames.
+  bool set_clip(const Clipping& clip);
   int steps() const { return sequence_.steps(); }
   Partition partition_mode() const { return partition_mode_; }
   const ResidencyPlan& residency() const { return plan_; }
@@ -125,6 +130,9 @@ class MultiDeviceRenderer {
   void assign_initial_bricks(const MultiDeviceOptions& options);
   void fill_initial_slots();
   void check_request(std::span<const int> steps, const RenderSettings& settings) const;
+  // Bricks the layout now renders that no device holds: each to the device the partition gave it, or
+  // the first alive; a static volume's uploaded now.
+  void hold_shown_bricks(const std::vector<int>& shown);
 
   std::unique_ptr<VolumeSequence> owned_sequence_;  // a static volume wrapped as one step
   const VolumeSequence& sequence_;

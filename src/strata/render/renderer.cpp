@@ -169,12 +169,12 @@ void Renderer::hold_reach_of(const RenderSettings& settings) {
   build_devices();
 }
 
-// A view that clips otherwise than the devices were built for may need bricks they do not hold: they
-// are made again for its clipping (the viewer's live clipping is a later step: issue 20).
+// A view that clips otherwise than the devices were built for may need bricks they do not hold: the
+// devices judge their bricks again for its clipping, and upload only those it shows again.
 void Renderer::hold_clip_of(const RenderSettings& settings) {
   if (!clip_.active() || settings.clip == clip_) return;
   clip_ = settings.clip;
-  build_devices();
+  if (!devices_->set_clip(clip_)) build_devices();
 }
 
 // One grid serves every time step: step 0's (docs/optics.md, "Adaptive sampling").

@@ -32,6 +32,11 @@ void StepRing::set_transfer_function(const TransferFunction& transfer_function) 
     }
     return held.step >= 0 && held.held ? info_.sequence->load(held.step) : nullptr;
   });
+  judge_again();
+}
+
+void StepRing::judge_again() {
+  finish_prefetch();
   std::lock_guard lock(mutex_);
   for (auto& [id, slots] : resident_)
     for (Resident& slot : slots) {

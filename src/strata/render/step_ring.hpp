@@ -62,6 +62,8 @@ class StepRing {
   // slot's occupancy, and each resident step judged again; a step that was empty as it came and is
   // not now is uploaded when next needed. Waits for the uploader first. Between frames.
   void set_transfer_function(const TransferFunction& transfer_function);
+  // Each resident step judged again by the layout (after its clipping changed), as above.
+  void judge_again();
 
   // Uploads the bricks of `step` that are not resident yet (empty ones are only marked).
   void upload_step(int step);
