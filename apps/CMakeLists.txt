@@ -1,5 +1,6 @@
 add_executable(strata
   main.cpp
+  clipping_flags.cpp
   number_flags.cpp
   render_command.cpp
   render_report.cpp

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <optional>
 
+#include "clipping_flags.hpp"
 #include "cluster_render.hpp"
 #include "commands.hpp"
 #include "error_estimate.hpp"
@@ -57,47 +58,8 @@ struct RenderOptions {
   std::string preintegration;  // on|off: overrides render.preintegration
   std::string filter;          // linear|cubic: overrides render.filter
   std::string debug;           // bricks: each brick's partial tinted by its colour
-  std::string crop;               // x0,y0,z0,x1,y1,z1: overrides render.crop
-  std::vector<std::string> clip;  // nx,ny,nz,d each (repeatable): overrides render.clip
+  ClippingFlags clipping;
 };
-
-// "a,b,c,...": exactly `count` finite numbers, else InputError "<flag>: expected <shape>, got ...".
-std::vector<double> comma_numbers(const std::string& text, std::size_t count, const std::string& flag,
-                                  const std::string& shape) {
-  std::vector<double> numbers;
-  std::size_t start = 0;
-  bool ok = true;
-  while (ok && start <= text.size()) {
-    std::size_t end = std::min(text.find(',', start), text.size());
-    std::string item = text.substr(start, end - start);
-    std::size_t used = 0;
-    try {
-      numbers.push_back(std::stod(item, &used));
-    } catch (const std::exception&) {
-      ok = false;
-    }
-    ok = ok && used == item.size() && std::isfinite(numbers.back());
-    start = end + 1;
-  }
-  if (!ok || numbers.size() != count)
-    throw InputError(flag + ": expected " + shape + ", " + std::to_string(count) + " finite numbers, got \"" + text +
-                     "\"");
-  return numbers;
-}
-
-// --crop and --clip replace the scene's crop box and planes.
-void apply_clipping_flags(const RenderOptions& options, Clipping& clip) {
-  if (!options.crop.empty()) {
-    std::vector<double> c = comma_numbers(options.crop, 6, "--crop", "x0,y0,z0,x1,y1,z1");
-    clip.crop = CropBox{{c[0], c[1], c[2]}, {c[3], c[4], c[5]}};
-  }
-  if (options.clip.empty()) return;
-  clip.planes.clear();
-  for (const std::string& text : options.clip) {
-    std::vector<double> p = comma_numbers(text, 4, "--clip", "nx,ny,nz,d");
-    clip.planes.push_back({{p[0], p[1], p[2]}, p[3]});
-  }
-}
 
 std::optional<bool> on_off(const std::string& value) {
   if (value.empty()) return std::nullopt;
@@ -130,15 +92,14 @@ SceneOverrides scene_overrides(const RenderOptions& options) {
 Scene prepared_scene(const RenderOptions& options) {
   Scene scene = options.scene.empty() ? default_scene() : load_scene_file(options.scene);
   apply_overrides(scene, scene_overrides(options), OverrideStyle::flag);
-  apply_clipping_flags(options, scene.render.clip);
+  apply_clipping_flags(options.clipping, scene.render.clip);
   return scene;
 }
 
 // How messages name the prepared scene's settings: by the flag that overrode one, else the scene's key.
 SettingNames setting_names(const RenderOptions& options) {
   SettingNames names = override_setting_names(options.scene, scene_overrides(options), OverrideStyle::flag);
-  if (!options.crop.empty()) names.set_by_flag("render.crop", "--crop");
-  if (!options.clip.empty()) names.set_by_flag("render.clip", "--clip");
+  name_clipping_flags(options.clipping, names);
   return names;
 }
 
@@ -419,14 +380,7 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"linear", "cubic"}));
   sub->add_option("--shading", options->shading, "Gradient shading (default: on when the scene has \"lighting\")")
       ->check(CLI::IsMember({"on", "off"}));
-  sub->add_option("--crop", options->crop,
-                  "Crop box x0,y0,z0,x1,y1,z1 in world coordinates (the volume centred at the origin): only "
-                  "what lies inside is drawn (render.crop)");
-  sub->add_option("--clip", options->clip,
-                  "Clipping plane nx,ny,nz,d: what has dot(n, x) >= d stays, the rest is cut away; repeatable, "
-                  "at most 6 (render.clip; replaces the scene's planes)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  add_clipping_flags(sub, options->clipping);
   sub->add_option("--frames", options->frames,
                   "Frames to render: a count (frame i shows time step i mod T; of a static volume, repeats for "
                   "timing) or 'all' (every time step once; --out then needs a pattern such as frames/%04d.exr)");

@@ -8,6 +8,7 @@
 
 #include <strata/io/image_files.hpp>
 #include <strata/core/ray_cast_setup.hpp>
+#include "viewer/cut_plane.hpp"
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_timer.hpp"
 #include "viewer/orbit_controller.hpp"
@@ -220,6 +221,41 @@ TEST(WindowTitle, SaysTheSizeAndWhenAStepKeyIsAtItsLimit) {
             "strata view: 50x30, 10.0 ms (100.0 fps), mono, step 0.0002441 (smallest for this view), tf scene");
   info.step_limit.clear();
   EXPECT_EQ(window_title(info), "strata view: 50x30, 10.0 ms (100.0 fps), mono, step 0.0002441, tf scene");
+}
+
+}  // namespace
+}  // namespace strata::viewer
+
+namespace strata::viewer {
+namespace {
+
+TEST(CutPlane, FacesTheCameraThroughTheTargetAndMovesAlongItsNormal) {
+  Camera camera;
+  camera.eye = {0.0, -4.0, 3.0};
+  camera.target = {0.5, 0.0, 0.0};
+  Clipping clip;
+  clip.planes = {{{1.0, 0.0, 0.0}, -0.3}};  // the scene's own plane stays
+  CutPlane cut;
+  ASSERT_TRUE(cut.toggle(camera, clip));
+  ASSERT_EQ(clip.planes.size(), 2u);
+  const glm::dvec3 normal = glm::normalize(camera.target - camera.eye);
+  EXPECT_NEAR(glm::length(clip.planes[1].normal - normal), 0.0, 1e-15);
+  EXPECT_NEAR(clip.planes[1].offset, glm::dot(normal, camera.target), 1e-15);
+  // Kept: what lies beyond the target; cut: the eye's side.
+  EXPECT_GE(glm::dot(clip.planes[1].normal, camera.target + normal) - clip.planes[1].offset, 0.0);
+  EXPECT_LT(glm::dot(clip.planes[1].normal, camera.eye) - clip.planes[1].offset, 0.0);
+  cut.push(0.25, clip);
+  EXPECT_NEAR(clip.planes[1].offset, glm::dot(normal, camera.target) + 0.25, 1e-15);
+  EXPECT_EQ(cut.describe(), "cut +0.25");
+  ASSERT_TRUE(cut.toggle(camera, clip));
+  EXPECT_EQ(clip.planes.size(), 1u);
+  EXPECT_EQ(cut.describe(), "");
+  cut.push(1.0, clip);  // off: nothing moves
+  EXPECT_EQ(clip.planes[0].offset, -0.3);
+
+  clip.planes.assign(kMaxClipPlanes, ClipPlane{});
+  EXPECT_FALSE(cut.toggle(camera, clip)) << "no room for a seventh plane";
+  EXPECT_EQ(int(clip.planes.size()), kMaxClipPlanes);
 }
 
 }  // namespace

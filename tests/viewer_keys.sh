@@ -22,5 +22,19 @@ xdotool key --window "$window" t
 title_has "T: grey ramp" "tf grey ramp"
 xdotool key --window "$window" t
 title_has "T again: high contrast" "tf high contrast"
+# The cut plane (C), moved by + and - (1/32 of the 2 x 2 x 2 box's diagonal, 0.108) and by a
+# shift-drag, then taken away; the title says where it is.
+xdotool key --window "$window" c
+title_has "C: a cut through the target" "cut +0"
+xdotool key --window "$window" plus
+title_has "+: the cut goes deeper" "cut +0.108"
+xdotool key --window "$window" minus minus
+title_has "- twice: nearer the eye" "cut -0.108"
+xdotool mousemove --window "$window" 64 40 keydown shift mousedown 1 mousemove --window "$window" 64 104 \
+  mouseup 1 keyup shift
+title_has "shift-drag half the window down: deeper by half the diagonal" "cut +1.62"
+xdotool key --window "$window" c
+for _ in $(seq 100); do case "$(xdotool getwindowname "$window")" in *cut*) sleep 0.1 ;; *) break ;; esac; done
+case "$(xdotool getwindowname "$window")" in *cut*) fail "C again: the cut stays in the title" ;; esac
 quit_viewer "Esc"
 [ "$failures" -eq 0 ]

@@ -37,6 +37,14 @@ check "view on 3 devices" view --frames 2 --width 96 --height 80 --devices 3 --b
   --screenshot "$work/view3.png"
 check "view on 3 devices equals render" "$png_diff" "$work/view3.png" "$work/render.png" --max-diff 2
 
+# Cut: --crop and --clip are render's, and the screenshot is the clipped render.
+cut=(--crop=-0.8,-1,-1,1,0.6,1 --clip=1,0.3,0,-0.2)
+check "render cut" "$strata" render --width 96 --height 80 --quiet "${cut[@]}" --out "$work/render_cut.png"
+check "view cut" view --frames 2 --width 96 --height 80 "${cut[@]}" --screenshot "$work/view_cut.png"
+check "view cut equals render" "$png_diff" "$work/view_cut.png" "$work/render_cut.png" --max-diff 2
+check "the cut shows" "$png_diff" "$work/view_cut.png" "$work/render.png" --min-diff 20
+expect_error "a bad --clip is bad input" 2 "--clip: expected nx,ny,nz,d" "$strata" view --frames 1 --clip 1,2
+
 # Side by side: each half is that eye of `render --stereo separate` at half the width.
 check "render separate eyes" "$strata" render --width 96 --height 96 --quiet --stereo separate --out "$work/eye.png"
 check "view side by side" view --frames 2 --width 192 --height 96 --stereo side-by-side --screenshot "$work/sbs.png"

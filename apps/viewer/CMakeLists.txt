@@ -2,6 +2,7 @@
 # linked here only: nothing else in Strata knows the window system.
 find_package(glfw3 3.3 REQUIRED)
 add_library(strata_viewer STATIC
+  cut_plane.cpp
   display_pixels.cpp
   frame_loop.cpp
   frame_timer.cpp

@@ -8,6 +8,7 @@ namespace strata::viewer {
 namespace {
 
 constexpr glm::dvec2 kOrbitPerFrame{8.0, 0.0};  // pixels of left drag: 2 degrees a frame
+constexpr double kCutStep = 1.0 / 32.0;         // of the volume's diagonal, per + or -
 
 StereoMode next_stereo_mode(StereoMode mode, const Camera& camera) {
   if (camera.projection != Projection::perspective) return StereoMode::mono;  // no eye point, no parallax
@@ -68,6 +69,11 @@ bool FrameLoop::apply(const InputEvents& input) {
   if (input.orbit != glm::dvec2(0.0)) controller_.orbit(input.orbit);
   if (input.pan != glm::dvec2(0.0)) controller_.pan(input.pan, int(presenter_.extent().height));
   if (input.zoom != 0.0) controller_.zoom(input.zoom);
+  if (input.cut != 0.0 && cut_.active()) {  // a drag across the window moves the plane by the volume's size
+    cut_.push(input.cut * glm::length(renderer_.volume().extent()) / double(presenter_.extent().height),
+              settings_.clip);
+    redraw_ = true;
+  }
   return input.orbit != glm::dvec2(0.0) || input.pan != glm::dvec2(0.0) || input.zoom != 0.0;
 }
 
@@ -78,6 +84,9 @@ void FrameLoop::on_typed(unsigned codepoint) {
     case '[': settings_.step = std::max(0.5 * settings_.step, renderer_.smallest_step(request(false))); break;
     case ']': settings_.step = std::min(2.0 * settings_.step, largest_step_); break;
     case 't': case 'T': renderer_.next_transfer_function(); break;
+    case 'c': case 'C': cut_.toggle(controller_.camera(), settings_.clip); break;
+    case '+': case '=': cut_.push(kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
+    case '-': cut_.push(-kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
     case ' ': playing_ = !playing_ && renderer_.steps() > 1; break;
     case '.':
       playing_ = false;
@@ -116,7 +125,7 @@ bool FrameLoop::draw(bool half_resolution, bool read_back) {
   timer_.end_frame();
   window_.set_title(window_title({view.width, view.height, timer_.recent_ms(), to_string(mode_),
                                   renderer_.transfer_function_name(), renderer_.step_shown(), step_limit(),
-                                  half_resolution, step_, renderer_.steps()}));
+                                  half_resolution, step_, renderer_.steps(), cut_.describe()}));
   return true;
 }
 

@@ -7,6 +7,7 @@
 // key or drag can end the loop: the step keys stop at the limits the view allows, and the camera
 // stays within the orbit controller's.
 #include <strata/core/scene.hpp>
+#include "viewer/cut_plane.hpp"
 #include "viewer/frame_timer.hpp"
 #include "viewer/orbit_controller.hpp"
 #include "viewer/presenter.hpp"
@@ -46,6 +47,7 @@ class FrameLoop {
   OrbitController controller_;
   StereoMode mode_;
   RenderSettings settings_;
+  CutPlane cut_;
   double largest_step_;  // what ] stops at: the volume's diagonal (a sample or two a ray), or the scene's
   // Until the first input the view is the scene's own and its step is not clamped: a scene that
   // `strata render` refuses ends the viewer with the same message.

@@ -32,6 +32,7 @@ std::string window_title(const TitleInfo& info) {
   std::string title = text;
   if (info.time_steps > 1)
     title += ", t " + std::to_string(info.time_step) + "/" + std::to_string(info.time_steps);
+  if (!info.cut.empty()) title += ", " + info.cut;
   return title;
 }
 

@@ -32,6 +32,7 @@ struct TitleInfo {
   std::string step_limit;  // "smallest for this view" or "largest" when a step key is at its end
   bool half_resolution = false;
   int time_step = 0, time_steps = 1;  // shown as "t 3/16" when there are several
+  std::string cut;  // the cut plane (cut_plane.hpp), when on
 };
 
 // "strata view: 512x512, 140.2 ms (7.1 fps), mono, step 0.0078 (largest), tf scene [moving: half resolution]"

@@ -19,6 +19,8 @@
 #include <strata/io/volume_sequence.hpp>
 #include <strata/vk/device.hpp>
 #include <strata/io/scene_file.hpp>
+#include <strata/io/scene_overrides.hpp>
+#include "clipping_flags.hpp"
 
 namespace strata::app {
 namespace {
@@ -36,31 +38,32 @@ struct ViewOptions {
   bool orbit = false;
   bool play = false;
   bool quiet = false;
+  ClippingFlags clipping;
 };
+
+SceneOverrides scene_overrides(const ViewOptions& options) {
+  SceneOverrides o;
+  o.width = options.width;
+  o.height = options.height;
+  o.step = options.step;
+  o.stereo = parse_stereo_mode(options.stereo);
+  o.eye_separation = options.eye_separation;
+  o.convergence = options.convergence;
+  return o;
+}
 
 Scene prepared_scene(const ViewOptions& options) {
   Scene scene = options.scene.empty() ? default_scene() : load_scene_file(options.scene);
-  if (options.width) scene.width = *options.width;
-  if (options.height) scene.height = *options.height;
-  if (options.step) scene.render.step = *options.step;
-  if (options.step) scene.render.tolerance = 0.0;  // the flag fixes what the scene's tolerance would choose
-  scene.stereo.mode = parse_stereo_mode(options.stereo);
-  if (options.eye_separation) scene.stereo.eye_separation = *options.eye_separation;
-  if (options.convergence) scene.stereo.convergence = *options.convergence;
-  if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
-    throw InputError("--stereo: stereo needs a perspective camera");
+  apply_overrides(scene, scene_overrides(options), OverrideStyle::flag);
+  apply_clipping_flags(options.clipping, scene.render.clip);
   if (options.orbit && options.frames == 0) throw InputError("--orbit: needs --frames N");
   return scene;
 }
 
 // Which flag set a checked value, so that a message names it rather than the scene key.
 SettingNames setting_names(const ViewOptions& options) {
-  SettingNames names(options.scene);
-  if (options.width) names.set_by_flag("image.width", "--width");
-  if (options.height) names.set_by_flag("image.height", "--height");
-  if (options.step) names.set_by_flag("render.step", "--step");
-  if (options.eye_separation) names.set_by_flag("stereo.eye_separation", "--eye-separation");
-  if (options.convergence) names.set_by_flag("stereo.convergence", "--convergence");
+  SettingNames names = override_setting_names(options.scene, scene_overrides(options), OverrideStyle::flag);
+  name_clipping_flags(options.clipping, names);
   return names;
 }
 
@@ -152,6 +155,7 @@ Command add_view_command(CLI::App& app) {
       ->check(finite_non_negative());
   sub->add_option("--convergence", options->convergence, "Distance to the zero-parallax plane")
       ->check(finite_positive());
+  add_clipping_flags(sub, options->clipping);
   sub->add_flag("--orbit", options->orbit, "With --frames: turn the camera 2 degrees a frame (the benchmark)");
   sub->add_flag("--play", options->play, "Start playing a time-varying scene (one time step a frame; space pauses)");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
