@@ -9,9 +9,12 @@ namespace strata::app {
 
 namespace {
 
+// resize and memcpy rather than insert: GCC 12 warns falsely (-Wstringop-overflow) about inserting a
+// few bytes into a vector that grows from empty.
 void put(std::vector<std::byte>& out, const void* data, std::size_t bytes) {
-  const auto* p = static_cast<const std::byte*>(data);
-  out.insert(out.end(), p, p + bytes);
+  const std::size_t at = out.size();
+  out.resize(at + bytes);
+  std::memcpy(out.data() + at, data, bytes);
 }
 
 struct Reader {
