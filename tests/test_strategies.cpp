@@ -230,3 +230,36 @@ TEST(InProcessHub, MessagesBetweenAPairArriveInOrder) {
 
 }  // namespace
 }  // namespace strata
+
+namespace strata {
+namespace {
+
+// The counting wrapper hands collectives to the transport it wraps (MPI's own, under mpirun), and
+// counts only the point-to-point bytes of the compositing exchange.
+TEST(CountingCommunicator, ForwardsCollectivesUncounted) {
+  constexpr int ranks = 3;
+  InProcessHub hub(ranks);
+  std::vector<std::vector<int>> minima(ranks);
+  std::vector<std::vector<std::byte>> broadcasts(ranks);
+  std::vector<uint64_t> bytes(ranks);
+  {
+    std::vector<std::jthread> threads;
+    for (int r = 0; r < ranks; ++r)
+      threads.emplace_back([&, r] {
+        CountingCommunicator counted(hub.rank(r));
+        std::vector<int> values{10 - r, r};
+        counted.all_reduce_min(values);
+        minima[std::size_t(r)] = values;
+        broadcasts[std::size_t(r)] = counted.broadcast(std::vector<std::byte>(std::size_t(r + 1), std::byte(r)));
+        bytes[std::size_t(r)] = counted.bytes_sent();
+      });
+  }
+  for (int r = 0; r < ranks; ++r) {
+    EXPECT_EQ(minima[std::size_t(r)], (std::vector<int>{8, 0})) << "rank " << r;
+    EXPECT_EQ(broadcasts[std::size_t(r)], std::vector<std::byte>(1, std::byte(0))) << "rank " << r;
+    EXPECT_EQ(bytes[std::size_t(r)], 0u) << "rank " << r;
+  }
+}
+
+}  // namespace
+}  // namespace strata

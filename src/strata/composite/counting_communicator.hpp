@@ -1,6 +1,6 @@
 #pragma once
-// A Communicator that forwards to another and counts what this rank sends: the bytes-sent figure of
-// --stats and `strata bench composite-ranks`, the same for every transport.
+// A Communicator that forwards to another and counts what this rank sends point to point: the
+// bytes-sent figure of --stats and `strata bench composite-ranks`, the same for every transport.
 #include <cstdint>
 
 #include "strata/composite/communicator.hpp"
@@ -21,6 +21,12 @@ class CountingCommunicator final : public Communicator {
   std::vector<std::byte> spare_buffer() override { return inner_.spare_buffer(); }
   std::span<const std::byte> receive_into(int from, std::vector<std::byte>& buffer) override {
     return inner_.receive_into(from, buffer);
+  }
+  // The inner transport's own collectives (MPI's), and not counted: they are agreement, not the
+  // compositing exchange the count measures.
+  void all_reduce_min(std::span<int> values) override { inner_.all_reduce_min(values); }
+  std::vector<std::byte> broadcast(std::vector<std::byte> message) override {
+    return inner_.broadcast(std::move(message));
   }
 
   uint64_t bytes_sent() const { return bytes_sent_; }
