@@ -13,7 +13,9 @@ BrickStorage::BrickStorage(vk::Device& device, const TransferFunction& transfer_
     : device_(device),
       storage_(storage),
       classifier_(std::make_unique<const OccupancyClassifier>(transfer_function)),
-      transfer_(device, staging_slot_bytes) {}
+      transfer_(device, staging_slot_bytes) {
+  if (transfer_.releases_ownership()) acquire_pool_ = vk::make_command_pool(device.get(), device.compute_family());
+}
 
 void BrickStorage::set_transfer_function(const TransferFunction& transfer_function) {
   std::lock_guard one_upload_at_a_time(transfer_mutex_);
@@ -91,12 +93,17 @@ std::size_t BrickStorage::slot_bytes(int handle) const {
 vk::SyncPoint BrickStorage::upload(int brick_handle, int slot_index, const Volume& volume) {
   std::lock_guard one_upload_at_a_time(transfer_mutex_);
   const StoredBrick* brick;
-  vk::SyncPoint last_read;
+  vk::SyncPoint last_read, released;
+  bool unread = false;
   {
     std::lock_guard lock(slots_mutex_);
     brick = bricks_.at(std::size_t(brick_handle)).get();
-    last_read = slot_locked(brick_handle, slot_index).last_read;
+    StoredSlot& s = slot_locked(brick_handle, slot_index);
+    last_read = s.last_read;
+    released = s.uploaded;
+    unread = std::exchange(s.acquire_pending, false);
   }
+  if (unread) last_read = acquire_unread(brick->slots[std::size_t(slot_index)], released);
   if (volume.dims != brick->info.dims || volume.type != brick->info.type)
     throw std::invalid_argument("RayCaster::upload: a volume of other dims or type than the brick's");
   const BrickRegion region = brick->region;
@@ -134,6 +141,21 @@ vk::SyncPoint BrickStorage::upload_occupancy(const StoredBrick& brick, const Sto
         std::memcpy(out.data(), occupancy.data() + std::size_t(z_lo) * slice, std::size_t(z_hi - z_lo) * slice);
       },
       std::span(&last_read, 1));
+}
+
+// A slot released to the compute family that no render acquired (playback skipped its step, or a
+// frame was cancelled) is acquired before it is released again: Vulkan pairs every release with an
+// acquire, and validation reports a second release over an unmatched one. Recorded on a pool of its
+// own (uploads run on the uploader thread too); the host waits, so the buffer can go: a rare path.
+vk::SyncPoint BrickStorage::acquire_unread(const StoredSlot& slot, vk::SyncPoint released) {
+  vk::CommandBuffer commands(device_.get(), acquire_pool_.get());
+  commands.begin();
+  vk::acquire_uploaded_image(commands.get(), device_, slot.image.get());
+  vk::acquire_uploaded_image(commands.get(), device_, slot.occupancy.get());
+  commands.end();
+  const vk::SyncPoint acquired = device_.submit(commands, std::span(&released, 1));
+  device_.wait(acquired);
+  return acquired;
 }
 
 vk::UploadStats BrickStorage::upload_stats() const {

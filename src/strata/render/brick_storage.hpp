@@ -82,6 +82,7 @@ class BrickStorage {
   StoredSlot& slot_locked(int brick, int slot) const;
   vk::SyncPoint upload_occupancy(const StoredBrick& brick, const StoredSlot& slot, const Volume& volume,
                                  const vk::SyncPoint& last_read);
+  vk::SyncPoint acquire_unread(const StoredSlot& slot, vk::SyncPoint released);
 
   vk::Device& device_;
   VolumeStorage storage_;
@@ -93,6 +94,8 @@ class BrickStorage {
   mutable std::mutex transfer_mutex_;
   // Declared after the bricks: destroyed first, waiting for the copies into their images.
   vk::TransferQueue transfer_;
+  // The compute family's, for acquire_unread on whichever thread uploads (null: one family).
+  vk::Owned<VkCommandPool> acquire_pool_;
   std::atomic<int> uploads_ = 0;
 };
 

@@ -7,8 +7,6 @@
 #include "strata/vk/vk_check.hpp"
 
 namespace strata::vk {
-namespace {
-
 Owned<VkCommandPool> make_command_pool(VkDevice device, uint32_t family) {
   VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pool.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -17,6 +15,8 @@ Owned<VkCommandPool> make_command_pool(VkDevice device, uint32_t family) {
   STRATA_VK(vkCreateCommandPool(device, &pool, nullptr, &handle));
   return Owned<VkCommandPool>(device, handle);
 }
+
+namespace {
 
 Owned<VkSemaphore> make_timeline(VkDevice device) {
   VkSemaphoreTypeCreateInfo timeline_type{VK_STRUCTURE_TYPE_SEMAPHORE_TYPE_CREATE_INFO};

@@ -84,6 +84,10 @@ struct DeviceAdoptInfo {
   std::mutex* transfer_queue_mutex = nullptr;  // likewise (unused when the transfer queue is the compute queue)
 };
 
+// A command pool of `family`, resettable buffers: for work recorded on a thread of its own (a pool is
+// used by one thread at a time). Throws VulkanError.
+Owned<VkCommandPool> make_command_pool(VkDevice device, uint32_t family);
+
 class Device {
  public:
   // `extensions`: device extensions beyond Strata's own (VK_KHR_swapchain for a viewer that presents).
