@@ -70,6 +70,9 @@ endif()
 
 # The VTK comparison's file helper (tools/peer_vtk): small, and built always so that it cannot rot.
 add_subdirectory(tools/peer_vtk)
+# The test-only queue-family shim and its fault layer (docs/copy-engine.md): lavapipe as a GPU with a
+# copy engine, so that the transfer-family path runs under validation.
+add_subdirectory(tools/queue_family_shim)
 # Adaptive sampling's frame times, samples and errors (docs/optics.md).
 add_subdirectory(tools/adaptive_bench)
 
