@@ -38,6 +38,21 @@ std::string version_string(uint32_t v) {
          std::to_string(VK_API_VERSION_PATCH(v));
 }
 
+// Layers named in STRATA_LAYERS_BELOW_VALIDATION (colon-separated), enabled after the validation layer, so
+// nearer the driver: the tests' queue-family shim (tools/queue_family_shim, docs/copy-engine.md) must sit
+// there for validation to see its two families, and the loader puts every VK_INSTANCE_LAYERS layer above
+// the application's. Read only when validation is on.
+std::vector<std::string> layers_below_validation() {
+  std::vector<std::string> names;
+  const char* value = std::getenv("STRATA_LAYERS_BELOW_VALIDATION");
+  for (std::string rest = value ? value : ""; !rest.empty();) {
+    std::size_t end = rest.find(':');
+    if (end != 0) names.push_back(rest.substr(0, end));
+    rest = end == std::string::npos ? "" : rest.substr(end + 1);
+  }
+  return names;
+}
+
 }  // namespace
 
 bool validation_requested_by_environment() {
@@ -72,15 +87,20 @@ Instance::Instance(InstanceCreateInfo info)
   features.enabledValidationFeatureCount = 1;
   features.pEnabledValidationFeatures = enables;
 
-  const char* layers[] = {kValidationLayer};
+  const std::vector<std::string> below = validation_ ? layers_below_validation() : std::vector<std::string>{};
+  for (const std::string& name : below)
+    if (!layer_available(name.c_str()))
+      throw std::runtime_error("STRATA_LAYERS_BELOW_VALIDATION names " + name + ", which the loader does not find");
+  std::vector<const char*> layers = {kValidationLayer};
+  for (const std::string& name : below) layers.push_back(name.c_str());
   std::vector<const char*> extensions;
   for (const std::string& name : info.extensions) extensions.push_back(name.c_str());
   VkInstanceCreateInfo create{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   create.pApplicationInfo = &app;
   if (validation_) {
     create.pNext = &features;
-    create.enabledLayerCount = 1;
-    create.ppEnabledLayerNames = layers;
+    create.enabledLayerCount = uint32_t(layers.size());
+    create.ppEnabledLayerNames = layers.data();
     extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   }
   create.enabledExtensionCount = uint32_t(extensions.size());
