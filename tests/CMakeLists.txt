@@ -126,6 +126,12 @@ set_tests_properties(numerics_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1"
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
 
+# Lavapipe as a GPU with a copy engine (docs/copy-engine.md): the queue-family shim under validation,
+# the layer order the loader built, images equal to those without it, and a dropped release caught.
+add_test(NAME copy_engine_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/copy_engine_tests.sh $<TARGET_FILE:strata>
+                                        ${CMAKE_BINARY_DIR})
+set_tests_properties(copy_engine_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
+
 # Hostile input end to end: non-files, gzip bombs, declared sizes, unrepresentable numbers, strict JSON
 # and flags; every command under a time bound, so that a regression fails instead of hanging.
 add_test(NAME input_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/input_tests.sh $<TARGET_FILE:strata>)
