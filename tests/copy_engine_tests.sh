@@ -11,6 +11,8 @@ build="$2"
 source "$(dirname "$0")/check_helpers.sh"
 here="$(cd "$(dirname "$0")" && pwd)"
 export STRATA_VALIDATION=1
+# The renders "without the shim" must be without it even when this runs inside the shim's environment.
+unset STRATA_LAYERS_BELOW_VALIDATION VK_INSTANCE_LAYERS STRATA_DROP_RELEASE
 
 cat >"$work/blobs.json" <<'JSON'
 {"volume": {"generator": "blobs", "dims": [32, 28, 24], "time_steps": 5},

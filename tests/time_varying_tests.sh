@@ -77,7 +77,10 @@ expect_command_error "a files pattern needs a conversion" 2 'volume\.files: .*ne
 echo '{"volume": {"files": "steps/t%03d.raw", "dims": [16, 16, 16]}}' >"$work/norange.json"
 expect_command_error "a files pattern needs its steps" 2 'volume\.time_steps: missing' \
   "$strata" render --scene "$work/norange.json"
-check "info names the upload queue" bash -c "'$strata' info | grep -q 'uploads on the compute queue itself'"
+# lavapipe has one queue; under the queue-family shim (docs/copy-engine.md) it has a copy engine.
+upload_queue='uploads on the compute queue itself'
+[[ "${STRATA_LAYERS_BELOW_VALIDATION:-}" == *queue_family_shim* ]] && upload_queue='uploads on copy engine'
+check "info names the upload queue" bash -c "'$strata' info | grep -q '$upload_queue'"
 
 echo "time-varying: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]
