@@ -217,54 +217,6 @@ VKAPI_ATTR VkResult VKAPI_CALL GetPhysicalDeviceSurfaceSupportKHR(VkPhysicalDevi
   return instance_of(physical).surface_support(physical, real_family(family), surface, supported);
 }
 
-// ---- device creation: every presented queue is the driver's queue (0, 0)
-
-VKAPI_ATTR VkResult VKAPI_CALL CreateDevice(VkPhysicalDevice physical, const VkDeviceCreateInfo* create,
-                                            const VkAllocationCallbacks* allocator, VkDevice* device) {
-  auto* link = find_layer_info<VkLayerDeviceCreateInfo>(create->pNext, VK_STRUCTURE_TYPE_LOADER_DEVICE_CREATE_INFO,
-                                                        VK_LAYER_LINK_INFO);
-  auto* callback = find_layer_info<VkLayerDeviceCreateInfo>(
-      create->pNext, VK_STRUCTURE_TYPE_LOADER_DEVICE_CREATE_INFO, VK_LOADER_DATA_CALLBACK);
-  if (!link || !callback) return VK_ERROR_INITIALIZATION_FAILED;
-  PFN_vkGetInstanceProcAddr gipa = link->u.pLayerInfo->pfnNextGetInstanceProcAddr;
-  PFN_vkGetDeviceProcAddr gdpa = link->u.pLayerInfo->pfnNextGetDeviceProcAddr;
-  link->u.pLayerInfo = link->u.pLayerInfo->pNext;
-  auto next_create = reinterpret_cast<PFN_vkCreateDevice>(gipa(instance_of(physical).instance, "vkCreateDevice"));
-
-  // One create info for the driver's family 0 with its first queue, whatever the caller asked for (the
-  // driver must not see a family twice, nor family 1 at all).
-  if (create->queueCreateInfoCount == 0) return VK_ERROR_INITIALIZATION_FAILED;
-  VkDeviceQueueCreateInfo queue = create->pQueueCreateInfos[0];
-  queue.queueFamilyIndex = 0;
-  queue.queueCount = 1;
-  VkDeviceCreateInfo real = *create;
-  real.queueCreateInfoCount = 1;
-  real.pQueueCreateInfos = &queue;
-  VkResult result = next_create(physical, &real, allocator, device);
-  if (result != VK_SUCCESS) return result;
-
-  auto data = std::make_unique<DeviceData>();
-  data->device = *device;
-  data->next_gdpa = gdpa;
-  data->set_loader_data = callback->u.pfnSetDeviceLoaderData;
-  STRATA_QFSHIM_DEVICE_FUNCTIONS(STRATA_QFSHIM_LOAD)
-  std::lock_guard lock(g_mutex);
-  g_devices[dispatch_key(*device)] = std::move(data);
-  return VK_SUCCESS;
-}
-
-VKAPI_ATTR void VKAPI_CALL DestroyDevice(VkDevice device, const VkAllocationCallbacks* allocator) {
-  std::unique_ptr<DeviceData> data;
-  {
-    std::lock_guard lock(g_mutex);
-    auto it = g_devices.find(dispatch_key(device));
-    if (it == g_devices.end()) return;
-    data = std::move(it->second);
-    g_devices.erase(it);
-  }
-  data->DestroyDevice(device, allocator);
-}
-
 // ---- queues: wrappers in, the driver's queue out, one lock for it
 
 QueueWrapper& wrapper_of(VkQueue queue) { return *reinterpret_cast<QueueWrapper*>(queue); }
@@ -368,7 +320,10 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateSwapchainKHR(VkDevice device, const VkSwapc
   return device_of(device).CreateSwapchainKHR(device, &real, allocator, swapchain);
 }
 
-#else  // STRATA_QFSHIM_DROP_RELEASE: the fault layer intercepts barriers only
+#endif
+
+// ---- device creation (both layers): the shim gives the driver only its queue (0, 0) for every
+// presented queue; the fault layer passes the create info through
 
 VKAPI_ATTR VkResult VKAPI_CALL CreateDevice(VkPhysicalDevice physical, const VkDeviceCreateInfo* create,
                                             const VkAllocationCallbacks* allocator, VkDevice* device) {
@@ -379,11 +334,32 @@ VKAPI_ATTR VkResult VKAPI_CALL CreateDevice(VkPhysicalDevice physical, const VkD
   PFN_vkGetDeviceProcAddr gdpa = link->u.pLayerInfo->pfnNextGetDeviceProcAddr;
   link->u.pLayerInfo = link->u.pLayerInfo->pNext;
   auto next_create = reinterpret_cast<PFN_vkCreateDevice>(gipa(instance_of(physical).instance, "vkCreateDevice"));
+
+#ifdef STRATA_QFSHIM_DROP_RELEASE
   VkResult result = next_create(physical, create, allocator, device);
+#else
+  auto* callback = find_layer_info<VkLayerDeviceCreateInfo>(
+      create->pNext, VK_STRUCTURE_TYPE_LOADER_DEVICE_CREATE_INFO, VK_LOADER_DATA_CALLBACK);
+  if (!callback) return VK_ERROR_INITIALIZATION_FAILED;
+  // One create info for the driver's family 0 with its first queue, whatever the caller asked for (the
+  // driver must not see a family twice, nor family 1 at all).
+  if (create->queueCreateInfoCount == 0) return VK_ERROR_INITIALIZATION_FAILED;
+  VkDeviceQueueCreateInfo queue = create->pQueueCreateInfos[0];
+  queue.queueFamilyIndex = 0;
+  queue.queueCount = 1;
+  VkDeviceCreateInfo real = *create;
+  real.queueCreateInfoCount = 1;
+  real.pQueueCreateInfos = &queue;
+  VkResult result = next_create(physical, &real, allocator, device);
+#endif
   if (result != VK_SUCCESS) return result;
+
   auto data = std::make_unique<DeviceData>();
   data->device = *device;
   data->next_gdpa = gdpa;
+#ifndef STRATA_QFSHIM_DROP_RELEASE
+  data->set_loader_data = callback->u.pfnSetDeviceLoaderData;
+#endif
   STRATA_QFSHIM_DEVICE_FUNCTIONS(STRATA_QFSHIM_LOAD)
   std::lock_guard lock(g_mutex);
   g_devices[dispatch_key(*device)] = std::move(data);
@@ -401,8 +377,6 @@ VKAPI_ATTR void VKAPI_CALL DestroyDevice(VkDevice device, const VkAllocationCall
   }
   data->DestroyDevice(device, allocator);
 }
-
-#endif
 
 // ---- instance and the entry points
 
