@@ -52,7 +52,7 @@ SceneRenderer::SceneRenderer(SceneRequest request, RendererLayout layout)
   nb::gil_scoped_release release;
   const auto start = std::chrono::steady_clock::now();
   vk::Instance& instance = shared_instance();
-  preflight_scene(scene_, names, &instance, multi_device_options(options));
+  declared_ = preflight_scene(scene_, names, &instance, multi_device_options(options));
   sequence_ = std::make_unique<VolumeSequence>(scene_);
   renderer_ = std::make_unique<Renderer>(instance, *sequence_, scene_.transfer_function, options);
   startup_ms_ = ms_since(start);
@@ -77,7 +77,7 @@ nb::dict SceneRenderer::render(const std::string& json, const SceneOverrides& ov
     if (!same_points(scene.transfer_function, renderer_->transfer_function()))
       renderer_->set_transfer_function(scene.transfer_function);
     View view = view_of(scene);
-    check_scene_numbers(scene, declared_volume(scene), setting_names(request));
+    check_scene_numbers(scene, declared_, setting_names(request));  // the volume cannot change
     if (scene.render.tolerance > 0.0) {
       choice = choose_for_tolerance(shared_instance(), *sequence_->load(view.step), scene.transfer_function, view,
                                     scene.render.tolerance);

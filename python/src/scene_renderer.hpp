@@ -35,6 +35,7 @@ class SceneRenderer {
   SceneRequest base_;
   RendererLayout layout_;
   Scene scene_;
+  DeclaredVolume declared_;  // its header, read once: every render checks the view against it
   std::unique_ptr<VolumeSequence> sequence_;
   std::unique_ptr<Renderer> renderer_;  // borrows sequence_: declared after it
   double startup_ms_ = 0.0;
