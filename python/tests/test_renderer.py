@@ -75,7 +75,7 @@ def test_the_gil_is_released_while_rendering():
     assert took["s"] > 0.2, "the frame should be long enough to tell"
     # Held for the whole frame, the GIL would let this thread count only until the worker entered the
     # engine (one switch interval, 5 ms): a share of 0.007 when measured so. Released, it counts
-    # throughout, at 0.1 to 0.2 of its idle rate (lavapipe's threads keep both cores busy).
+    # throughout, at 0.12 of its idle rate when measured (lavapipe's threads keep both cores busy).
     share = counted / (idle_rate * took["s"])
     assert share > 0.04, (counted, idle_rate, took["s"])
 
