@@ -66,6 +66,7 @@ gtest_discover_tests(strata_vulkan_tests DISCOVERY_TIMEOUT 120
 add_executable(strata_volume_file_tests
   vulkan_test_support.cpp
   test_volume_files.cpp
+  test_intensity.cpp
   test_hostile_inputs.cpp
   test_real_datasets.cpp
 )

@@ -46,7 +46,7 @@ TEST(BorrowedVolume, RefersToTheCallersMemoryWithoutCopying) {
 // The reference renderer, the partition and the macro cells read borrowed voxels as they read owned
 // ones: the same images and decisions, bit for bit.
 TEST(BorrowedVolume, EveryCpuReaderSeesTheSameVoxelsAsOwned) {
-  for (VoxelType type : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+  for (VoxelType type : all_voxel_types) {
     Scene scene = testing::marschner_lobb_scene(20, 24);
     scene.volume.type = type;
     const Volume owned = make_volume(scene);

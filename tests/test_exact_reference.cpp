@@ -345,7 +345,7 @@ TEST(ExactReference, AgreesWithTheConvergedPointReferenceOnMarschnerLobb) {
 
 // Every voxel type goes through the same value map as the point reference's.
 TEST(ExactReference, EveryVoxelTypeAgreesWithThePointReference) {
-  for (VoxelType type : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+  for (VoxelType type : all_voxel_types) {
     Scene scene = testing::marschner_lobb_scene(16, 16);
     scene.volume.type = type;
     scene.render.ert_transmittance = 0.0;

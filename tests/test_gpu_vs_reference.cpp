@@ -102,8 +102,8 @@ TEST_F(GpuVsReference, NarrowTransferFunctionFeatureOnItsOwnLattice) {
   EXPECT_LT(c.same_lattice.rmse, 5e-5);
 }
 
-TEST_F(GpuVsReference, SixteenBitAndFloatVolumesAreFilteredInFloat) {
-  for (VoxelType type : {VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+TEST_F(GpuVsReference, Int8SixteenBitAndFloatVolumesAreFilteredInFloat) {
+  for (VoxelType type : {VoxelType::int8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
     Scene scene = testing::marschner_lobb_scene(32, 48);
     scene.volume.type = type;
     Comparison c = compare_with_reference(scene);

@@ -73,6 +73,7 @@ TEST(MacroCells, MapValuesAsTheVolumeDoes) {
       auto put = [&](auto value) { std::memcpy(volume.data.data() + i * sizeof value, &value, sizeof value); };
       switch (c.type) {
         case VoxelType::uint8: put(std::uint8_t(c.raw)); break;
+        case VoxelType::int8: put(std::int8_t(c.raw)); break;
         case VoxelType::uint16: put(std::uint16_t(c.raw)); break;
         case VoxelType::int16: put(std::int16_t(c.raw)); break;
         case VoxelType::float32: put(float(c.raw)); break;

@@ -63,7 +63,7 @@ TEST(RegionReader, BoxesOfAFlippedBigEndianFileEqualTheWholeRead) {
   for (auto [lo, hi] : {std::pair{glm::ivec3(0), dims}, {glm::ivec3(2, 1, 3), glm::ivec3(9, 9, 7)},
                         {glm::ivec3(12, 0, 0), glm::ivec3(13, 1, 11)}}) {
     std::uint64_t bytes = 0;
-    const Volume box = read_volume_box(info, lo, hi, {0.0, 1.0}, bytes);
+    const Volume box = read_volume_box(info, lo, hi, std::nullopt, bytes);
     const glm::ivec3 size = hi - lo;
     EXPECT_EQ(bytes, std::uint64_t(size.x * size.y * size.z) * 2);
     EXPECT_EQ(box.dims, dims);

@@ -341,13 +341,43 @@ TEST(SceneErrors, GeneratorValues) {
                      "volume.radius: expected a number");
 }
 
+// A transfer function in the volume's own values (HU for CT): the points are normalized through
+// volume.range, which defaults to [first point, last point].
+TEST(Scene, TransferFunctionInVolumeValuesIsNormalizedThroughTheRange) {
+  const std::string volume = R"({"file": "v.raw", "dims": [1, 1, 1], "type": "int16")";
+  const std::string scene = R"({"volume": )" + volume + R"(}, "transfer_function": {"values": "volume", "points":
+      [[-1000, 0, 0, 0, 0], [0, 1, 0, 0, 1], [3000, 1, 1, 1, 10]]}})";
+  Scene s = parse(scene);
+  ASSERT_TRUE(s.volume.range);
+  EXPECT_EQ(*s.volume.range, glm::dvec2(-1000.0, 3000.0));
+  const std::vector<ControlPoint>& p = s.transfer_function.points();
+  EXPECT_EQ(p[0].value, 0.0);
+  EXPECT_EQ(p[1].value, 0.25);
+  EXPECT_EQ(p[2].value, 1.0);
+  // A given range holds the points.
+  Scene ranged = parse(R"({"volume": )" + volume + R"(, "range": [-2000, 2000]}, "transfer_function":
+      {"values": "volume", "points": [[-1000, 0, 0, 0, 0], [1000, 1, 1, 1, 1]]}})");
+  EXPECT_EQ(ranged.transfer_function.points()[0].value, 0.25);
+  EXPECT_EQ(ranged.transfer_function.points()[1].value, 0.75);
+  EXPECT_INPUT_ERROR(R"({"volume": )" + volume + R"(, "range": [0, 10]}, "transfer_function":
+      {"values": "volume", "points": [[-1, 0, 0, 0, 0], [5, 1, 1, 1, 1]]}})",
+                     "transfer_function.points[0]: value -1 is outside volume.range [0, 10]");
+  EXPECT_INPUT_ERROR(with(R"("transfer_function": {"values": "volume", "points": [[0, 0, 0, 0, 0], [1, 1, 1, 1, 1]]})"),
+                     "transfer_function.values: \"volume\" needs a volume file or array");
+  EXPECT_INPUT_ERROR(with(R"("transfer_function": {"values": "HU", "points": [[0, 0, 0, 0, 0]]})"),
+                     "transfer_function.values: unknown \"HU\", expected normalized or volume");
+  EXPECT_INPUT_ERROR(R"({"volume": )" + volume + R"(}, "transfer_function": {"values": "volume", "points": [[5, 0, 0, 0, 0]]}})",
+                     "transfer_function.points: with \"values\": \"volume\" and no volume.range, needs at least two points");
+}
+
 TEST(SceneErrors, FileVolume) {
   EXPECT_INPUT_ERROR(with_volume(R"({"file": "", "dims": [1, 1, 1]})"), "volume.file: must not be empty");
   EXPECT_INPUT_ERROR(with_volume(R"({"file": 7, "dims": [1, 1, 1]})"), "volume.file: expected a string");
-  EXPECT_INPUT_ERROR(with_volume(R"({"file": "v.raw", "dims": [1, 1, 1], "type": "uint16", "range": [0, 1]})"),
-                     "volume.range: only float32 data takes a range");
-  EXPECT_INPUT_ERROR(with_volume(R"({"file": "v.raw", "dims": [1, 1, 1], "range": [0, 1]})"),
-                     "volume.range: only float32 data takes a range");
+  // Integer data takes a range too: the window of stored (or rescaled) values that maps to [0, 1].
+  EXPECT_EQ(parse(with_volume(R"({"file": "v.raw", "dims": [1, 1, 1], "type": "int16", "range": [-1000, 3000]})")).volume.range,
+            glm::dvec2(-1000.0, 3000.0));
+  EXPECT_INPUT_ERROR(with_volume(R"({"file": "v.raw", "dims": [1, 1, 1], "type": "uint16", "range": [5, 5]})"),
+                     "volume.range: needs hi > lo");
   EXPECT_INPUT_ERROR(with_volume(R"({"file": "v.raw", "dims": [1, 1, 1], "type": "float32", "range": [2, 2]})"),
                      "volume.range: needs hi > lo");
   EXPECT_INPUT_ERROR(with_volume(R"({"file": "v.raw", "dims": [1, 1, 1], "type": "float32", "range": [0]})"),

@@ -33,6 +33,7 @@ Volume random_volume(VoxelType type, glm::ivec3 dims, std::mt19937& rng) {
     const double x = u(rng) < 0.33 ? 0.0 : u(rng);
     switch (type) {
       case VoxelType::uint8: put(v, i, std::uint8_t(x * 255)); break;
+      case VoxelType::int8: put(v, i, std::int8_t(x * 255 - 128)); break;
       case VoxelType::uint16: put(v, i, std::uint16_t(x * 65535)); break;
       case VoxelType::int16: put(v, i, std::int16_t(x * 65535 - 32768)); break;
       case VoxelType::float32: {
@@ -110,7 +111,7 @@ void expect_plain_ranges(const Volume& v, const std::array<std::vector<VoxelSpan
 
 TEST(ValueRanges, AreTheLeastAndGreatestNormalizedValueOfEveryBox) {
   std::mt19937 rng(7);
-  for (VoxelType type : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32})
+  for (VoxelType type : all_voxel_types)
     for (int trial = 0; trial < 20; ++trial) {
       const glm::ivec3 dims(1 + trial % 9, 1 + trial % 5, 1 + trial % 7);
       const Volume v = random_volume(type, dims, rng);

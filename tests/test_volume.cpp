@@ -190,7 +190,7 @@ TEST(RawVolume, RejectsBadRangeAndDims) {
   auto read = [&](glm::ivec3 dims, VoxelType type, std::optional<glm::dvec2> range) {
     return error_of([&] { read_raw_volume(file, dims, type, range, glm::dvec3(1.0)); });
   };
-  EXPECT_NE(read({4, 1, 1}, VoxelType::uint8, glm::dvec2(0.0, 1.0)).find("float32"), std::string::npos);
+  EXPECT_NE(read({4, 1, 2}, VoxelType::uint8, glm::dvec2(0.0, 1.0)).find("size 4 bytes"), std::string::npos);
   EXPECT_NE(read({65536, 65536, 65536}, VoxelType::uint8, std::nullopt).find("16 GiB"), std::string::npos);
 }
 
@@ -204,7 +204,8 @@ VolumeSource generator_source(Generator generator, glm::ivec3 dims, VoxelType ty
 
 double quantum(VoxelType type) {
   switch (type) {
-    case VoxelType::uint8: return 1.0 / 255.0;
+    case VoxelType::uint8:
+    case VoxelType::int8: return 1.0 / 255.0;
     case VoxelType::uint16:
     case VoxelType::int16: return 1.0 / 65535.0;
     case VoxelType::float32: return 1e-7;  // float rounding of a value in [0, 1]
@@ -223,7 +224,7 @@ TEST(Generators, MarschnerLobbAnalyticValues) {
 
 TEST(Generators, MarschnerLobbVoxelsMatchSignalForEachType) {
   const glm::ivec3 dims(20, 16, 12);
-  for (VoxelType type : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+  for (VoxelType type : all_voxel_types) {
     Volume v = generate_volume(generator_source(Generator::marschner_lobb, dims, type), glm::dvec3(0.1, 0.2, 0.3));
     ASSERT_EQ(v.data.size(), v.voxel_count() * voxel_size(type));
     EXPECT_EQ(v.spacing, glm::dvec3(0.1, 0.2, 0.3));
@@ -247,7 +248,7 @@ TEST(Generators, MarschnerLobbSpecificVoxel) {
 }
 
 TEST(Generators, ConstantQuantizesWithinHalfQuantum) {
-  for (VoxelType type : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+  for (VoxelType type : all_voxel_types) {
     for (double value : {0.0, 0.123456, 0.5, 0.7071, 1.0}) {
       VolumeSource source = generator_source(Generator::constant, {3, 4, 5}, type);
       source.value = value;

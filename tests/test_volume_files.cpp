@@ -550,8 +550,8 @@ TEST(SceneFile, KeysThatHeadersOwnAreErrors) {
   EXPECT_CONTAINS(parse_error(R"({"generator": "sphere", "dims": [2, 2, 2], "time_step": 1})"),
                   "volume.time_step: not a key of the sphere generator");
   write_file(dir / "i.nrrd", nrrd_header("type: uint8\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n") + "A");
-  EXPECT_CONTAINS(error_of([&] { make_volume(scene_for(dir.path(), R"({"file": "i.nrrd", "range": [0, 1]})")); }),
-                  "i.nrrd: volume.range: only float32 data takes a range, this file holds uint8");
+  // A range on integer data is its window: stored 65 ('A') of [0, 130] maps to 0.5.
+  EXPECT_EQ(make_volume(scene_for(dir.path(), R"({"file": "i.nrrd", "range": [0, 130]})")).normalized(0, 0, 0), 0.5);
   write_file(dir / "r.raw", "AB");
   write_file(dir / "r.raw.json", R"({"dims": [2, 1, 1], "type": "uint8"})");
   EXPECT_CONTAINS(error_of([&] { make_volume(scene_for(dir.path(), R"({"file": "r.raw", "dims": [2, 1, 1]})")); }),

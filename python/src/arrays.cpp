@@ -21,6 +21,7 @@ std::string dtype_name(nb::dlpack::dtype dtype) {
 
 VoxelType voxel_type_of(nb::dlpack::dtype dtype) {
   if (dtype == nb::dtype<std::uint8_t>()) return VoxelType::uint8;
+  if (dtype == nb::dtype<std::int8_t>()) return VoxelType::int8;
   if (dtype == nb::dtype<std::uint16_t>()) return VoxelType::uint16;
   if (dtype == nb::dtype<std::int16_t>()) return VoxelType::int16;
   if (dtype == nb::dtype<float>()) return VoxelType::float32;
@@ -32,6 +33,7 @@ VoxelType voxel_type_of(nb::dlpack::dtype dtype) {
 nb::dlpack::dtype dtype_of(VoxelType type) {
   switch (type) {
     case VoxelType::uint8: return nb::dtype<std::uint8_t>();
+    case VoxelType::int8: return nb::dtype<std::int8_t>();
     case VoxelType::uint16: return nb::dtype<std::uint16_t>();
     case VoxelType::int16: return nb::dtype<std::int16_t>();
     case VoxelType::float32: return nb::dtype<float>();

@@ -15,7 +15,7 @@ namespace nb = nanobind;
 using AnyArray = nb::ndarray<nb::ro, nb::device::cpu>;
 
 // The dtypes voxel_array takes, for messages (the Python side refuses what NumPy cannot even lend).
-inline constexpr const char* kVoxelDtypes = "uint8, uint16, int16, float32";
+inline constexpr const char* kVoxelDtypes = "uint8, int8, uint16, int16, float32";
 
 // The voxels of `array` ([z][y][x], C order, uint8, uint16, int16 or float32), borrowed. Throws
 // InputError "volume: ..." for another dtype, a shape that is not 3-D or is empty, or a layout that

@@ -120,9 +120,9 @@ nb::object srgb8(const AnyArray& image, const std::tuple<double, double, double,
 
 std::optional<VoxelType> voxel_type_named(const OptionalString& name) {
   if (!name) return std::nullopt;
-  for (VoxelType type : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32})
+  for (VoxelType type : all_voxel_types)
     if (to_string(type) == *name) return type;
-  throw InputError("dtype=: '" + *name + "' is not a voxel type (uint8, uint16, int16, float32)");
+  throw InputError("dtype=: '" + *name + "' is not a voxel type (uint8, int8, uint16, int16, float32)");
 }
 
 // A volume file read as `strata render` reads it (every reader of docs/formats.md): its voxels and

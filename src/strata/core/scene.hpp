@@ -32,7 +32,9 @@ struct VolumeSource {
   int steps = 1;                            // blobs: the time steps of one period
   glm::ivec3 dims{0};
   VoxelType type = VoxelType::uint8;        // of the file, or the generator's output (default uint8)
-  std::optional<glm::dvec2> range;          // float data: the values that map to 0 and 1
+  // The values that map to 0 and 1, in the file's rescaled units (HU for CT: io/volume_file.hpp,
+  // Rescale); for integer data a window, without which the type's full range maps.
+  std::optional<glm::dvec2> range;
   double value = 0.5;                       // constant
   double value_inside = 1.0;                // sphere
   double value_outside = 0.0;               // sphere

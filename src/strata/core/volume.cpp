@@ -39,7 +39,8 @@ std::string range_text(glm::dvec2 range) {
 
 std::size_t voxel_size(VoxelType type) {
   switch (type) {
-    case VoxelType::uint8: return 1;
+    case VoxelType::uint8:
+    case VoxelType::int8: return 1;
     case VoxelType::uint16: return 2;
     case VoxelType::int16: return 2;
     case VoxelType::float32: return 4;
@@ -50,6 +51,7 @@ std::size_t voxel_size(VoxelType type) {
 std::string to_string(VoxelType type) {
   switch (type) {
     case VoxelType::uint8: return "uint8";
+    case VoxelType::int8: return "int8";
     case VoxelType::uint16: return "uint16";
     case VoxelType::int16: return "int16";
     case VoxelType::float32: return "float32";
@@ -93,24 +95,41 @@ double Volume::normalized(std::size_t x, std::size_t y, std::size_t z) const {
   return normalized(index(x, y, z));
 }
 
-ValueMap value_map(VoxelType type, glm::dvec2 value_range) {
+glm::dvec2 integer_type_range(VoxelType type) {
   switch (type) {
-    case VoxelType::uint8: return {1.0 / 255.0, 0.0};
-    case VoxelType::uint16: return {1.0 / 65535.0, 0.0};
-    // The GPU samples int16 as R16_UNORM after flipping the sign bit, i.e. (x + 32768) / 65535.
-    case VoxelType::int16: return {1.0 / 65535.0, 32768.0 / 65535.0};
-    case VoxelType::float32: {
-      const double width = value_range.y - value_range.x;
-      return {1.0 / width, -value_range.x / width};
+    case VoxelType::uint8: return {0.0, 255.0};
+    case VoxelType::int8: return {-128.0, 127.0};
+    case VoxelType::uint16: return {0.0, 65535.0};
+    case VoxelType::int16: return {-32768.0, 32767.0};
+    case VoxelType::float32: break;
+  }
+  throw std::invalid_argument("integer_type_range: " + to_string(type) + " is not an integer type");
+}
+
+ValueMap value_map(VoxelType type, glm::dvec2 value_range, std::optional<glm::dvec2> integer_range) {
+  // Integer types without a window: the GPU samples uint8 and uint16 as UNORM, int8 and int16 as
+  // UNORM after flipping the sign bit, i.e. (x + 128) / 255 and (x + 32768) / 65535. Written as
+  // these quotients rather than through the general window, so the numbers stay the ones every
+  // earlier image was rendered with.
+  if (type != VoxelType::float32 && !integer_range) {
+    switch (type) {
+      case VoxelType::uint8: return {1.0 / 255.0, 0.0};
+      case VoxelType::int8: return {1.0 / 255.0, 128.0 / 255.0};
+      case VoxelType::uint16: return {1.0 / 65535.0, 0.0};
+      case VoxelType::int16: return {1.0 / 65535.0, 32768.0 / 65535.0};
+      case VoxelType::float32: break;
     }
   }
-  throw std::invalid_argument("value_map: unknown VoxelType");
+  const glm::dvec2 range = type == VoxelType::float32 ? value_range : *integer_range;
+  const double width = range.y - range.x;
+  return {1.0 / width, -range.x / width};
 }
 
 double Volume::normalized(std::size_t index) const {
   const ValueMap map = value_map();
   switch (type) {
     case VoxelType::uint8: return map(load<std::uint8_t>(voxels(), index));
+    case VoxelType::int8: return map(load<std::int8_t>(voxels(), index));
     case VoxelType::uint16: return map(load<std::uint16_t>(voxels(), index));
     case VoxelType::int16: return map(load<std::int16_t>(voxels(), index));
     case VoxelType::float32: return map(load<float>(voxels(), index));
@@ -119,18 +138,35 @@ double Volume::normalized(std::size_t index) const {
 }
 
 glm::dvec2 Volume::texture_value_scale_offset() const {
-  if (type != VoxelType::float32) return {1.0, 0.0};  // UNORM textures return the mapped value
-  const double width = value_range.y - value_range.x;
+  if (type != VoxelType::float32 && !integer_range) return {1.0, 0.0};  // UNORM textures return the mapped value
+  const glm::dvec2 range = type == VoxelType::float32 ? value_range : *integer_range;
+  const double width = range.y - range.x;
   const ValueMap value = value_map();
   glm::dvec2 map(value.scale, value.offset);
+  if (type != VoxelType::float32) {
+    // The texture returns u = (x - t.x) / (t.y - t.x) for the type's range t; x * scale + offset
+    // is then u * (t.y - t.x) * scale + (t.x * scale + offset).
+    const glm::dvec2 t = integer_type_range(type);
+    map = {(t.y - t.x) * value.scale, value(t.x)};
+  }
   if (!(width > 0.0) || !normal_float(map.x) || !normal_float(map.y)) {
     char numbers[96];
     std::snprintf(numbers, sizeof numbers, "%g, offset %g", map.x, map.y + 0.0);  // + 0: no "-0"
     throw InputError((file.empty() ? std::string() : file + ": ") + "value range " +
-                     range_text(value_range) + " cannot be mapped to [0, 1] in float (scale " + numbers +
+                     range_text(range) + " cannot be mapped to [0, 1] in float (scale " + numbers +
                      "): give a range whose width and offset a float can hold");
   }
   return map;
+}
+
+Volume shape_of(const Volume& volume) {
+  Volume shape;
+  shape.dims = volume.dims;
+  shape.spacing = volume.spacing;
+  shape.type = volume.type;
+  shape.value_range = volume.value_range;
+  shape.integer_range = volume.integer_range;
+  return shape;
 }
 
 void check_volume_shape(const Volume& volume, const std::string& where) {
@@ -139,19 +175,18 @@ void check_volume_shape(const Volume& volume, const std::string& where) {
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(volume.spacing[a]) || !(volume.spacing[a] > 0.0))
       throw InputError(where + ": spacing " + vector_text(volume.spacing) + ": each must be a finite number > 0");
-  const glm::dvec2 range = volume.value_range;
-  if (volume.type != VoxelType::float32) {
-    if (range != glm::dvec2(0.0, 1.0))
-      throw InputError(where + ": value range " + range_text(range) + " given for " + to_string(volume.type) +
-                       " voxels, which map their type's full range to [0, 1]; only float32 takes a range");
-    return;
-  }
+  if (volume.type != VoxelType::float32 && volume.value_range != glm::dvec2(0.0, 1.0))
+    throw InputError(where + ": value range " + range_text(volume.value_range) + " given for " +
+                     to_string(volume.type) +
+                     " voxels: only float32 takes a range (integer types take a window, integer_range)");
+  if (volume.type == VoxelType::float32 && volume.integer_range)
+    throw InputError(where + ": a window (integer_range) given for float32 voxels, which take a value range");
+  if (volume.type != VoxelType::float32 && !volume.integer_range) return;
+  const glm::dvec2 range = volume.integer_range.value_or(volume.value_range);
   // texture_value_scale_offset lets an infinite bound through whose scale rounds to 0.
   if (!std::isfinite(range.x) || !std::isfinite(range.y) || !(range.y > range.x))
     throw InputError(where + ": value range " + range_text(range) + " needs finite lo < hi");
-  Volume named;  // the shape alone, so that the message names `where`
-  named.type = volume.type;
-  named.value_range = range;
+  Volume named = shape_of(volume);  // the shape alone, so that the message names `where`
   named.file = where;
   named.texture_value_scale_offset();
 }

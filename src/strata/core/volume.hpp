@@ -2,11 +2,13 @@
 // A scalar volume on a regular grid, in host memory: what a reader or generator produces and what the
 // GPU and the reference renderer sample. A volume owns its voxels, or borrows the application's
 // (borrow_volume).
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,7 +21,10 @@ namespace strata {
 
 struct VolumeFileInfo;  // io/volume_file.hpp
 
-enum class VoxelType { uint8, uint16, int16, float32 };
+// int8 is last so that the numbers of the older four stay what files and tables recorded.
+enum class VoxelType { uint8, uint16, int16, float32, int8 };
+inline constexpr std::array<VoxelType, 5> all_voxel_types = {VoxelType::uint8, VoxelType::int8, VoxelType::uint16,
+                                                              VoxelType::int16, VoxelType::float32};
 
 std::size_t voxel_size(VoxelType type);
 std::string to_string(VoxelType type);
@@ -44,14 +49,20 @@ InputError unrenderable_voxel(const std::string& where, glm::ivec3 position, dou
 
 // The one value map, from a voxel's raw value to the normalized v the transfer function takes:
 // v = raw * scale + offset. Integer types map their full range to [0, 1] as the GPU's UNORM textures
-// do (int16 through its sign-flipped R16_UNORM: (raw + 32768) / 65535); float32 maps value_range to
+// do (int8 and int16 through their sign-flipped R8 and R16_UNORM: (raw + 32768) / 65535), unless the
+// scene gives a window: `integer_range`, the stored values that map to 0 and 1 (a scene's range in
+// the file's units, taken back through its rescale: io/intensity.hpp). float32 maps value_range to
 // [0, 1]. The reference, the macro cells, the emptiness tests and the partition's costs all map with
 // it, so they agree with each other to the bit (and with the GPU's float mapping to its rounding).
 struct ValueMap {
   double scale = 1.0, offset = 0.0;
   double operator()(double raw) const { return raw * scale + offset; }
 };
-ValueMap value_map(VoxelType type, glm::dvec2 value_range = {0.0, 1.0});
+ValueMap value_map(VoxelType type, glm::dvec2 value_range = {0.0, 1.0},
+                   std::optional<glm::dvec2> integer_range = std::nullopt);
+// The stored values of an integer type that its UNORM texture returns as 0 and 1: [0, 255] for
+// uint8, [-128, 127] for int8 (sign-flipped), and so on. Throws std::invalid_argument for float32.
+glm::dvec2 integer_type_range(VoxelType type);
 
 // Voxel values sit at cell centres; the volume's box is dims * spacing world units centred at the
 // origin. Integer data maps the type's full range to [0, 1] (as UNORM sampling does); float data maps
@@ -61,6 +72,8 @@ struct Volume {
   glm::dvec3 spacing{1.0};
   VoxelType type = VoxelType::uint8;
   glm::dvec2 value_range{0.0, 1.0};  // float32 only
+  // Integer types only: the stored values that map to v = 0 and 1 (value_map); none: the type's range.
+  std::optional<glm::dvec2> integer_range;
   // The voxels the volume owns (what readers and generators fill): x fastest, then y, then z; native
   // byte order; the held box only. Empty when the volume borrows: read voxels() instead.
   std::vector<std::byte> data;
@@ -95,7 +108,7 @@ struct Volume {
     return (x - std::size_t(data_lo.x)) +
            std::size_t(held.x) * ((y - std::size_t(data_lo.y)) + std::size_t(held.y) * (z - std::size_t(data_lo.z)));
   }
-  ValueMap value_map() const { return strata::value_map(type, value_range); }
+  ValueMap value_map() const { return strata::value_map(type, value_range, integer_range); }
   // The normalized value v of voxel (x, y, z), as the transfer function sees it.
   double normalized(std::size_t x, std::size_t y, std::size_t z) const;
   double normalized(std::size_t index) const;  // by position in voxels()
@@ -104,6 +117,10 @@ struct Volume {
   // scale or offset is beyond what a float holds: the GPU maps in float.
   glm::dvec2 texture_value_scale_offset() const;
 };
+
+// The volume's shape and value mapping without its voxels: what a renderer keeps of a time step it
+// has uploaded, or a preflight of one it has not read.
+Volume shape_of(const Volume& volume);
 
 // A volume of the application's voxels, borrowed, not copied: dims.x * dims.y * dims.z voxels of
 // `type` at `voxels`, laid out as Volume::data is, aligned to voxel_size(type). Float32 data maps

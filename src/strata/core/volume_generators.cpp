@@ -23,6 +23,7 @@ void store(std::byte* dst, VoxelType type, double v) {
   v = std::clamp(v, 0.0, 1.0);
   switch (type) {
     case VoxelType::uint8: store_as(dst, std::uint8_t(std::lround(v * 255.0))); return;
+    case VoxelType::int8: store_as(dst, std::int8_t(std::lround(v * 255.0) - 128)); return;
     case VoxelType::uint16: store_as(dst, std::uint16_t(std::lround(v * 65535.0))); return;
     case VoxelType::int16: store_as(dst, std::int16_t(std::lround(v * 65535.0) - 32768)); return;
     case VoxelType::float32: store_as(dst, float(v)); return;

@@ -24,14 +24,16 @@ void scan_slab(const VolumeFileInfo& info, const std::vector<std::byte>& bytes, 
   const glm::ivec3 d = info.dims;
   const std::optional<double>& fill = info.fill_value;
   // The decoder's fill rule (voxel_decode.hpp): integer fill voxels count as the type's lowest value.
+  // 32-bit integers are read as float32 (voxel_decode.hpp), so they take the float rules.
+  constexpr bool stays_integer = std::is_integral_v<T> && sizeof(T) < 4;
   std::optional<T> integer_fill_value;
-  if constexpr (std::is_integral_v<T>) integer_fill_value = integer_fill<T>(fill);
+  if constexpr (stays_integer) integer_fill_value = integer_fill<T>(fill);
   const std::size_t count = bytes.size() / sizeof(T);
   for (std::size_t n = 0; n < count; ++n) {
     const int x = int(n % std::size_t(d.x)), y = int(n / std::size_t(d.x) % std::size_t(d.y));
     const int z = z0 + int(n / (std::size_t(d.x) * std::size_t(d.y)));
     const T value = load_voxel<T>(bytes.data(), n);
-    if constexpr (std::is_integral_v<T>) {
+    if constexpr (stays_integer) {
       const bool is_fill = integer_fill_value && value == *integer_fill_value;
       const double v = is_fill ? double(std::numeric_limits<T>::lowest()) : double(value);
       cells.at(x, y, z, [&](std::size_t c) { cells.widen(c, v, v); });
@@ -41,6 +43,8 @@ void scan_slab(const VolumeFileInfo& info, const std::vector<std::byte>& bytes, 
         continue;
       }
       if (!renderable_voxel(double(value))) throw unrenderable_voxel(info.file.string(), {x, y, z}, double(value));
+      if (std::is_integral_v<T> && std::abs(double(value)) > float32_exact_integers)
+        throw inexact_integer_voxel(info.file.string(), {x, y, z}, double(value));
       // The GPU samples the float32 the volume holds, so the range is over those.
       const double v = double(float(value));
       cells.at(x, y, z, [&](std::size_t c) { cells.widen(c, v, v); });
@@ -60,6 +64,9 @@ CoarseRows scan_coarse_rows(const VolumeFileInfo& info, int cell_size, int first
   const std::vector<std::byte> bytes = read_box_bytes(info, {0, 0, z0}, {d.x, d.y, z1}, bytes_read);
   switch (info.stored_type) {
     case StoredType::uint8: scan_slab<std::uint8_t>(info, bytes, z0, cells); break;
+    case StoredType::int8: scan_slab<std::int8_t>(info, bytes, z0, cells); break;
+    case StoredType::int32: scan_slab<std::int32_t>(info, bytes, z0, cells); break;
+    case StoredType::uint32: scan_slab<std::uint32_t>(info, bytes, z0, cells); break;
     case StoredType::uint16: scan_slab<std::uint16_t>(info, bytes, z0, cells); break;
     case StoredType::int16: scan_slab<std::int16_t>(info, bytes, z0, cells); break;
     case StoredType::float32: scan_slab<float>(info, bytes, z0, cells); break;
@@ -96,8 +103,10 @@ FileCoarseGrid assemble_coarse_grid(const VolumeFileInfo& info, std::optional<gl
   if (std::count(seen.begin(), seen.end(), 0) > 0) throw std::invalid_argument("assemble_coarse_grid: rows missing");
   grid.lo.resize(count);
   grid.hi.resize(count);
+  range = stored_range(info, range);  // the scene's range is in the file's rescaled units
   if (info.type != VoxelType::float32) {
-    const ValueMap map = value_map(info.type);  // as Volume::normalized maps the voxels once read
+    out.value_range = range;
+    const ValueMap map = value_map(info.type, {0.0, 1.0}, range);  // as Volume::normalized maps the voxels once read
     for (std::size_t c = 0; c < count; ++c) {
       grid.lo[c] = map(lo[c]);
       grid.hi[c] = map(hi[c]);
@@ -108,9 +117,10 @@ FileCoarseGrid assemble_coarse_grid(const VolumeFileInfo& info, std::optional<gl
   double data_lo = inf, data_hi = -inf;
   for (std::size_t c = 0; c < count; ++c)
     if (lo[c] <= hi[c]) data_lo = std::min(data_lo, lo[c]), data_hi = std::max(data_hi, hi[c]);
-  out.value_range = float_value_range(info, data_lo, data_hi, range);
-  const double base = out.value_range.x, width = out.value_range.y - out.value_range.x;
-  const ValueMap map = value_map(VoxelType::float32, out.value_range);
+  const glm::dvec2 value_range = float_value_range(info, data_lo, data_hi, range);
+  out.value_range = value_range;
+  const double base = value_range.x, width = value_range.y - value_range.x;
+  const ValueMap map = value_map(VoxelType::float32, value_range);
   const double fill_v = map(double(float(base - width)));  // decode_voxels' empty value
   for (std::size_t c = 0; c < count; ++c) {
     grid.lo[c] = lo[c] <= hi[c] ? map(lo[c]) : inf;

@@ -23,7 +23,9 @@ CoarseRows scan_coarse_rows(const VolumeFileInfo& info, int cell_size, int first
 // value range that maps to [0, 1] (`range`, else the header's, else the data's own min and max).
 struct FileCoarseGrid {
   CoarseCostGrid grid;
-  glm::dvec2 value_range{0.0, 1.0};
+  // What read_volume_box maps, in stored units: float data's range over the whole file, or an integer
+  // type's window (none: its full range).
+  std::optional<glm::dvec2> value_range;
 };
 // `shares` must cover every row once, in any order. Throws std::invalid_argument otherwise.
 FileCoarseGrid assemble_coarse_grid(const VolumeFileInfo& info, std::optional<glm::dvec2> range, int cell_size,

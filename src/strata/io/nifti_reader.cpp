@@ -140,10 +140,9 @@ std::vector<std::int64_t> sizes(const std::string& name, const nifti_image& imag
 void set_values(VolumeFileInfo& info, const std::string& name, const nifti_image& image) {
   if (std::isfinite(image.cal_min) && std::isfinite(image.cal_max) && image.cal_max > image.cal_min)
     info.value_range = glm::dvec2(image.cal_min, image.cal_max);
-  bool scaled = image.scl_slope != 0.0 && (image.scl_slope != 1.0 || image.scl_inter != 0.0);
-  if (scaled)
-    info.warnings.push_back(name + ": scl_slope " + number_text(image.scl_slope) + " and scl_inter " +
-                            number_text(image.scl_inter) + " are not applied: the transfer function sees stored values");
+  // A slope of 0 means no scaling (the standard's rule); the library turns a non-finite one into 0.
+  if (image.scl_slope == 0.0) return;
+  set_rescale(info, name, {double(image.scl_slope), double(image.scl_inter)}, "scl_slope", "scl_inter");
 }
 
 void set_location(VolumeFileInfo& info, const std::string& name, const nifti_image& image) {

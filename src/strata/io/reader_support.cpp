@@ -126,7 +126,16 @@ void set_spacing(VolumeFileInfo& info, const std::string& name, glm::dvec3 spaci
 
 void unsupported_type(const std::string& name, const std::string& what) {
   throw InputError(name + ": voxel type " + what +
-                   " is not supported; Strata reads uint8, uint16, int16, float32 and float64 (as float32)");
+                   " is not supported; Strata reads uint8, int8, uint16, int16, float32, and int32, uint32 and float64 "
+                   "(as float32)");
+}
+
+void set_rescale(VolumeFileInfo& info, const std::string& name, Rescale rescale, const std::string& slope_field,
+                 const std::string& intercept_field) {
+  if (!std::isfinite(rescale.slope) || !(rescale.slope > 0.0) || !std::isfinite(rescale.intercept))
+    throw InputError(name + ": " + slope_field + " " + number_text(rescale.slope) + " and " + intercept_field + " " +
+                     number_text(rescale.intercept) + ": Strata needs a finite slope > 0 and a finite intercept");
+  info.rescale = rescale;
 }
 
 void set_stored_type(VolumeFileInfo& info, const std::string& name, StoredType type) {

@@ -43,6 +43,10 @@ void set_dims(VolumeFileInfo& info, const std::string& name, const std::vector<s
 void set_spacing(VolumeFileInfo& info, const std::string& name, glm::dvec3 spacing);
 // info.stored_type and the in-memory type it reads as; an unsupported type is an InputError.
 void set_stored_type(VolumeFileInfo& info, const std::string& name, StoredType type);
+// The header's rescale (Rescale), its fields named as the header names them ("scl_slope"): refused
+// unless both are finite and the slope is > 0 (a falling slope would turn a scene's range around).
+void set_rescale(VolumeFileInfo& info, const std::string& name, Rescale rescale, const std::string& slope_field,
+                 const std::string& intercept_field);
 // `what` names the header's own type word in the message: "type int32 is not supported ...".
 [[noreturn]] void unsupported_type(const std::string& name, const std::string& what);
 

@@ -59,7 +59,7 @@ std::vector<std::byte> read_box_bytes(const VolumeFileInfo& info, glm::ivec3 lo,
   return bytes;
 }
 
-Volume read_volume_box(const VolumeFileInfo& info, glm::ivec3 lo, glm::ivec3 hi, glm::dvec2 value_range,
+Volume read_volume_box(const VolumeFileInfo& info, glm::ivec3 lo, glm::ivec3 hi, std::optional<glm::dvec2> value_range,
                        std::uint64_t& bytes_read) {
   VolumeFileInfo box = info;  // the box as decode_voxels sees it: already in native order and unflipped
   box.dims = hi - lo;

@@ -23,10 +23,11 @@ bool readable_by_offset(const VolumeFileInfo& info);
 std::vector<std::byte> read_box_bytes(const VolumeFileInfo& info, glm::ivec3 lo, glm::ivec3 hi,
                                       std::uint64_t& bytes_read);
 
-// A Volume of info's dims that holds box [lo, hi) only (Volume::data_lo, data_dims). Float data maps
-// value_range to [0, 1], which must be the whole file's (coarse_cost_grid.hpp finds it): a box's own
-// min and max would map each rank's voxels differently.
-Volume read_volume_box(const VolumeFileInfo& info, glm::ivec3 lo, glm::ivec3 hi, glm::dvec2 value_range,
+// A Volume of info's dims that holds box [lo, hi) only (Volume::data_lo, data_dims). `value_range` is
+// in stored units, as decode_voxels takes it. Float data maps it to [0, 1], and it must be the whole
+// file's (coarse_cost_grid.hpp finds it): a box's own min and max would map each rank's voxels
+// differently.
+Volume read_volume_box(const VolumeFileInfo& info, glm::ivec3 lo, glm::ivec3 hi, std::optional<glm::dvec2> value_range,
                        std::uint64_t& bytes_read);
 
 }  // namespace strata

@@ -108,10 +108,10 @@ class Reader {
 
 VoxelType parse_voxel_type(const Reader& r, const json& j, const std::string& path) {
   std::string name = r.string(j, path);
-  for (VoxelType t : {VoxelType::uint8, VoxelType::uint16, VoxelType::int16, VoxelType::float32}) {
+  for (VoxelType t : all_voxel_types) {
     if (to_string(t) == name) return t;
   }
-  r.fail(path, "unknown voxel type \"" + name + "\", expected uint8, uint16, int16 or float32");
+  r.fail(path, "unknown voxel type \"" + name + "\", expected uint8, int8, uint16, int16 or float32");
 }
 
 Generator parse_generator(const Reader& r, const json& j, const std::string& path) {
@@ -172,10 +172,8 @@ void parse_generator_values(const Reader& r, const json& j, VolumeSource& source
   }
 }
 
-// A file with a header has its type checked against the range when it is read.
-glm::dvec2 parse_range(const Reader& r, const json& j, std::optional<VoxelType> type) {
-  if (type && *type != VoxelType::float32)
-    r.fail("volume.range", "only float32 data takes a range, this volume is " + to_string(*type));
+// Any voxel type takes a range, in the file's rescaled units (volume_file.hpp: Rescale).
+glm::dvec2 parse_range(const Reader& r, const json& j) {
   r.array(j, "volume.range", 2, "[lo, hi], two numbers");
   glm::dvec2 range(r.number(j[0], "volume.range[0]"), r.number(j[1], "volume.range[1]"));
   if (!(range.y > range.x)) r.fail("volume.range", "needs hi > lo, got " + j.dump());
@@ -254,7 +252,7 @@ VolumeSource parse_volume(const Reader& r, const json& j, const std::filesystem:
   if (has_generator && !j.contains("dims")) r.fail("volume.dims", "missing (required)");
   if (described) source.dims = parse_dims(r, j["dims"], "volume.dims", source.type);
   if (j.contains("range"))
-    source.range = parse_range(r, j["range"], described ? std::optional(source.type) : std::nullopt);
+    source.range = parse_range(r, j["range"]);
   parse_file_values(r, j, source);
   parse_generator_values(r, j, source);
   parse_time_steps(r, j, source);
@@ -271,14 +269,48 @@ ControlPoint parse_point(const Reader& r, const json& j, const std::string& path
   return p;
 }
 
-TransferFunction parse_transfer_function(const Reader& r, const json& j, const TransferFunction& fallback) {
-  r.allow_keys(j, "transfer_function", {"points"});
-  if (!j.contains("points")) return fallback;
+// `"values": "volume"`: the points' values are the volume's own (rescaled: HU for CT), not normalized.
+// They become normalized through volume.range, which defaults to [first point, last point]; the
+// volume then maps that range as any range. So the rule stays in one place, the value map.
+void points_from_volume_values(const Reader& r, const std::string& path, std::vector<ControlPoint>& points,
+                               VolumeSource& volume) {
+  if (volume.generator)
+    r.fail("transfer_function.values", "\"volume\" needs a volume file or array: a generator's values are normalized");
+  if (!volume.range) {
+    if (points.size() < 2 || !(points.back().value > points.front().value))
+      r.fail(path, "with \"values\": \"volume\" and no volume.range, needs at least two points, increasing");
+    volume.range = glm::dvec2(points.front().value, points.back().value);
+  }
+  const glm::dvec2 range = *volume.range;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double& v = points[i].value;
+    if (v < range.x || v > range.y)
+      r.fail(index(path, i), "value " + number_text(v) + " is outside volume.range " + vector_text(range));
+    // The ends exactly: a point at the range's end must be v = 0 or 1 after rounding too.
+    v = v == range.y ? 1.0 : (v - range.x) / (range.y - range.x);
+  }
+}
+
+TransferFunction parse_transfer_function(const Reader& r, const json& j, const TransferFunction& fallback,
+                                         VolumeSource& volume) {
+  r.allow_keys(j, "transfer_function", {"points", "values"});
+  bool volume_values = false;
+  if (j.contains("values")) {
+    const std::string values = r.string(j["values"], "transfer_function.values");
+    if (values != "normalized" && values != "volume")
+      r.fail("transfer_function.values", "unknown \"" + values + "\", expected normalized or volume");
+    volume_values = values == "volume";
+  }
+  if (!j.contains("points")) {
+    if (volume_values) r.fail("transfer_function.points", "missing: \"values\" says what the points' values are");
+    return fallback;
+  }
   const std::string path = "transfer_function.points";
   const json& rows = r.array(j["points"], path, 0, "an array of [v, r, g, b, sigma] rows");
   if (rows.empty()) r.fail(path, "needs at least one point");
   std::vector<ControlPoint> points;
   for (std::size_t i = 0; i < rows.size(); ++i) points.push_back(parse_point(r, rows[i], index(path, i)));
+  if (volume_values) points_from_volume_values(r, path, points, volume);
   try {
     return TransferFunction(std::move(points));
   } catch (const TransferFunctionError& e) {
@@ -428,7 +460,8 @@ void parse_scene_settings(const Reader& r, const json& json, Scene& scene) {
   if (json.contains("spacing")) scene.spacing = parse_spacing(r, json["spacing"]);
   scene.spacing_from_scene = json.contains("spacing");
   if (json.contains("transfer_function"))
-    scene.transfer_function = parse_transfer_function(r, json["transfer_function"], scene.transfer_function);
+    scene.transfer_function =
+        parse_transfer_function(r, json["transfer_function"], scene.transfer_function, scene.volume);
   if (json.contains("camera")) scene.camera = parse_camera(r, json["camera"]);
   if (json.contains("image")) parse_image(r, json["image"], scene);
   if (json.contains("render")) scene.render = parse_render(r, json["render"]);
@@ -471,7 +504,7 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
     for (const auto& item : volume.items())
       if (item.key() != "range")
         r.fail(join("volume", item.key()), "not a key of an array's volume, which may hold \"range\" alone");
-    if (volume.contains("range")) scene.volume.range = parse_range(r, volume["range"], array.type);
+    if (volume.contains("range")) scene.volume.range = parse_range(r, volume["range"]);
   }
   parse_scene_settings(r, json, scene);
   const std::string where = "volume";
@@ -483,7 +516,10 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   given->dims = array.dims;
   given->spacing = scene.spacing;
   given->type = array.type;
-  given->value_range = scene.volume.range.value_or(glm::dvec2(0.0, 1.0));  // a raw file's rule
+  if (array.type == VoxelType::float32)
+    given->value_range = scene.volume.range.value_or(glm::dvec2(0.0, 1.0));  // a raw file's rule
+  else
+    given->integer_range = scene.volume.range;
   check_volume_shape(*given, where);
   given->borrowed = {static_cast<const std::byte*>(array.voxels), std::size_t(volume_bytes(array.dims, array.type))};
   check_voxel_values(*given, where);

@@ -188,8 +188,13 @@ std::size_t stored_size(StoredType type) {
 std::optional<VoxelType> voxel_type_for(StoredType type) {
   switch (type) {
     case StoredType::uint8: return VoxelType::uint8;
+    case StoredType::int8: return VoxelType::int8;
     case StoredType::uint16: return VoxelType::uint16;
     case StoredType::int16: return VoxelType::int16;
+    // 32-bit integers have no filterable texture format that holds them exactly but float32, which
+    // holds every integer up to 2^24 (decode_voxels refuses a voxel beyond): the same 4 bytes.
+    case StoredType::uint32:
+    case StoredType::int32:
     case StoredType::float32:
     case StoredType::float64: return VoxelType::float32;
     default: return std::nullopt;
@@ -210,11 +215,20 @@ std::optional<FileFormat> format_from_name(const std::filesystem::path& file) {
 }
 
 VolumeFileInfo raw_file_info(const std::filesystem::path& file, glm::ivec3 dims, VoxelType type) {
-  static const StoredType stored[] = {StoredType::uint8, StoredType::uint16, StoredType::int16, StoredType::float32};
+  auto stored = [](VoxelType t) {
+    switch (t) {
+      case VoxelType::uint8: return StoredType::uint8;
+      case VoxelType::int8: return StoredType::int8;
+      case VoxelType::uint16: return StoredType::uint16;
+      case VoxelType::int16: return StoredType::int16;
+      case VoxelType::float32: break;
+    }
+    return StoredType::float32;
+  };
   VolumeFileInfo info;
   info.format = FileFormat::raw;
   info.file = file;
-  set_stored_type(info, file.string(), stored[int(type)]);
+  set_stored_type(info, file.string(), stored(type));
   set_dims(info, file.string(), {dims.x, dims.y, dims.z});
   info.data.file = file;
   info.data.stream_bytes = info.step_bytes();
@@ -233,9 +247,9 @@ Volume read_volume_file(const VolumeFileInfo& info, std::optional<glm::dvec2> ra
   if (info.data.encoding == Encoding::netcdf) {
     VolumeFileInfo native = info;  // the NetCDF library hands out native byte order
     native.data.byte_order = std::endian::native == std::endian::big ? ByteOrder::big : ByteOrder::little;
-    volume = decode_voxels(native, read_netcdf_step(info), range);
+    volume = decode_voxels(native, read_netcdf_step(info), stored_range(info, range));
   } else {
-    volume = decode_voxels(info, read_step_bytes(info), range);
+    volume = decode_voxels(info, read_step_bytes(info), stored_range(info, range));
   }
   volume.warnings = info.warnings;
   volume.file_info = std::make_shared<const VolumeFileInfo>(info);
@@ -246,11 +260,22 @@ Volume read_volume_file(const VolumeFileInfo& info, std::optional<glm::dvec2> ra
 VolumeFileInfo volume_file_info(const VolumeSource& source) {
   VolumeFileRequest request{source.variable, source.time_step, std::nullopt, std::nullopt};
   if (source.dims.x > 0) request.dims = source.dims, request.type = source.type;
-  VolumeFileInfo info = read_volume_file_info(source.file, request);
-  if (source.range && info.type != VoxelType::float32)
-    throw InputError(info.file.string() + ": volume.range: only float32 data takes a range, this file holds " +
-                     to_string(info.stored_type));
-  return info;
+  return read_volume_file_info(source.file, request);
+}
+
+glm::dvec2 stored_range(const VolumeFileInfo& info, glm::dvec2 rescaled) {
+  if (info.rescale.identity()) return rescaled;  // exactly the scene's numbers
+  return (rescaled - info.rescale.intercept) / info.rescale.slope;  // slope > 0 keeps lo < hi
+}
+
+std::optional<glm::dvec2> stored_range(const VolumeFileInfo& info, std::optional<glm::dvec2> rescaled) {
+  if (!rescaled) return std::nullopt;
+  return stored_range(info, *rescaled);
+}
+
+glm::dvec2 rescaled_range(const VolumeFileInfo& info, glm::dvec2 stored) {
+  if (info.rescale.identity()) return stored;
+  return stored * info.rescale.slope + info.rescale.intercept;
 }
 
 void apply_scene_spacing(Volume& volume, const VolumeFileInfo& info, glm::dvec3 scene_spacing, bool spacing_from_scene) {

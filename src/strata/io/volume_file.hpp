@@ -26,8 +26,9 @@ enum class ByteOrder { little, big };
 // counts decompressed bytes). netcdf: the NetCDF library reads the variable (netCDF-4 files are chunked
 // and compressed through HDF5; a brick reader uses nc_get_vara with the same start and count).
 enum class Encoding { raw, gzip, zlib, netcdf };
-// On-disk voxel types. Volumes hold VoxelType: float64 is read as float32, the others below are
-// rejected with a clear error because the renderer has no texture format for them yet.
+// On-disk voxel types. Volumes hold VoxelType: float64 is read as float32, and so are int32 and
+// uint32 (exactly: a voxel beyond +-2^24, which float32 cannot hold, is refused, naming it); the
+// 64-bit integers are rejected with a clear error.
 enum class StoredType { uint8, int8, uint16, int16, uint32, int32, uint64, int64, float32, float64 };
 
 std::string to_string(FileFormat format);
@@ -51,6 +52,14 @@ struct DataLocation {
   std::uint64_t file_offset() const { return stream_start + offset; }
 };
 
+// Stored values times slope plus intercept are the file's own values, in its units: NIfTI's scl_slope
+// and scl_inter, DICOM's rescale slope and intercept (Hounsfield units for CT). A scene's `range` is
+// in these units; Strata keeps the stored values and folds the rescale into the value map.
+struct Rescale {
+  double slope = 1.0, intercept = 0.0;
+  bool identity() const { return slope == 1.0 && intercept == 0.0; }
+};
+
 struct VolumeFileInfo {
   FileFormat format = FileFormat::raw;
   std::filesystem::path file;        // the file the scene named (for a series, the chosen step's file)
@@ -59,7 +68,9 @@ struct VolumeFileInfo {
   VoxelType type = VoxelType::uint8;  // in memory
   glm::dvec3 spacing{1.0};
   bool has_spacing = false;           // the header gives spacing (a raw file without a sidecar does not)
-  std::optional<glm::dvec2> value_range;  // declared by the header (e.g. NIfTI cal_min/cal_max)
+  std::optional<glm::dvec2> value_range;  // declared by the header (e.g. NIfTI cal_min/cal_max), rescaled units
+  Rescale rescale;                        // slope > 0, both finite (the readers check)
+  std::string units;                      // of the rescaled values, where the file says: "HU" for CT
   std::optional<double> fill_value;       // voxels holding it are empty (docs/formats.md)
   int time_steps = 1;
   int time_step = 0;                  // the step `data` points to
@@ -96,9 +107,16 @@ std::optional<FileFormat> format_from_name(const std::filesystem::path& file);
 VolumeFileInfo read_volume_file_info(const std::filesystem::path& file, const VolumeFileRequest& request);
 
 // Reads the voxels `info` points to into a Volume with info's dims, type and spacing. Float data maps
-// `range` (or the header's, or the data's own min and max) to [0, 1]; fill voxels are made empty;
-// other NaN or Inf voxels are an error.
+// `range` (or the header's, or the data's own min and max) to [0, 1]; integer data maps `range`, if
+// given, and else its type's full range. `range` is in the file's rescaled units (Rescale); fill
+// voxels are made empty; other NaN or Inf voxels are an error.
 Volume read_volume_file(const VolumeFileInfo& info, std::optional<glm::dvec2> range);
+
+// A range of the file's rescaled values as the stored values that hold them, and back: what a
+// scene's range (in HU, say) is on the voxels Strata keeps.
+glm::dvec2 stored_range(const VolumeFileInfo& info, glm::dvec2 rescaled);
+std::optional<glm::dvec2> stored_range(const VolumeFileInfo& info, std::optional<glm::dvec2> rescaled);
+glm::dvec2 rescaled_range(const VolumeFileInfo& info, glm::dvec2 stored);
 
 // A scene's file volume: header, voxels, and the scene's spacing over the header's (with a warning in
 // Volume::warnings when they differ). scene_spacing is used where the file gives none.

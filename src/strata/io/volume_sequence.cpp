@@ -89,7 +89,7 @@ std::string dims_text(glm::ivec3 dims, VoxelType type) {
 std::string dims_text(const Volume& v) { return dims_text(v.dims, v.type); }
 
 // What every step of a sequence shares: the volume without voxels, warnings or file.
-Volume shape_of(const Volume& v) { return Volume{v.dims, v.spacing, v.type, v.value_range, {}}; }
+
 
 // A callback's step checked against the sequence's description, as a file's step is against step 0.
 std::shared_ptr<const Volume> checked_step(std::shared_ptr<const Volume> volume, const Volume& description, int step) {
@@ -141,7 +141,9 @@ VolumeSequence::VolumeSequence(const Scene& scene) : scene_(scene) {
   warnings_ = step0->warnings;
   // Float steps without a declared range would each map their own min and max to [0, 1], and the
   // same value would change colour from frame to frame: step 0's range maps them all.
-  if (step0->type == VoxelType::float32) float_range_ = step0->value_range;
+  // In the file's rescaled units, as a scene's range is (load_now hands it on as one).
+  if (step0->type == VoxelType::float32)
+    float_range_ = step0->file_info ? rescaled_range(*step0->file_info, step0->value_range) : step0->value_range;
   check_later_steps();
 }
 

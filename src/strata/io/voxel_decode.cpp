@@ -42,6 +42,8 @@ FloatScan scan_floats(const VolumeFileInfo& info, const std::vector<std::byte>& 
     }
     if (!renderable_voxel(double(value)))
       throw unrenderable_voxel(info.file.string(), voxel_position(i, info.dims), double(value));
+    if (std::is_integral_v<T> && std::abs(double(value)) > float32_exact_integers)
+      throw inexact_integer_voxel(info.file.string(), voxel_position(i, info.dims), double(value));
     scan.lo = std::min(scan.lo, double(value));
     scan.hi = std::max(scan.hi, double(value));
   }
@@ -52,19 +54,21 @@ glm::dvec2 float_range(const VolumeFileInfo& info, const FloatScan& scan, const 
   return float_value_range(info, scan.lo, scan.hi, range);
 }
 
-// float32 data is rewritten in place: a volume may be most of the memory there is.
+// Data of float32's size (float32, int32, uint32) is rewritten in place: a volume may be most of the
+// memory there is.
 template <class T>
 std::vector<std::byte> to_float32(const VolumeFileInfo& info, std::vector<std::byte>& data, float empty) {
+  constexpr bool in_place = sizeof(T) == sizeof(float);
   const std::size_t count = data.size() / sizeof(T);
   std::vector<std::byte> converted;
-  if constexpr (!std::is_same_v<T, float>) converted.resize(count * sizeof(float));
-  std::byte* out = std::is_same_v<T, float> ? data.data() : converted.data();
+  if constexpr (!in_place) converted.resize(count * sizeof(float));
+  std::byte* out = in_place ? data.data() : converted.data();
   for (std::size_t i = 0; i < count; ++i) {
     T value = load_voxel<T>(data.data(), i);
     float f = is_float_fill(value, info.fill_value) ? empty : float(value);
     std::memcpy(out + i * sizeof(float), &f, sizeof(float));
   }
-  return std::is_same_v<T, float> ? std::move(data) : std::move(converted);
+  return in_place ? std::move(data) : std::move(converted);
 }
 
 template <class T>
@@ -86,6 +90,12 @@ void decode_floats(Volume& volume, const VolumeFileInfo& info, std::vector<std::
 }
 
 }  // namespace
+
+InputError inexact_integer_voxel(const std::string& where, glm::ivec3 position, double value) {
+  return InputError(where + ": voxel (" + std::to_string(position.x) + ", " + std::to_string(position.y) + ", " +
+                    std::to_string(position.z) + ") is " + std::to_string(std::int64_t(value)) +
+                    ", which float32 (how Strata holds 32-bit integer data) cannot hold exactly: beyond +-2^24");
+}
 
 std::uint64_t decode_peak_bytes(const VolumeFileInfo& info, glm::ivec3 dims) {
   std::uint64_t voxels = volume_bytes(dims, VoxelType::uint8);
@@ -114,7 +124,7 @@ void flip_axes(std::vector<std::byte>& data, glm::ivec3 dims, glm::bvec3 flipped
 
 glm::dvec2 float_value_range(const VolumeFileInfo& info, double lo, double hi, const std::optional<glm::dvec2>& range) {
   if (range) return *range;
-  if (info.value_range) return *info.value_range;
+  if (info.value_range) return stored_range(info, *info.value_range);
   // A scene-described raw file keeps its documented meaning: values are used as they are.
   if (info.format == FileFormat::raw || lo > hi) return {0.0, 1.0};
   return hi > lo ? glm::dvec2(lo, hi) : glm::dvec2(lo, lo + 1.0);
@@ -131,11 +141,15 @@ Volume decode_voxels(const VolumeFileInfo& info, std::vector<std::byte> bytes, s
   switch (info.stored_type) {
     case StoredType::float32: decode_floats<float>(volume, info, bytes, range); break;
     case StoredType::float64: decode_floats<double>(volume, info, bytes, range); break;
+    case StoredType::int32: decode_floats<std::int32_t>(volume, info, bytes, range); break;
+    case StoredType::uint32: decode_floats<std::uint32_t>(volume, info, bytes, range); break;
     case StoredType::uint8: fill_integers<std::uint8_t>(info, bytes); volume.data = std::move(bytes); break;
+    case StoredType::int8: fill_integers<std::int8_t>(info, bytes); volume.data = std::move(bytes); break;
     case StoredType::uint16: fill_integers<std::uint16_t>(info, bytes); volume.data = std::move(bytes); break;
     case StoredType::int16: fill_integers<std::int16_t>(info, bytes); volume.data = std::move(bytes); break;
     default: throw std::logic_error("decode_voxels: " + to_string(info.stored_type) + " has no in-memory type");
   }
+  if (volume.type != VoxelType::float32) volume.integer_range = range;
   return volume;
 }
 

@@ -90,6 +90,7 @@ SampleLevelGrid sample_level_grid(const Volume& volume, const TransferFunction& 
   CellStats stats{std::vector<double>(count, inf), std::vector<double>(count, -inf), std::vector<double>(count, 0.0)};
   switch (volume.type) {
     case VoxelType::uint8: scan<uint8_t>(volume, grid.cells, stats); break;
+    case VoxelType::int8: scan<int8_t>(volume, grid.cells, stats); break;
     case VoxelType::uint16: scan<uint16_t>(volume, grid.cells, stats); break;
     case VoxelType::int16: scan<int16_t>(volume, grid.cells, stats); break;
     case VoxelType::float32: scan<float>(volume, grid.cells, stats); break;

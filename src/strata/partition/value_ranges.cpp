@@ -137,6 +137,7 @@ BoxValueRanges value_ranges(const Volume& volume, const std::array<std::vector<V
   check_spans(volume, spans);
   switch (volume.type) {
     case VoxelType::uint8: return ranges_typed<std::uint8_t>(volume, spans);
+    case VoxelType::int8: return ranges_typed<std::int8_t>(volume, spans);
     case VoxelType::uint16: return ranges_typed<std::uint16_t>(volume, spans);
     case VoxelType::int16: return ranges_typed<std::int16_t>(volume, spans);
     case VoxelType::float32: return ranges_typed<float>(volume, spans);

@@ -298,6 +298,7 @@ template <class F>
 decltype(auto) with_caster(const Volume& volume, const exact::TfPieces& tf, const ExactReferenceOptions& options, F&& f) {
   switch (volume.type) {
     case VoxelType::uint8: return f(ExactRayCaster<uint8_t>(volume, tf, options));
+    case VoxelType::int8: return f(ExactRayCaster<int8_t>(volume, tf, options));
     case VoxelType::uint16: return f(ExactRayCaster<uint16_t>(volume, tf, options));
     case VoxelType::int16: return f(ExactRayCaster<int16_t>(volume, tf, options));
     case VoxelType::float32: break;

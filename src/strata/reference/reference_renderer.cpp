@@ -239,6 +239,7 @@ Image render_reference(const Volume& volume, const TransferFunction& transfer_fu
   Image image;
   switch (volume.type) {
     case VoxelType::uint8: image = render_typed<uint8_t>(volume, transfer_function, rays, width, height, settings, control, samples); break;
+    case VoxelType::int8: image = render_typed<int8_t>(volume, transfer_function, rays, width, height, settings, control, samples); break;
     case VoxelType::uint16: image = render_typed<uint16_t>(volume, transfer_function, rays, width, height, settings, control, samples); break;
     case VoxelType::int16: image = render_typed<int16_t>(volume, transfer_function, rays, width, height, settings, control, samples); break;
     case VoxelType::float32: image = render_typed<float>(volume, transfer_function, rays, width, height, settings, control, samples); break;
@@ -264,6 +265,7 @@ double sample_filtered(const Volume& volume, glm::dvec3 p, Filter filter) {
   glm::dvec3 g = (p - volume.box_lo()) / volume.spacing - 0.5;
   switch (volume.type) {
     case VoxelType::uint8: return grid_of<uint8_t>(volume).filtered(g, filter);
+    case VoxelType::int8: return grid_of<int8_t>(volume).filtered(g, filter);
     case VoxelType::uint16: return grid_of<uint16_t>(volume).filtered(g, filter);
     case VoxelType::int16: return grid_of<int16_t>(volume).filtered(g, filter);
     case VoxelType::float32: return grid_of<float>(volume).filtered(g, filter);

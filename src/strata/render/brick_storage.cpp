@@ -39,7 +39,7 @@ int BrickStorage::add(const Volume& volume, const BrickRegion& region, int slots
                      std::to_string(size.z) + " exceeds this device's 3D image limit of " + std::to_string(max_3d) +
                      " (use more bricks)");
   auto brick = std::make_unique<StoredBrick>();
-  brick->info = Volume{volume.dims, volume.spacing, volume.type, volume.value_range, {}};
+  brick->info = shape_of(volume);
   brick->region = region;
   brick->slots.resize(std::size_t(std::max(slots, 1)));
   for (StoredSlot& slot : brick->slots) {

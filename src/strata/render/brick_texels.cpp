@@ -14,6 +14,8 @@ namespace strata {
 VkFormat texture_format(VoxelType type, VolumeStorage storage) {
   switch (type) {
     case VoxelType::uint8: return storage == VolumeStorage::filter_exact ? VK_FORMAT_R16_UNORM : VK_FORMAT_R8_UNORM;
+    // int8 as uint8 after flipping the sign bit: (x + 128) / 255, exactly, in either storage.
+    case VoxelType::int8: return storage == VolumeStorage::filter_exact ? VK_FORMAT_R16_UNORM : VK_FORMAT_R8_UNORM;
     case VoxelType::uint16: return VK_FORMAT_R16_UNORM;
     case VoxelType::int16: return VK_FORMAT_R16_UNORM;  // uploaded with the sign bit flipped
     case VoxelType::float32: return VK_FORMAT_R32_SFLOAT;
@@ -22,7 +24,7 @@ VkFormat texture_format(VoxelType type, VolumeStorage storage) {
 }
 
 std::size_t texel_size(VoxelType type, VolumeStorage storage) {
-  return type == VoxelType::uint8 && storage == VolumeStorage::filter_exact ? 2 : voxel_size(type);
+  return voxel_size(type) == 1 && storage == VolumeStorage::filter_exact ? 2 : voxel_size(type);
 }
 
 std::size_t resident_bytes(const Volume& volume, const BrickRegion& region, VolumeStorage storage, int z_lo,
@@ -33,14 +35,18 @@ std::size_t resident_bytes(const Volume& volume, const BrickRegion& region, Volu
 
 namespace {
 
-// One row of x voxels converted to its texels. int16 maps its full range to [0, 1]; flipping the sign
-// bit turns it into the uint16 that R16_UNORM samples to exactly that value, so no float copy is needed.
+// One row of x voxels converted to its texels. int8 and int16 map their full range to [0, 1]; flipping
+// the sign bit turns them into the unsigned integers that UNORM samples to exactly that value, so no
+// float copy is needed.
 void write_row(const std::byte* src, std::size_t count, VoxelType type, VolumeStorage storage, std::byte* dst) {
-  if (type == VoxelType::uint8 && storage == VolumeStorage::filter_exact) {
+  const std::uint8_t flip8 = type == VoxelType::int8 ? 0x80u : 0u;
+  if (voxel_size(type) == 1 && storage == VolumeStorage::filter_exact) {
     for (std::size_t i = 0; i < count; ++i) {
-      uint16_t v = uint16_t(uint16_t(src[i]) * 257u);
+      uint16_t v = uint16_t(uint16_t(std::uint8_t(src[i]) ^ flip8) * 257u);
       std::memcpy(dst + 2 * i, &v, 2);
     }
+  } else if (type == VoxelType::int8) {
+    for (std::size_t i = 0; i < count; ++i) dst[i] = std::byte(std::uint8_t(src[i]) ^ flip8);
   } else if (type == VoxelType::int16) {
     for (std::size_t i = 0; i < count; ++i) {
       uint16_t v;
