@@ -141,8 +141,8 @@ bad_volume "negative dims" negative.nrrd 'negative\.nrrd: sizes 4 -4 4 must'
 bad_volume "negative spacing" spacing.nrrd 'spacing\.nrrd: spacing 1 -0.5 1: each must be a finite number > 0'
 printf 'NDims = 3\nDimSize = 1 1 1\nElementType = MET_UCHAR\nElementSpacing = 0 1 1\nElementDataFile = LOCAL\nA' >"$vf/zero.mha"
 bad_volume "zero spacing" zero.mha 'zero\.mha: spacing 0 1 1'
-{ nrrd_head int32 "1 1 1" raw; printf 'ABCD'; } >"$vf/int32.nrrd"
-bad_volume "unsupported type" int32.nrrd 'int32\.nrrd: voxel type int32 is not supported'
+{ nrrd_head int64 "1 1 1" raw; printf 'ABCDEFGH'; } >"$vf/int64.nrrd"
+bad_volume "unsupported type" int64.nrrd 'int64\.nrrd: voxel type int64 is not supported'
 { nrrd_head uint8 "8 8 8" gzip; printf '\037\213\010\000\000\000\000\000\000\003garbage, not deflate data'; } >"$vf/corrupt.nrrd"
 bad_volume "corrupt gzip" corrupt.nrrd 'corrupt\.nrrd: corrupt gzip data'
 { nrrd_head uint8 "8 8 8" gzip; head -c 512 /dev/zero | gzip -c | head -c 20; } >"$vf/cut.nrrd"

@@ -113,5 +113,15 @@ TEST_F(GpuVsReference, Int8SixteenBitAndFloatVolumesAreFilteredInFloat) {
   }
 }
 
+// A window on integer data (a CT's range in HU) reaches the shader as the texture's value map.
+TEST_F(GpuVsReference, AnIntegerWindowMapsAsTheReferenceMapsIt) {
+  Scene scene = testing::marschner_lobb_scene(32, 48);
+  scene.volume.type = VoxelType::int16;
+  scene.volume.range = glm::dvec2(-12000.0, 20000.0);
+  Comparison c = compare_with_reference(scene);
+  EXPECT_LT(c.same_lattice.max_abs, 2e-4);
+  EXPECT_LT(c.same_lattice.rmse, 1e-5);
+}
+
 }  // namespace
 }  // namespace strata

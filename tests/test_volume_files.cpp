@@ -634,12 +634,15 @@ TEST(BadInput, UnsupportedTypesAndEncodings) {
   auto nrrd = [&](const std::string& fields) {
     return load_error(write_file(dir / "u.nrrd", nrrd_header("dimension: 3\nsizes: 1 1 1\nendian: little\n" + fields) + "ABCDEFGH"));
   };
-  EXPECT_CONTAINS(nrrd("type: int\nencoding: raw\n"), "voxel type int32 is not supported");
+  EXPECT_CONTAINS(nrrd("type: int64\nencoding: raw\n"), "voxel type int64 is not supported");
   EXPECT_CONTAINS(nrrd("type: block\nencoding: raw\n"), "voxel type \"block\" is not supported");
   EXPECT_CONTAINS(nrrd("type: uint8\nencoding: bzip2\n"), "encoding \"bzip2\" is not supported");
   EXPECT_CONTAINS(nrrd("type: uint16\nencoding: ascii\n"), "encoding \"ascii\" is not supported");
-  fs::path mha = write_file(dir / "u.mha", "NDims = 3\nDimSize = 1 1 1\nElementType = MET_INT\nElementDataFile = LOCAL\nABCD");
-  EXPECT_CONTAINS(load_error(mha), "voxel type int32 is not supported");
+  fs::path mha = write_file(dir / "u.mha", "NDims = 3\nDimSize = 1 1 1\nElementType = MET_LONG_LONG\nElementDataFile = LOCAL\nABCDEFGH");
+  EXPECT_CONTAINS(load_error(mha), "voxel type int64 is not supported");
+  // int32 is read (as exact float32): 'ABCD' little-endian is 0x44434241, beyond 2^24.
+  fs::path int32 = write_file(dir / "i.mha", "NDims = 3\nDimSize = 1 1 1\nElementType = MET_INT\nElementDataFile = LOCAL\nABCD");
+  EXPECT_CONTAINS(load_error(int32), "i.mha: voxel (0, 0, 0) is 1145258561, which float32");
   fs::path nii = write_file(dir / "u.nii", nifti1_header({1, 1, 1}, DT_COMPLEX64, 64, {1, 1, 1}, ByteOrder::little) + "ABCDEFGH");
   EXPECT_CONTAINS(load_error(nii), "u.nii: ");
   fs::path rgb = write_file(dir / "c.mha", "NDims = 3\nDimSize = 1 1 1\nElementType = MET_UCHAR\nElementNumberOfChannels = 3\n"

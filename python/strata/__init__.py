@@ -169,8 +169,8 @@ class Renderer:
 def render(scene, volume=None, *, width=None, height=None, step=None, tolerance=None, devices=1, stereo=None):
     """Renders `scene` (a dict in the scene file's schema, or a path) on `devices` logical devices.
 
-    volume: a 3-D NumPy array [z][y][x] of uint8, uint16, int16 or float32, when the scene names no
-    volume of its own (its "volume" may hold "range" alone, for float data); the scene's "spacing"
+    volume: a 3-D NumPy array [z][y][x] of uint8, int8, uint16, int16 or float32, when the scene names
+    no volume of its own (its "volume" may hold "range" alone: for integer data a window); the scene's "spacing"
     gives the voxel size. width, height, step, tolerance (an RMSE budget: the engine picks the
     cheapest settings within it) and stereo (a mode's name, or True for "separate") override the
     scene. Returns (image, stats), or ((left, right), stats) for stereo."""

@@ -48,8 +48,17 @@ def test_scene_keys():
            volume=np.zeros((4, 4, 4), np.uint8))
     raises(r"scene: not expressible as JSON", strata.render, {"render": {"step": float("nan")}})
     raises(r"scene: expected a dict", strata.render, 42)
-    raises(r"volume.range: only float32 data takes a range", strata.render, {"volume": {"range": [0, 2]}},
+    raises(r"volume.range: needs hi > lo", strata.render, {"volume": {"range": [2, 2]}},
            volume=np.zeros((4, 4, 4), np.uint8))
+
+
+def test_integer_arrays_take_a_window_and_int8():
+    # A range on integer voxels is a window: stored 40 of [0, 80] renders as v = 0.5 would.
+    tf = {"points": [[0, 1, 1, 1, 0], [1, 1, 1, 1, 4]]}
+    settings = {"transfer_function": tf, "image": {"width": 8, "height": 8}}
+    windowed, _ = strata.render({"volume": {"range": [0, 80]}, **settings}, volume=np.full((4, 4, 4), 40, np.int8))
+    half, _ = strata.render(settings, volume=np.full((4, 4, 4), 0.5, np.float32))
+    assert np.allclose(windowed, half, atol=1e-5)
 
 
 def test_keyword_overrides_are_checked_and_named():
