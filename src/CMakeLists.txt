@@ -19,7 +19,7 @@ function(strata_library name)
 endfunction()
 
 strata_library(core
-  SOURCES byte_size.cpp camera.cpp clipping.cpp host_memory.cpp image_difference.cpp preintegration.cpp ray_cast_setup.cpp
+  SOURCES byte_size.cpp camera.cpp camera_path.cpp clipping.cpp host_memory.cpp image_difference.cpp preintegration.cpp ray_cast_setup.cpp
           stereo.cpp transfer_function.cpp version.cpp volume.cpp volume_generators.cpp
   PUBLIC glm::glm Threads::Threads)
 target_compile_definitions(strata_core PRIVATE STRATA_VERSION="${PROJECT_VERSION}")
@@ -39,7 +39,7 @@ strata_library(composite
   PUBLIC strata_partition)
 
 strata_library(io
-  SOURCES checked_file.cpp coarse_rows_scan.cpp declared_volume.cpp default_scene.cpp exr_output.cpp
+  SOURCES camera_path_file.cpp checked_file.cpp coarse_rows_scan.cpp declared_volume.cpp default_scene.cpp exr_output.cpp
           file_series.cpp image_files.cpp input_file.cpp invesalius_reader.cpp metaimage_reader.cpp
           netcdf_classic_header.cpp netcdf_reader.cpp nifti_reader.cpp nrrd_reader.cpp partial_files.cpp
           reader_support.cpp region_reader.cpp scene_checks.cpp scene_json.cpp scene_overrides.cpp sidecar_reader.cpp

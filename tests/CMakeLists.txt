@@ -24,6 +24,7 @@ add_executable(strata_unit_tests
   test_value_ranges.cpp
   test_sample_levels.cpp
   test_clipping.cpp
+  test_camera_path.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

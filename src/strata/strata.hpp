@@ -4,6 +4,7 @@
 //   strata::Volume, VolumeSequence       the data: a file's, generated, or the application's memory
 //   strata::TransferFunction, Camera,    what a frame shows (View: camera, stereo, size, settings)
 //   StereoSettings, RenderSettings
+//   CameraPath, path_at                  keyframed cameras for movies, interpolated
 //   strata::vk::Instance                 the Vulkan instance the devices come from
 //   strata::Renderer                     a frame on N logical devices, composited in visibility order
 //                                        on the host, on a device, or across ranks (Communicator)
@@ -18,6 +19,7 @@
 // and strata::compositor. The MPI Communicator: <strata/mpi.hpp> and strata::mpi.
 #include "strata/compositor.hpp"
 #include "strata/core/camera.hpp"
+#include "strata/core/camera_path.hpp"
 #include "strata/core/errors.hpp"
 #include "strata/core/image.hpp"
 #include "strata/core/image_difference.hpp"
@@ -27,6 +29,7 @@
 #include "strata/core/version.hpp"
 #include "strata/core/volume.hpp"
 #include "strata/core/volume_generators.hpp"
+#include "strata/io/camera_path_file.hpp"
 #include "strata/io/image_files.hpp"
 #include "strata/io/scene_file.hpp"
 #include "strata/io/scene_overrides.hpp"

@@ -29,6 +29,11 @@ struct VoxelArray {
 // pointer, a range for integer voxels, the first NaN or Inf voxel and its position).
 Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origin, const VoxelArray& array);
 Scene load_scene_file(const std::filesystem::path& path);
+// A scene's "camera" and "stereo" objects alone, checked as parse_scene checks them (a camera path's
+// keyframes hold them). Errors name `origin` and the key under `prefix`:
+// "path.json: keyframes[2].camera.eye: expected [x, y, z], three numbers".
+Camera parse_scene_camera(const nlohmann::json& json, const std::string& origin, const std::string& prefix);
+StereoSettings parse_scene_stereo(const nlohmann::json& json, const std::string& origin, const std::string& prefix);
 // The built-in default scene of `strata render` without --scene.
 Scene default_scene();
 

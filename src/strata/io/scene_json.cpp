@@ -36,10 +36,12 @@ bool contains(std::initializer_list<std::string_view> keys, const std::string& k
 // Reads typed values out of JSON, each error one line: "<origin>: <key path>: <what is wrong>".
 class Reader {
  public:
-  explicit Reader(std::string origin) : origin_(std::move(origin)) {}
+  // `prefix` goes before every key path: a camera path file's "keyframes[2]." (its cameras are
+  // scene cameras, named as the scene names them, under their keyframe).
+  explicit Reader(std::string origin, std::string prefix = {}) : origin_(std::move(origin)), prefix_(std::move(prefix)) {}
 
   [[noreturn]] void fail(const std::string& path, const std::string& message) const {
-    throw InputError(origin_ + ": " + (path.empty() ? "" : path + ": ") + message);
+    throw InputError(origin_ + ": " + prefix_ + (path.empty() ? "" : path + ": ") + message);
   }
 
   void expect_object(const json& j, const std::string& path) const {
@@ -104,6 +106,7 @@ class Reader {
 
  private:
   std::string origin_;
+  std::string prefix_;
 };
 
 VoxelType parse_voxel_type(const Reader& r, const json& j, const std::string& path) {
@@ -489,6 +492,14 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   check_voxel_values(*given, where);
   scene.volume.given = std::move(given);
   return scene;
+}
+
+Camera parse_scene_camera(const nlohmann::json& json, const std::string& origin, const std::string& prefix) {
+  return parse_camera(Reader(origin, prefix), json);
+}
+
+StereoSettings parse_scene_stereo(const nlohmann::json& json, const std::string& origin, const std::string& prefix) {
+  return parse_stereo(Reader(origin, prefix), json);
 }
 
 Scene load_scene_file(const std::filesystem::path& path) {
