@@ -5,6 +5,7 @@ add_executable(strata
   render_command.cpp
   render_report.cpp
   sort_last_render.cpp
+  path_render.cpp
   cluster_render.cpp
   cluster_exchange.cpp
   cluster_time_render.cpp

@@ -13,6 +13,7 @@
 #include "frame_plan.hpp"
 #include "number_flags.hpp"
 #include "output_files.hpp"
+#include "path_render.hpp"
 #include <strata/core/number_text.hpp>
 #include <strata/render/preflight.hpp>
 #include <strata/render/tolerance.hpp>
@@ -59,6 +60,8 @@ struct RenderOptions {
   std::string filter;          // linear|cubic: overrides render.filter
   std::string debug;           // bricks: each brick's partial tinted by its colour
   ClippingFlags clipping;
+  std::string path;            // a camera path: a movie (path_render.hpp)
+  bool frames_given = false;
 };
 
 std::optional<bool> on_off(const std::string& value) {
@@ -293,7 +296,41 @@ void choose_settings(Scene& scene, const VolumeSequence& sequence, const FramePl
               << " pilot renders in " << int(report.tolerance->choose_ms) << " ms)\n";
 }
 
+// --path: a movie along a camera path. What renders one image from the scene's own camera (the
+// references, partial files, the error estimate, the tolerance's pilot of that view, MPI) is refused.
+PathRenderRequest path_request(const RenderOptions& options) {
+  auto refuse = [](bool given, const std::string& flag) {
+    if (given) throw InputError(flag + ": not supported with --path");
+  };
+  refuse(options.mpi, "--mpi");
+  refuse(options.reference, "--reference");
+  refuse(!options.sort_last.partials_dir.empty(), "--partials");
+  refuse(options.error_estimate, "--error-estimate");
+  refuse(options.tolerance.has_value(), "--tolerance");
+  refuse(!options.stats.empty(), "--stats");
+  PathRenderRequest request;
+  request.path_file = options.path;
+  request.frames = options.frames;
+  request.frames_given = options.frames_given;
+  request.outputs = options.outputs;
+  request.quiet = options.quiet;
+  request.stereo = scene_overrides(options).stereo;
+  request.eye_separation = options.eye_separation;
+  request.convergence = options.convergence;
+  request.sort_last = sort_last_options(options, FramePlan{});
+  request.sort_last.quiet = options.quiet;
+  request.prepare_scene = [&options] {
+    Scene scene = prepared_scene(options);
+    if (scene.render.tolerance > 0.0)
+      throw InputError(setting_names(options)("render.tolerance") + ": not supported with --path");
+    return scene;
+  };
+  request.names = setting_names(options);
+  return request;
+}
+
 int run_render(const RenderOptions& options) {
+  if (!options.path.empty()) return run_path_render(path_request(options));
   if (options.mpi) return run_cluster_render(cluster_request(options));
   check_debug(options);
   Scene scene = prepared_scene(options);
@@ -381,9 +418,12 @@ Command add_render_command(CLI::App& app) {
   sub->add_option("--shading", options->shading, "Gradient shading (default: on when the scene has \"lighting\")")
       ->check(CLI::IsMember({"on", "off"}));
   add_clipping_flags(sub, options->clipping);
-  sub->add_option("--frames", options->frames,
+  CLI::Option* frames = sub->add_option("--frames", options->frames,
                   "Frames to render: a count (frame i shows time step i mod T; of a static volume, repeats for "
                   "timing) or 'all' (every time step once; --out then needs a pattern such as frames/%04d.exr)");
+  sub->add_option("--path", options->path,
+                  "A camera path (JSON, as strata view --record writes): render --frames N along it, into --out "
+                  "movie/%04d.png (docs/scene.md#camera-paths)");
   sub->add_option("--residency", options->residency,
                   "Where a time-varying volume's steps live: auto (cache if they fit), cache (all resident), "
                   "stream (upload, then render), async (upload the next steps while one renders)")
@@ -450,7 +490,10 @@ Command add_render_command(CLI::App& app) {
                   "frame, keep the fastest)")
       ->check(CLI::IsMember({"direct", "binary-swap", "radix-k", "tree", "auto"}));
   sub->add_option("--radix-k", options->radix_k, "Group size of radix-k compositing")->check(CLI::Range(2, 1024));
-  return {sub, [options] { return run_render(*options); }};
+  return {sub, [options, frames] {
+            options->frames_given = frames->count() > 0;
+            return run_render(*options);
+          }};
 }
 
 }  // namespace strata::app

@@ -129,6 +129,10 @@ set_tests_properties(numerics_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1"
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
 
+# Camera paths end to end at 32 x 32: a 3-frame movie against renders of its keyframes, stereo, bad input.
+add_test(NAME path_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/path_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(path_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 120)
+
 # Lavapipe as a GPU with a copy engine (docs/copy-engine.md): the queue-family shim under validation,
 # the layer order the loader built, images equal to those without it, and a dropped release caught.
 add_test(NAME copy_engine_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/copy_engine_tests.sh $<TARGET_FILE:strata>
