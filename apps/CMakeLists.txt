@@ -22,6 +22,7 @@ add_executable(strata
   bench_command.cpp
   bench_composite.cpp
   viewer/view_command.cpp
+  viewer/path_recorder.cpp
   bench_composite_ranks.cpp
   bench_sweep.cpp
   bench_residency.cpp

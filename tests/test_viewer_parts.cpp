@@ -221,6 +221,9 @@ TEST(WindowTitle, SaysTheSizeAndWhenAStepKeyIsAtItsLimit) {
             "strata view: 50x30, 10.0 ms (100.0 fps), mono, step 0.0002441 (smallest for this view), tf scene");
   info.step_limit.clear();
   EXPECT_EQ(window_title(info), "strata view: 50x30, 10.0 ms (100.0 fps), mono, step 0.0002441, tf scene");
+  info.keyframes = 2;  // recorded with K
+  EXPECT_EQ(window_title(info),
+            "strata view: 50x30, 10.0 ms (100.0 fps), mono, step 0.0002441, tf scene, keyframes 2");
 }
 
 }  // namespace

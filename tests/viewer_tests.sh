@@ -23,6 +23,7 @@ expect_error "no display" 2 "no display.*xvfb-run -a strata view" \
   env -u DISPLAY -u WAYLAND_DISPLAY "$strata" view --frames 1
 expect_error "--screenshot must be a PNG" 2 "use a .png name" "$strata" view --frames 1 --screenshot "$work/x.exr"
 expect_error "a stereo mode the viewer lacks is bad input" 2 "stereo" "$strata" view --frames 1 --stereo top-bottom
+expect_error "--record into a folder is bad input" 2 "--record .*: " "$strata" view --frames 1 --record "$work"
 
 if ! command -v xvfb-run >/dev/null; then
   echo "FAIL: xvfb-run is not installed (Debian: xvfb; scripts/setup.sh installs it)"
@@ -80,6 +81,8 @@ if command -v xdotool >/dev/null; then
   check "no key or drag ends the viewer" xvfb "$(dirname "$0")/viewer_limits.sh" "$strata" "$work"
   check "the image follows the window's size" xvfb "$(dirname "$0")/viewer_resize.sh" "$strata" "$png_diff" \
     "$work"
+  check "K records keyframes for strata render --path" xvfb "$(dirname "$0")/viewer_record.sh" "$strata" \
+    "$png_diff" "$work"
 else
   failures=$((failures + 1)); echo "FAIL: xdotool is not installed (Debian: xdotool; scripts/setup.sh installs it)"
 fi

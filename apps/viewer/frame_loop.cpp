@@ -87,6 +87,7 @@ void FrameLoop::on_typed(unsigned codepoint) {
     case 'c': case 'C': cut_.toggle(controller_.camera(), settings_.clip); break;
     case '+': case '=': cut_.push(kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
     case '-': cut_.push(-kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
+    case 'k': case 'K': record_keyframe(); break;
     case ' ': playing_ = !playing_ && renderer_.steps() > 1; break;
     case '.':
       playing_ = false;
@@ -94,6 +95,19 @@ void FrameLoop::on_typed(unsigned codepoint) {
       break;
     default: redraw_ = false;
   }
+}
+
+// The camera shown (the scene's own, bit for bit, until the first move) and the stereo settings it is
+// shown with; the title then counts the keyframes, so a redraw follows.
+void FrameLoop::record_keyframe() {
+  if (!options_.record) {
+    redraw_ = false;
+    return;
+  }
+  Keyframe key{controller_.camera(), scene_.stereo};
+  key.stereo.mode = mode_;
+  options_.record(key);
+  ++keyframes_;
 }
 
 ViewRequest FrameLoop::request(bool half_resolution) const {
@@ -125,7 +139,7 @@ bool FrameLoop::draw(bool half_resolution, bool read_back) {
   timer_.end_frame();
   window_.set_title(window_title({view.width, view.height, timer_.recent_ms(), to_string(mode_),
                                   renderer_.transfer_function_name(), renderer_.step_shown(), step_limit(),
-                                  half_resolution, step_, renderer_.steps(), cut_.describe()}));
+                                  half_resolution, step_, renderer_.steps(), cut_.describe(), keyframes_}));
   return true;
 }
 

@@ -6,6 +6,9 @@
 // window's framebuffer size (the swapchain is made anew when they differ); none while minimized. No
 // key or drag can end the loop: the step keys stop at the limits the view allows, and the camera
 // stays within the orbit controller's.
+#include <functional>
+
+#include <strata/core/camera_path.hpp>
 #include <strata/core/scene.hpp>
 #include "viewer/cut_plane.hpp"
 #include "viewer/frame_timer.hpp"
@@ -23,6 +26,9 @@ struct LoopOptions {
   // without them every frame (the one shown when the window closes is kept).
   bool keep_last = false;
   bool play = false;       // a time-varying scene starts playing (one step a frame)
+  // K: the view as it stands (camera, stereo mode, the scene's separation and convergence), for a
+  // camera path (`--record`). Without it K does nothing.
+  std::function<void(const Keyframe&)> record;
 };
 
 class FrameLoop {
@@ -35,6 +41,7 @@ class FrameLoop {
  private:
   bool apply(const InputEvents& input);  // true when the camera moved
   void on_typed(unsigned codepoint);
+  void record_keyframe();
   ViewRequest request(bool half_resolution) const;  // the view as it stands, at the swapchain's size
   bool draw(bool half_resolution, bool read_back);  // false when nothing was drawn (resized, minimized)
   std::string step_limit() const;
@@ -55,6 +62,7 @@ class FrameLoop {
   bool redraw_ = true;  // something other than the camera changed: draw at full resolution
   int step_ = 0;        // the time step shown
   bool playing_ = false;
+  int keyframes_ = 0;  // recorded with K
   FrameTimer timer_;
 };
 

@@ -33,6 +33,7 @@ std::string window_title(const TitleInfo& info) {
   if (info.time_steps > 1)
     title += ", t " + std::to_string(info.time_step) + "/" + std::to_string(info.time_steps);
   if (!info.cut.empty()) title += ", " + info.cut;
+  if (info.keyframes > 0) title += ", keyframes " + std::to_string(info.keyframes);
   return title;
 }
 

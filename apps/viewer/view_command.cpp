@@ -16,6 +16,7 @@
 #include <strata/core/scene.hpp>
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_loop.hpp"
+#include "viewer/path_recorder.hpp"
 #include <strata/io/volume_sequence.hpp>
 #include <strata/vk/device.hpp>
 #include <strata/io/scene_file.hpp>
@@ -39,6 +40,7 @@ struct ViewOptions {
   bool play = false;
   bool quiet = false;
   ClippingFlags clipping;
+  std::string record;  // K appends the view to this camera path file
 };
 
 SceneOverrides scene_overrides(const ViewOptions& options) {
@@ -97,7 +99,17 @@ RenderSettings chosen_settings(const vk::Instance& instance, const Scene& scene,
 
 // Everything that lives between the instance and the window: the surface, the presenting device,
 // the renderer and the loop. Returns once the loop is done; the screenshot is written before.
-void view_in(viewer::Window& window, const vk::Instance& instance, Scene scene, const ViewOptions& options) {
+// K's keyframes into --record's file, each announced on stdout.
+std::function<void(const Keyframe&)> keyframe_recorder(viewer::PathRecorder* recorder, const ViewOptions& options) {
+  if (recorder == nullptr) return {};
+  return [recorder, &options](const Keyframe& key) {
+    recorder->add(key);
+    if (!options.quiet) std::cout << "recorded keyframe " << recorder->keyframes() << " in " << options.record << "\n";
+  };
+}
+
+void view_in(viewer::Window& window, const vk::Instance& instance, Scene scene, const ViewOptions& options,
+             viewer::PathRecorder* recorder) {
   preflight_scene(scene, setting_names(options), &instance, {options.devices, options.bricks_per_device});
   VolumeSequence sequence(scene);
   if (scene.render.tolerance > 0.0) scene.render = chosen_settings(instance, scene, sequence, options);
@@ -110,7 +122,8 @@ void view_in(viewer::Window& window, const vk::Instance& instance, Scene scene, 
   devices.bricks_per_device = options.bricks_per_device;
   devices.fault = fault_from_environment();
   viewer::ViewRenderer renderer(instance, scene, sequence, devices);
-  viewer::LoopOptions loop{options.frames, options.orbit, !options.screenshot.empty(), options.play};
+  viewer::LoopOptions loop{options.frames, options.orbit, !options.screenshot.empty(), options.play,
+                          keyframe_recorder(recorder, options)};
   viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop);
   const viewer::FrameTimer& timer = frames.run();
   report(timer, presenter, options);
@@ -126,9 +139,11 @@ int run_view(const ViewOptions& options) {
   if (!options.screenshot.empty() && std::filesystem::path(options.screenshot).extension() != ".png")
     throw InputError("--screenshot " + options.screenshot + ": the screenshot is a PNG; use a .png name");
   if (!options.screenshot.empty()) OutputSet::check_target("--screenshot", options.screenshot);
+  std::optional<viewer::PathRecorder> recorder;
+  if (!options.record.empty()) recorder.emplace(options.record);
   viewer::Window window(scene.width, scene.height, "strata view");
   vk::Instance instance({.extensions = viewer::Window::required_instance_extensions()});
-  view_in(window, instance, scene, options);
+  view_in(window, instance, scene, options, recorder ? &*recorder : nullptr);
   return validation_exit_code(instance);  // after every Vulkan object but the instance is gone
 }
 
@@ -156,6 +171,8 @@ Command add_view_command(CLI::App& app) {
   sub->add_option("--convergence", options->convergence, "Distance to the zero-parallax plane")
       ->check(finite_positive());
   add_clipping_flags(sub, options->clipping);
+  sub->add_option("--record", options->record,
+                  "K appends the camera (and stereo settings) to this camera path file, for strata render --path");
   sub->add_flag("--orbit", options->orbit, "With --frames: turn the camera 2 degrees a frame (the benchmark)");
   sub->add_flag("--play", options->play, "Start playing a time-varying scene (one time step a frame; space pauses)");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");
