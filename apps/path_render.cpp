@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 
 #include <strata/core/camera_path.hpp>
@@ -108,10 +109,14 @@ void check_frames(const PathRenderRequest& request, const CameraPath& path, cons
   }
 }
 
-// "about 12 s left", from the mean time a frame so far (start-up included: it is paid once).
-std::string time_left(double elapsed_ms, int done, int frames) {
+// "[#####...............] 41 ms, about 12 s left": a bar of the frames done, the last frame's time,
+// and the time left at the mean rate so far (start-up included: it is paid once).
+std::string progress_detail(double frame_ms, double elapsed_ms, int done, int frames) {
+  constexpr int kBar = 20;
+  const int filled = int(std::int64_t(done) * kBar / frames);
   const double seconds = elapsed_ms / done * (frames - done) / 1000.0;
-  return "about " + std::to_string(int(std::ceil(seconds))) + " s left";
+  return "[" + std::string(std::size_t(filled), '#') + std::string(std::size_t(kBar - filled), '.') + "] " +
+         std::to_string(int(frame_ms)) + " ms, about " + std::to_string(std::lround(seconds)) + " s left";
 }
 
 void print_summary(const std::vector<double>& frame_ms, const Scene& scene, const std::vector<std::string>& written,
@@ -123,6 +128,38 @@ void print_summary(const std::vector<double>& frame_ms, const Scene& scene, cons
     std::cout << "wrote " << written.size() << " files, " << written.front() << " .. " << written.back() << "\n";
   else
     for (const std::string& out : written) std::cout << "wrote " << out << "\n";
+}
+
+// What one movie produced: each frame's time, and the files written (renamed into place at commit).
+struct Movie {
+  std::vector<double> frame_ms;
+  std::vector<std::string> written;
+};
+
+// Every frame in order on the one renderer, each written into `outputs` as it is done; the progress
+// line is finished before the caller prints.
+Movie render_movie(const PathRenderRequest& request, const CameraPath& path, const Scene& scene, StereoMode mode,
+                   int frames, Renderer& renderer, OutputSet& outputs) {
+  const auto start = std::chrono::steady_clock::now();
+  Movie movie;
+  Frame frame;
+  Progress progress("path frame", frames, request.quiet);
+  for (int i = 0; i < frames; ++i) {
+    View view = view_of(frame_scene(scene, frame_keyframe(request, path, i, frames, mode)));
+    view.step = i % renderer.steps();
+    renderer.render(view, frame);
+    movie.frame_ms.push_back(frame.stats.render_ms + frame.stats.composite_ms);
+    for (const std::string& event : frame.stats.events)
+      if (!request.quiet) std::cerr << "strata: " << event << "\n";
+    RenderedViews shown;  // the frame's images, lent and taken back: the next frame reuses their pages
+    shown.eyes.swap(frame.eyes);
+    for (const std::string& out :
+         write_views(outputs, shown, mode, scene.render.background, frame_outputs(request.outputs, i)))
+      movie.written.push_back(out);
+    shown.eyes.swap(frame.eyes);
+    progress.update(i + 1, progress_detail(movie.frame_ms.back(), ms_since(start), i + 1, frames));
+  }
+  return movie;
 }
 
 }  // namespace
@@ -148,29 +185,10 @@ int run_path_render(const PathRenderRequest& request) {
   const double startup_ms = ms_since(start);
   if (!request.quiet)
     for (const std::string& note : renderer.devices().notes()) std::cerr << "strata: " << note << "\n";
-
   OutputSet outputs;
-  std::vector<std::string> written;
-  std::vector<double> frame_ms;
-  Frame frame;
-  Progress progress("path frame", frames, request.quiet);
-  for (int i = 0; i < frames; ++i) {
-    View view = view_of(frame_scene(scene, frame_keyframe(request, path, i, frames, mode)));
-    view.step = i % renderer.steps();
-    renderer.render(view, frame);
-    frame_ms.push_back(frame.stats.render_ms + frame.stats.composite_ms);
-    for (const std::string& event : frame.stats.events)
-      if (!request.quiet) std::cerr << "strata: " << event << "\n";
-    RenderedViews shown;  // the frame's images, lent and taken back: the next frame reuses their pages
-    shown.eyes.swap(frame.eyes);
-    for (const std::string& out :
-         write_views(outputs, shown, mode, scene.render.background, frame_outputs(request.outputs, i)))
-      written.push_back(out);
-    shown.eyes.swap(frame.eyes);
-    progress.update(i + 1, std::to_string(int(frame_ms.back())) + " ms, " + time_left(ms_since(start), i + 1, frames));
-  }
+  const Movie movie = render_movie(request, path, scene, mode, frames, renderer, outputs);
   outputs.commit();
-  if (!request.quiet) print_summary(frame_ms, scene, written, startup_ms);
+  if (!request.quiet) print_summary(movie.frame_ms, scene, movie.written, startup_ms);
   return validation_exit_code(instance);
 }
 

@@ -91,5 +91,11 @@ bad "stereo with an orthographic path" "--stereo: stereo needs a perspective cam
   --out "$work/bad/x.png"
 bad "--reference" "--reference: not supported with --path" --path "$work/path.json" "${movie[@]}" --reference
 
+# A failure after frames were rendered (frame 1's name is taken by a folder) leaves no frame of the movie.
+mkdir -p "$work/taken/0001.png"
+expect_command_error "a frame that cannot be written" 2 "taken/0001.png: " "$strata" render --scene "$work/k0.json" \
+  --path "$work/path.json" --frames 3 --out "$work/taken/%04d.png"
+check "leaves no frame and no temporary file" test "$(ls -A "$work/taken")" = "0001.png"
+
 echo "path tests: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]
