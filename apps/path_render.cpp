@@ -54,14 +54,16 @@ StereoMode movie_stereo_mode(const PathRenderRequest& request, const CameraPath&
                    "sets it)");
 }
 
-// Frame i's camera and stereo settings, the flags over the path's.
-Keyframe frame_keyframe(const PathRenderRequest& request, const CameraPath& path, int frame, int frames,
-                        StereoMode mode) {
-  Keyframe key = path_at(path, frame_parameter(frame, frames, int(path.keyframes.size())));
-  key.stereo.mode = mode;
-  if (request.eye_separation) key.stereo.eye_separation = request.eye_separation;
-  if (request.convergence) key.stereo.convergence = request.convergence;
-  return key;
+// Every frame's camera and stereo settings, the flags over the path's.
+std::vector<Keyframe> movie_keyframes(const PathRenderRequest& request, const CameraPath& path, int frames,
+                                      StereoMode mode) {
+  std::vector<Keyframe> keys = path_frames(path, frames);
+  for (Keyframe& key : keys) {
+    key.stereo.mode = mode;
+    if (request.eye_separation) key.stereo.eye_separation = request.eye_separation;
+    if (request.convergence) key.stereo.convergence = request.convergence;
+  }
+  return keys;
 }
 
 // How the checks name a frame's camera: by its keyframe where it is one, else by frame number.
@@ -96,11 +98,11 @@ void check_stereo(const PathRenderRequest& request, const CameraPath& path, Ster
 // zooms out of reach fails in milliseconds, not at frame 900. A message about another setting (the
 // step too small for a frame's view) says which frame.
 void check_frames(const PathRenderRequest& request, const CameraPath& path, const Scene& scene,
-                  const DeclaredVolume& volume, int frames, StereoMode mode) {
+                  const DeclaredVolume& volume, const std::vector<Keyframe>& keys) {
+  const int frames = int(keys.size());
   for (int i = 0; i < frames; ++i) {
     try {
-      check_scene_numbers(frame_scene(scene, frame_keyframe(request, path, i, frames, mode)), volume,
-                          frame_names(request, path, i, frames));
+      check_scene_numbers(frame_scene(scene, keys[std::size_t(i)]), volume, frame_names(request, path, i, frames));
     } catch (const InputError& e) {
       const std::string message = e.what();
       if (message.starts_with(request.path_file + ": ")) throw;
@@ -138,14 +140,15 @@ struct Movie {
 
 // Every frame in order on the one renderer, each written into `outputs` as it is done; the progress
 // line is finished before the caller prints.
-Movie render_movie(const PathRenderRequest& request, const CameraPath& path, const Scene& scene, StereoMode mode,
-                   int frames, Renderer& renderer, OutputSet& outputs) {
+Movie render_movie(const PathRenderRequest& request, const std::vector<Keyframe>& keys, const Scene& scene,
+                   StereoMode mode, Renderer& renderer, OutputSet& outputs) {
+  const int frames = int(keys.size());
   const auto start = std::chrono::steady_clock::now();
   Movie movie;
   Frame frame;
   Progress progress("path frame", frames, request.quiet);
   for (int i = 0; i < frames; ++i) {
-    View view = view_of(frame_scene(scene, frame_keyframe(request, path, i, frames, mode)));
+    View view = view_of(frame_scene(scene, keys[std::size_t(i)]));
     view.step = i % renderer.steps();
     renderer.render(view, frame);
     movie.frame_ms.push_back(frame.stats.render_ms + frame.stats.composite_ms);
@@ -172,10 +175,10 @@ int run_path_render(const PathRenderRequest& request) {
   check_stereo(request, path, mode);
   const Scene scene = request.prepare_scene();
   vk::Instance instance;
-  const Scene first = frame_scene(scene, frame_keyframe(request, path, 0, frames, mode));
-  const DeclaredVolume declared =
-      preflight_scene(first, frame_names(request, path, 0, frames), &instance, multi_device_options(request.sort_last));
-  check_frames(request, path, scene, declared, frames, mode);
+  const std::vector<Keyframe> keys = movie_keyframes(request, path, frames, mode);
+  const DeclaredVolume declared = preflight_scene(frame_scene(scene, keys.front()), frame_names(request, path, 0, frames),
+                                                  &instance, multi_device_options(request.sort_last));
+  check_frames(request, path, scene, declared, keys);
 
   const auto start = std::chrono::steady_clock::now();
   VolumeSequence sequence(scene);
@@ -186,7 +189,7 @@ int run_path_render(const PathRenderRequest& request) {
   if (!request.quiet)
     for (const std::string& note : renderer.devices().notes()) std::cerr << "strata: " << note << "\n";
   OutputSet outputs;
-  const Movie movie = render_movie(request, path, scene, mode, frames, renderer, outputs);
+  const Movie movie = render_movie(request, keys, scene, mode, renderer, outputs);
   outputs.commit();
   if (!request.quiet) print_summary(movie.frame_ms, scene, movie.written, startup_ms);
   return validation_exit_code(instance);

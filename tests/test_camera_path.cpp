@@ -45,6 +45,18 @@ TEST(CameraPath, KeyframesAreHitBitForBit) {
   EXPECT_EQ(frame_parameter(0, 1, 4), 0.0);
 }
 
+TEST(CameraPath, FramesAreThePathAtTheirParameters) {
+  CameraPath path = mixed_path();
+  path.keyframes[2].stereo.convergence = 5.0;
+  const std::vector<Keyframe> frames = path_frames(path, 9);
+  ASSERT_EQ(frames.size(), 9u);
+  for (int i = 0; i < 9; ++i) {
+    const Keyframe at = path_at(path, frame_parameter(i, 9, 4));
+    expect_same_camera(frames[std::size_t(i)].camera, at.camera);
+    EXPECT_EQ(frames[std::size_t(i)].stereo.convergence, at.stereo.convergence);
+  }
+}
+
 TEST(CameraPath, NoJumpAtAKeyframe) {
   const CameraPath path = mixed_path();
   for (int k = 0; k < 4; ++k) {

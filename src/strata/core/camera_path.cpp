@@ -69,33 +69,34 @@ Pose pose_of(const Keyframe& key) {
           std::log(convergence), key.stereo.eye_separation.value_or(convergence * kDefaultSeparationRatio)};
 }
 
-// The keyframes' poses with one more at each end, reflected (p[-1] = 2 p[0] - p[1]), so that the end
-// segments keep their speed; each orientation on the same side of the sphere as the one before.
-std::vector<Pose> padded_poses(const CameraPath& path) {
-  std::vector<Pose> poses;
-  for (const Keyframe& key : path.keyframes) {
-    poses.push_back(pose_of(key));
-    if (poses.size() > 1 && glm::dot(poses[poses.size() - 2].orientation, poses.back().orientation) < 0.0)
-      poses.back().orientation = -poses.back().orientation;
-  }
+// Pose `i` of the keyframes extended by one at each end, reflected (p[-1] = 2 p[0] - p[1]) so that
+// the end segments keep their speed. Only the four a segment needs are made: a frame costs the same
+// on a path of 2 keyframes or 100 000.
+Pose padded_pose(const CameraPath& path, int i) {
+  const int keys = int(path.keyframes.size());
   auto reflect = [](const Pose& end, const Pose& next) {
     return Pose{mix_linear(next.target, end.target, 2.0), mix_linear(next.log_distance, end.log_distance, 2.0),
                 slerp(next.orientation, end.orientation, 2.0), mix_linear(next.log_zoom, end.log_zoom, 2.0),
                 mix_linear(next.log_convergence, end.log_convergence, 2.0),
                 mix_linear(next.eye_separation, end.eye_separation, 2.0)};
   };
-  const Pose first = reflect(poses[0], poses[1]), last = reflect(poses.back(), poses[poses.size() - 2]);
-  poses.insert(poses.begin(), first);
-  poses.push_back(last);
-  return poses;
+  if (i < 0) return reflect(pose_of(path.keyframes[0]), pose_of(path.keyframes[1]));
+  if (i >= keys) return reflect(pose_of(path.keyframes[keys - 1]), pose_of(path.keyframes[keys - 2]));
+  return pose_of(path.keyframes[std::size_t(i)]);
 }
 
-Pose pose_between(const std::vector<Pose>& p, std::size_t k, double s) {
-  const Pose &p0 = p[k], &p1 = p[k + 1], &p2 = p[k + 2], &p3 = p[k + 3];  // p is padded by one
+// Between keyframes k (s = 0) and k + 1 (s = 1). The four orientations are put on one side of the
+// sphere (q and -q are the same rotation), so that every slerp of the pyramid goes the short way.
+Pose pose_between(const CameraPath& path, int k, double s) {
+  Pose p[4];
+  for (int j = 0; j < 4; ++j) {
+    p[j] = padded_pose(path, k - 1 + j);
+    if (j > 0 && glm::dot(p[j - 1].orientation, p[j].orientation) < 0.0) p[j].orientation = -p[j].orientation;
+  }
   auto linear = [](const auto& a, const auto& b, double w) { return mix_linear(a, b, w); };
-  auto spline = [&](auto member) { return catmull_rom(p0.*member, p1.*member, p2.*member, p3.*member, s, linear); };
+  auto spline = [&](auto member) { return catmull_rom(p[0].*member, p[1].*member, p[2].*member, p[3].*member, s, linear); };
   return {spline(&Pose::target), spline(&Pose::log_distance),
-          catmull_rom(p0.orientation, p1.orientation, p2.orientation, p3.orientation, s, slerp),
+          catmull_rom(p[0].orientation, p[1].orientation, p[2].orientation, p[3].orientation, s, slerp),
           spline(&Pose::log_zoom), spline(&Pose::log_convergence), spline(&Pose::eye_separation)};
 }
 
@@ -105,7 +106,16 @@ bool gives_stereo_distances(const CameraPath& path, bool separation) {
   });
 }
 
-Keyframe keyframe_of(const Pose& pose, const CameraPath& path) {
+// Which stereo distances the path interpolates (camera_path.hpp): those some keyframe gives.
+struct StereoGiven {
+  bool convergence = false, eye_separation = false;
+};
+
+StereoGiven stereo_given(const CameraPath& path) {
+  return {gives_stereo_distances(path, false), gives_stereo_distances(path, true)};
+}
+
+Keyframe keyframe_of(const Pose& pose, const CameraPath& path, StereoGiven given) {
   const Keyframe& first = path.keyframes.front();
   Keyframe key;
   key.camera.projection = first.camera.projection;
@@ -118,15 +128,13 @@ Keyframe keyframe_of(const Pose& pose, const CameraPath& path) {
   else
     key.camera.fov_y_deg = 2.0 * std::atan(std::exp(pose.log_zoom)) * 180.0 / std::numbers::pi;
   key.stereo.mode = first.stereo.mode;
-  if (gives_stereo_distances(path, false)) key.stereo.convergence = std::exp(pose.log_convergence);
+  if (given.convergence) key.stereo.convergence = std::exp(pose.log_convergence);
   // A spline through non-negative values can dip below zero between them; no separation is the floor.
-  if (gives_stereo_distances(path, true)) key.stereo.eye_separation = std::max(0.0, pose.eye_separation);
+  if (given.eye_separation) key.stereo.eye_separation = std::max(0.0, pose.eye_separation);
   return key;
 }
 
-}  // namespace
-
-Keyframe path_at(const CameraPath& path, double u) {
+Keyframe path_at(const CameraPath& path, double u, StereoGiven given) {
   const std::size_t keys = path.keyframes.size();
   if (keys == 0) throw std::invalid_argument("path_at: the path has no keyframes");
   if (!(u >= 0.0 && u <= double(keys - 1))) throw std::invalid_argument("path_at: u outside the path");
@@ -137,7 +145,20 @@ Keyframe path_at(const CameraPath& path, double u) {
     key.stereo.mode = path.keyframes.front().stereo.mode;
     return key;
   }
-  return keyframe_of(pose_between(padded_poses(path), k, s), path);
+  return keyframe_of(pose_between(path, int(k), s), path, given);
+}
+
+}  // namespace
+
+Keyframe path_at(const CameraPath& path, double u) { return path_at(path, u, stereo_given(path)); }
+
+std::vector<Keyframe> path_frames(const CameraPath& path, int frames) {
+  const StereoGiven given = stereo_given(path);
+  std::vector<Keyframe> keys;
+  keys.reserve(std::size_t(std::max(frames, 0)));
+  for (int i = 0; i < frames; ++i)
+    keys.push_back(path_at(path, frame_parameter(i, frames, int(path.keyframes.size())), given));
+  return keys;
 }
 
 double frame_parameter(int frame, int frames, int keyframes) {

@@ -45,6 +45,10 @@ Keyframe path_at(const CameraPath& path, double u);
 // first and last keyframes exactly. One frame: keyframe 0.
 double frame_parameter(int frame, int frames, int keyframes);
 
+// path_at for every frame of a movie of `frames`, at frame_parameter's spacing: O(frames + keyframes)
+// (path_at alone looks at every keyframe for their stereo settings).
+std::vector<Keyframe> path_frames(const CameraPath& path, int frames);
+
 // The stereo mode every keyframe has, or nothing when they differ (a movie has one layout).
 std::optional<StereoMode> path_stereo_mode(const CameraPath& path);
 
