@@ -124,8 +124,8 @@ std::string progress_detail(double frame_ms, double elapsed_ms, int done, int fr
 void print_summary(const std::vector<double>& frame_ms, const Scene& scene, const std::vector<std::string>& written,
                    double startup_ms) {
   std::cout << "path: " << frame_ms.size() << " frames of " << scene.width << "x" << scene.height << ", median "
-            << number_text(std::round(median(frame_ms) * 10.0) / 10.0) << " ms a frame; start-up (upload, pipeline) " << int(startup_ms)
-            << " ms\n";
+            << number_text(std::round(median(frame_ms) * 10.0) / 10.0) << " ms a frame; start-up (upload, pipeline) "
+            << int(startup_ms) << " ms\n";
   if (written.size() > 4)
     std::cout << "wrote " << written.size() << " files, " << written.front() << " .. " << written.back() << "\n";
   else
@@ -176,8 +176,9 @@ int run_path_render(const PathRenderRequest& request) {
   const Scene scene = request.prepare_scene();
   vk::Instance instance;
   const std::vector<Keyframe> keys = movie_keyframes(request, path, frames, mode);
-  const DeclaredVolume declared = preflight_scene(frame_scene(scene, keys.front()), frame_names(request, path, 0, frames),
-                                                  &instance, multi_device_options(request.sort_last));
+  const DeclaredVolume declared = preflight_scene(frame_scene(scene, keys.front()),
+                                                  frame_names(request, path, 0, frames), &instance,
+                                                  multi_device_options(request.sort_last));
   check_frames(request, path, scene, declared, keys);
 
   const auto start = std::chrono::steady_clock::now();

@@ -179,7 +179,8 @@ TEST(CameraPathFile, BadFilesNameTheKey) {
                       "syntax error while parsing object key - unexpected end of input; expected string literal");
   expect_refused("[]", "path.json: expected a JSON object, got array");
   expect_refused("{}", "path.json: keyframes: missing (required)");
-  expect_refused(R"({"keyframes": []})", "path.json: keyframes: no keyframes; a path needs at least one (one is a still)");
+  expect_refused(R"({"keyframes": []})",
+                 "path.json: keyframes: no keyframes; a path needs at least one (one is a still)");
   expect_refused(R"({"keyframes": [], "frames": 3})", "path.json: frames: unknown key");
   expect_refused(R"({"keyframes": [{"camera": {"eye": [0, 0]}}]})",
                  "path.json: keyframes[0].camera.eye: expected [x, y, z], three numbers");

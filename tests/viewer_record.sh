@@ -22,7 +22,8 @@ quit_viewer "Esc"
 
 [ "$(grep -c '"camera"' "$path")" -eq 2 ] || fail "two keyframes in the file: $(cat "$path")"
 grep -q '"eye":\[2.6,-4.4,2.9\]' <(sed -n 2p "$path") || fail "keyframe 0 is the scene's camera: $(sed -n 2p "$path")"
-grep -q '"stereo":{"mode":"side-by-side"}' <(sed -n 3p "$path") || fail "keyframe 1 is side by side: $(sed -n 3p "$path")"
+grep -q '"stereo":{"mode":"side-by-side"}' <(sed -n 3p "$path") ||
+  fail "keyframe 1 is side by side: $(sed -n 3p "$path")"
 "$strata" render --quiet --width 64 --height 64 --out "$work/scene.png" || fail "render the scene"
 "$strata" render --quiet --width 64 --height 64 --path "$path" --frames 2 --stereo mono \
   --out "$work/recorded/%d.png" || fail "render the recorded path"

@@ -94,7 +94,9 @@ Pose pose_between(const CameraPath& path, int k, double s) {
     if (j > 0 && glm::dot(p[j - 1].orientation, p[j].orientation) < 0.0) p[j].orientation = -p[j].orientation;
   }
   auto linear = [](const auto& a, const auto& b, double w) { return mix_linear(a, b, w); };
-  auto spline = [&](auto member) { return catmull_rom(p[0].*member, p[1].*member, p[2].*member, p[3].*member, s, linear); };
+  auto spline = [&](auto member) {
+    return catmull_rom(p[0].*member, p[1].*member, p[2].*member, p[3].*member, s, linear);
+  };
   return {spline(&Pose::target), spline(&Pose::log_distance),
           catmull_rom(p[0].orientation, p[1].orientation, p[2].orientation, p[3].orientation, s, slerp),
           spline(&Pose::log_zoom), spline(&Pose::log_convergence), spline(&Pose::eye_separation)};
