@@ -121,48 +121,47 @@ std::string progress_detail(double frame_ms, double elapsed_ms, int done, int fr
          std::to_string(int(frame_ms)) + " ms, about " + std::to_string(std::lround(seconds)) + " s left";
 }
 
-void print_summary(const std::vector<double>& frame_ms, const Scene& scene, const std::vector<std::string>& written,
-                   double startup_ms) {
-  std::cout << "path: " << frame_ms.size() << " frames of " << scene.width << "x" << scene.height << ", median "
-            << number_text(std::round(median(frame_ms) * 10.0) / 10.0) << " ms a frame; start-up (upload, pipeline) "
-            << int(startup_ms) << " ms\n";
+// `strata render`'s summary line and start-up, then the files.
+void print_summary(const RenderReport& report, const std::vector<std::string>& written) {
+  std::cout << "path: " << summary_line(report) << "\n";
+  std::cout << "start-up (upload, pipeline): " << int(report.startup_ms) << " ms\n";
   if (written.size() > 4)
     std::cout << "wrote " << written.size() << " files, " << written.front() << " .. " << written.back() << "\n";
   else
     for (const std::string& out : written) std::cout << "wrote " << out << "\n";
 }
 
-// What one movie produced: each frame's time, and the files written (renamed into place at commit).
-struct Movie {
-  std::vector<double> frame_ms;
-  std::vector<std::string> written;
-};
-
-// Every frame in order on the one renderer, each written into `outputs` as it is done; the progress
-// line is finished before the caller prints.
-Movie render_movie(const PathRenderRequest& request, const std::vector<Keyframe>& keys, const Scene& scene,
-                   StereoMode mode, Renderer& renderer, OutputSet& outputs) {
+// Every frame in order on the one renderer, each written into `outputs` as it is done and recorded
+// in `report`; returns the files written (renamed into place at commit). The progress line is
+// finished before the caller prints.
+std::vector<std::string> render_movie(const PathRenderRequest& request, const std::vector<Keyframe>& keys,
+                                      const Scene& scene, StereoMode mode, Renderer& renderer, OutputSet& outputs,
+                                      RenderReport& report) {
   const int frames = int(keys.size());
   const auto start = std::chrono::steady_clock::now();
-  Movie movie;
+  std::vector<std::string> written;
   Frame frame;
   Progress progress("path frame", frames, request.quiet);
   for (int i = 0; i < frames; ++i) {
     View view = view_of(frame_scene(scene, keys[std::size_t(i)]));
     view.step = i % renderer.steps();
     renderer.render(view, frame);
-    movie.frame_ms.push_back(frame.stats.render_ms + frame.stats.composite_ms);
-    for (const std::string& event : frame.stats.events)
+    const FrameStats& stats = frame.stats;
+    report.frames.push_back({stats.render_ms, stats.readback_ms, stats.composite_ms, stats.samples,
+                             stats.upload_wait_ms, double(stats.uploaded_bytes), view.step});
+    for (const std::string& event : stats.events) {
+      report.events.push_back(event);
       if (!request.quiet) std::cerr << "strata: " << event << "\n";
+    }
     RenderedViews shown;  // the frame's images, lent and taken back: the next frame reuses their pages
     shown.eyes.swap(frame.eyes);
     for (const std::string& out :
          write_views(outputs, shown, mode, scene.render.background, frame_outputs(request.outputs, i)))
-      movie.written.push_back(out);
+      written.push_back(out);
     shown.eyes.swap(frame.eyes);
-    progress.update(i + 1, progress_detail(movie.frame_ms.back(), ms_since(start), i + 1, frames));
+    progress.update(i + 1, progress_detail(report.frames.back().frame_ms(), ms_since(start), i + 1, frames));
   }
-  return movie;
+  return written;
 }
 
 }  // namespace
@@ -172,6 +171,7 @@ int run_path_render(const PathRenderRequest& request) {
   const int frames = movie_frames(request);
   const StereoMode mode = movie_stereo_mode(request, path);
   check_movie_outputs(request, frames, mode);
+  if (!request.stats.empty()) OutputSet::check_target("--stats", request.stats);
   check_stereo(request, path, mode);
   const Scene scene = request.prepare_scene();
   vk::Instance instance;
@@ -186,13 +186,20 @@ int run_path_render(const PathRenderRequest& request) {
   RendererOptions options = renderer_options(request.sort_last);
   options.settings = scene.render;
   Renderer renderer(instance, sequence, scene.transfer_function, options);
-  const double startup_ms = ms_since(start);
-  if (!request.quiet)
-    for (const std::string& note : renderer.devices().notes()) std::cerr << "strata: " << note << "\n";
+  RenderReport report;
+  report.width = scene.width;
+  report.height = scene.height;
+  report.startup_ms = ms_since(start);
+  describe_renderer(renderer.devices(), scene, request.sort_last, report);
   OutputSet outputs;
-  const Movie movie = render_movie(request, keys, scene, mode, renderer, outputs);
+  const std::vector<std::string> written = render_movie(request, keys, scene, mode, renderer, outputs, report);
+  report.dispatches = renderer.devices().dispatches();
+  report.uploads = renderer.devices().uploads();
+  report.devices_lost = renderer.devices().devices_lost();
+  report.ert_error_bound = renderer.ert_error_bound(scene.render);
+  if (!request.stats.empty()) write_stats_json(outputs, report, request.stats);
   outputs.commit();
-  if (!request.quiet) print_summary(movie.frame_ms, scene, movie.written, startup_ms);
+  if (!request.quiet) print_summary(report, written);
   return validation_exit_code(instance);
 }
 

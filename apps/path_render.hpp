@@ -24,6 +24,7 @@ struct PathRenderRequest {
   std::string frames;  // --frames as given; required with --path
   bool frames_given = false;
   std::vector<std::string> outputs;
+  std::string stats;  // --stats: the report `strata render` writes, over the movie's frames
   bool quiet = false;
   std::optional<StereoMode> stereo;  // the flags, over the path's
   std::optional<double> eye_separation, convergence;

@@ -298,6 +298,7 @@ void choose_settings(Scene& scene, const VolumeSequence& sequence, const FramePl
 
 // --path: a movie along a camera path. What renders one image from the scene's own camera (the
 // references, partial files, the error estimate, the tolerance's pilot of that view, MPI) is refused.
+// --stats reports the movie's frames.
 PathRenderRequest path_request(const RenderOptions& options) {
   auto refuse = [](bool given, const std::string& flag) {
     if (given) throw InputError(flag + ": not supported with --path");
@@ -307,12 +308,12 @@ PathRenderRequest path_request(const RenderOptions& options) {
   refuse(!options.sort_last.partials_dir.empty(), "--partials");
   refuse(options.error_estimate, "--error-estimate");
   refuse(options.tolerance.has_value(), "--tolerance");
-  refuse(!options.stats.empty(), "--stats");
   PathRenderRequest request;
   request.path_file = options.path;
   request.frames = options.frames;
   request.frames_given = options.frames_given;
   request.outputs = options.outputs;
+  request.stats = options.stats;
   request.quiet = options.quiet;
   request.stereo = scene_overrides(options).stereo;
   request.eye_separation = options.eye_separation;

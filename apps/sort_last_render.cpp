@@ -47,8 +47,6 @@ void write_partials(OutputSet& outputs, const MultiDeviceRenderer& renderer, con
 
 }  // namespace
 
-namespace {
-
 void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, const SortLastOptions& options,
                        RenderReport& report) {
   report.renderer = "gpu";
@@ -66,8 +64,6 @@ void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, 
   if (!options.quiet)
     for (const std::string& note : renderer.notes()) std::cerr << "strata: " << note << "\n";
 }
-
-}  // namespace
 
 RendererOptions renderer_options(const SortLastOptions& options) {
   RendererOptions renderer;

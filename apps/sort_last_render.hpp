@@ -54,6 +54,10 @@ using FrameSink = std::function<void(int frame, int step, const RenderedViews& v
 RendererOptions renderer_options(const SortLastOptions& options);
 MultiDeviceOptions multi_device_options(const SortLastOptions& options);
 
+// What `renderer` is, into `report` (device, bricks, residency, queues); prints its notes unless quiet.
+void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, const SortLastOptions& options,
+                       RenderReport& report);
+
 // Renders options.frame_steps of `sequence`; returns the last frame's views.
 RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequence, const vk::Instance& instance,
                                const SortLastOptions& options, const FrameSink& sink, RenderReport& report);

@@ -29,7 +29,8 @@ for k in k0 k1 half; do
   check "render $k" "$strata" render --scene "$work/$k.json" --quiet --out "$work/$k.exr"
 done
 check "a 3-frame path" "$strata" render --scene "$work/k0.json" --path "$work/path.json" --frames 3 --quiet \
-  --out "$work/movie/%04d.exr" --out "$work/movie/%04d.png"
+  --out "$work/movie/%04d.exr" --out "$work/movie/%04d.png" --stats "$work/movie_stats.json"
+check "stats count the movie's frames" grep -q '"frames": 3' "$work/movie_stats.json"
 check "first frame is keyframe 0" "$strata" compare "$work/movie/0000.exr" "$work/k0.exr" --tolerance 0
 check "last frame is keyframe 1" "$strata" compare "$work/movie/0002.exr" "$work/k1.exr" --tolerance 0
 check "middle frame is the orbit half way" "$strata" compare "$work/movie/0001.exr" "$work/half.exr" --tolerance 1e-5
