@@ -5,6 +5,7 @@ add_executable(strata
   render_command.cpp
   render_report.cpp
   sort_last_render.cpp
+  path_render.cpp
   cluster_render.cpp
   cluster_exchange.cpp
   cluster_time_render.cpp
@@ -21,6 +22,7 @@ add_executable(strata
   bench_command.cpp
   bench_composite.cpp
   viewer/view_command.cpp
+  viewer/path_recorder.cpp
   bench_composite_ranks.cpp
   bench_sweep.cpp
   bench_residency.cpp

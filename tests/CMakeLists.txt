@@ -24,6 +24,7 @@ add_executable(strata_unit_tests
   test_value_ranges.cpp
   test_sample_levels.cpp
   test_clipping.cpp
+  test_camera_path.cpp
 )
 target_link_libraries(strata_unit_tests PRIVATE strata_compositor strata_engine PNG::PNG GTest::gtest_main)
 target_compile_definitions(strata_unit_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -128,6 +129,10 @@ set_tests_properties(numerics_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1"
 # Time-varying volumes end to end: patterns of files, the blobs generator, residency modes, bad input.
 add_test(NAME time_varying_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/time_varying_tests.sh $<TARGET_FILE:strata>)
 set_tests_properties(time_varying_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 300)
+
+# Camera paths end to end at 32 x 32: a 3-frame movie against renders of its keyframes, stereo, bad input.
+add_test(NAME path_tests COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/path_tests.sh $<TARGET_FILE:strata>)
+set_tests_properties(path_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 120)
 
 # Lavapipe as a GPU with a copy engine (docs/copy-engine.md): the queue-family shim under validation,
 # the layer order the loader built, images equal to those without it, and a dropped release caught.
