@@ -33,6 +33,8 @@ find_package(Threads REQUIRED)
 # so NIfTI is found by its header and libraries instead.
 find_package(ZLIB REQUIRED)
 find_package(netCDF REQUIRED CONFIG)
+# DICOM: GDCM parses the files and decodes their transfer syntaxes (docs/formats.md says why GDCM).
+find_package(GDCM REQUIRED CONFIG)
 find_path(NIFTI_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
 find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
 find_library(NIFTI_ZNZ_LIBRARY znz REQUIRED)

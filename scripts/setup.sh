@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libpng-dev
   libopenmpi-dev openmpi-bin
   zlib1g-dev libnifti2-dev libnetcdf-dev netcdf-bin
+  libgdcm-dev  # DICOM
   clang libclang-rt-14-dev
 )
 # A script that sources this one may name more packages first (scripts/make-images: its converters).

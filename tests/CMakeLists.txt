@@ -68,10 +68,11 @@ add_executable(strata_volume_file_tests
   vulkan_test_support.cpp
   test_volume_files.cpp
   test_intensity.cpp
+  test_dicom.cpp
   test_hostile_inputs.cpp
   test_real_datasets.cpp
 )
-target_link_libraries(strata_volume_file_tests PRIVATE strata_engine ZLIB::ZLIB netCDF::netcdf strata_nifti
+target_link_libraries(strata_volume_file_tests PRIVATE strata_engine ZLIB::ZLIB netCDF::netcdf strata_nifti gdcmMSFF
                       GTest::gtest_main)
 target_compile_definitions(strata_volume_file_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(strata_volume_file_tests TEST_FILTER "-RealData.*" DISCOVERY_TIMEOUT 60)

@@ -145,6 +145,20 @@ void set_values(VolumeFileInfo& info, const std::string& name, const nifti_image
   set_rescale(info, name, {double(image.scl_slope), double(image.scl_inter)}, "scl_slope", "scl_inter");
 }
 
+// NIfTI's pose is the sform where its code says it is set, else the qform (the library builds both
+// matrices, the qform's with qfac), in RAS; PatientPose is DICOM's LPS, so x and y change sign.
+void set_pose(VolumeFileInfo& info, const nifti_image& image) {
+  const nifti_dmat44* m = image.sform_code > 0 ? &image.sto_xyz : image.qform_code > 0 ? &image.qto_xyz : nullptr;
+  if (m == nullptr) return;
+  PatientPose pose;
+  for (int r = 0; r < 3; ++r) {
+    const double flip = r < 2 ? -1.0 : 1.0;
+    pose.origin[r] = flip * m->m[r][3];
+    for (int c = 0; c < 3; ++c) pose.directions[c][r] = flip * m->m[r][c] / info.spacing[c];
+  }
+  info.patient = pose;
+}
+
 void set_location(VolumeFileInfo& info, const std::string& name, const nifti_image& image) {
   if (image.nifti_type != NIFTI_FTYPE_NIFTI1_1 && image.nifti_type != NIFTI_FTYPE_NIFTI2_1)
     throw InputError(name + ": a NIfTI header with a separate .img file is not supported; use a .nii file");
@@ -171,6 +185,7 @@ VolumeFileInfo read_nifti_info(const std::filesystem::path& file) {
   for (int axis = int(std::max<std::int64_t>(image->dim[0], 1)); axis < 3; ++axis) spacing[axis] = 1.0;  // a 2D image
   set_spacing(info, name, spacing);
   set_values(info, name, *image);
+  set_pose(info, *image);
   set_location(info, name, *image);
   return info;
 }

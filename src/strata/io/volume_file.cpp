@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "strata/io/dicom_reader.hpp"
 #include "strata/io/file_series.hpp"
 #include "strata/io/input_file.hpp"
 #include "strata/io/invesalius_reader.hpp"
@@ -23,7 +24,7 @@ namespace strata {
 namespace {
 
 const char* const supported_formats =
-    "Strata reads .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd, .nc and .inv3 files, and raw files described by "
+    "Strata reads .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd, .nc, .inv3 and DICOM files and folders, and raw files described by "
     "\"dims\" and \"type\" in the scene or by a <file>.json sidecar";
 
 bool file_exists(const std::filesystem::path& file) {
@@ -43,6 +44,7 @@ std::optional<FileFormat> format_from_magic(const std::filesystem::path& file) {
   if (got >= 8 && std::memcmp(bytes, "\x89HDF\r\n\x1a\n", 8) == 0) return FileFormat::netcdf;
   if (got >= 348 && std::memcmp(bytes + 344, "n+1", 4) == 0) return FileFormat::nifti;
   if (got >= 12 && std::memcmp(bytes + 4, "n+2\0\r\n\032\n", 8) == 0) return FileFormat::nifti;
+  if (got >= 132 && std::memcmp(bytes + 128, "DICM", 4) == 0) return FileFormat::dicom;
   return std::nullopt;
 }
 
@@ -64,6 +66,7 @@ VolumeFileInfo read_header(const std::filesystem::path& file, FileFormat format,
     case FileFormat::netcdf: return read_netcdf_info(file, request.variable);
     case FileFormat::invesalius: return read_invesalius_info(file);
     case FileFormat::raw_sidecar: return read_sidecar_info(file);
+    case FileFormat::dicom: return read_dicom_info(file);
     case FileFormat::raw: break;
   }
   throw InputError(file.string() + ": unknown volume format; " + supported_formats);
@@ -139,6 +142,7 @@ std::string to_string(FileFormat format) {
     case FileFormat::metaimage: return "MetaImage";
     case FileFormat::netcdf: return "NetCDF";
     case FileFormat::invesalius: return "InVesalius";
+    case FileFormat::dicom: return "DICOM";
   }
   return "unknown";
 }
@@ -149,6 +153,7 @@ std::string to_string(Encoding encoding) {
     case Encoding::gzip: return "gzip";
     case Encoding::zlib: return "zlib";
     case Encoding::netcdf: return "netcdf";
+    case Encoding::dicom: return "dicom";
   }
   return "unknown";
 }
@@ -211,6 +216,7 @@ std::optional<FileFormat> format_from_name(const std::filesystem::path& file) {
   if (ends_with(".mha") || ends_with(".mhd")) return FileFormat::metaimage;
   if (ends_with(".nc") || ends_with(".nc4") || ends_with(".cdf")) return FileFormat::netcdf;
   if (ends_with(".inv3")) return FileFormat::invesalius;
+  if (ends_with(".dcm")) return FileFormat::dicom;
   return std::nullopt;
 }
 
@@ -236,6 +242,13 @@ VolumeFileInfo raw_file_info(const std::filesystem::path& file, glm::ivec3 dims,
 }
 
 VolumeFileInfo read_volume_file_info(const std::filesystem::path& file, const VolumeFileRequest& request) {
+  // A folder of DICOM files is one volume, its slices; any other folder is a series of time steps.
+  if (is_dicom_folder(file)) {
+    if (request.dims) throw InputError(file.string() + ": a DICOM series gives its own dims and type");
+    VolumeFileInfo info = read_dicom_info(file);
+    select_time_step(info, request.time_step);
+    return info;
+  }
   if (is_series(file)) return read_series_info(file, request);
   VolumeFileInfo info = read_single_info(file, request);
   select_time_step(info, request.time_step);

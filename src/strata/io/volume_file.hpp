@@ -20,12 +20,13 @@ namespace strata {
 
 struct VolumeSource;
 
-enum class FileFormat { raw, raw_sidecar, nrrd, nifti, metaimage, netcdf, invesalius };
+enum class FileFormat { raw, raw_sidecar, nrrd, nifti, metaimage, netcdf, invesalius, dicom };
 enum class ByteOrder { little, big };
 // raw: the bytes as they are. gzip and zlib: one compressed stream, read from its start (an offset
 // counts decompressed bytes). netcdf: the NetCDF library reads the variable (netCDF-4 files are chunked
 // and compressed through HDF5; a brick reader uses nc_get_vara with the same start and count).
-enum class Encoding { raw, gzip, zlib, netcdf };
+// dicom: GDCM decodes each slice file (DataLocation::slices).
+enum class Encoding { raw, gzip, zlib, netcdf, dicom };
 // On-disk voxel types. Volumes hold VoxelType: float64 is read as float32, and so are int32 and
 // uint32 (exactly: a voxel beyond +-2^24, which float32 cannot hold, is refused, naming it); the
 // 64-bit integers are rejected with a clear error.
@@ -48,6 +49,8 @@ struct DataLocation {
   // The exact length of the (decompressed) stream, where the format says the data ends it; a file of
   // another length disagrees with its header. Unset inside containers (a tar member).
   std::optional<std::uint64_t> stream_bytes;
+  // DICOM: the files of the slices in z order (one multi-frame file: that file alone).
+  std::vector<std::filesystem::path> slices;
   // For raw encoding: the voxels are at byte stream_start + offset of `file`.
   std::uint64_t file_offset() const { return stream_start + offset; }
 };
@@ -58,6 +61,14 @@ struct DataLocation {
 struct Rescale {
   double slope = 1.0, intercept = 0.0;
   bool identity() const { return slope == 1.0 && intercept == 0.0; }
+};
+
+// Where the voxels lie in the patient, as DICOM states it (LPS, millimetres): voxel (i, j, k) is at
+// origin + directions * (spacing * (i, j, k)), directions' columns the unit index axes. Recorded and
+// shown (`strata info`); the renderer works in the volume's own axes.
+struct PatientPose {
+  glm::dvec3 origin{0.0};
+  glm::dmat3 directions{1.0};
 };
 
 struct VolumeFileInfo {
@@ -71,6 +82,7 @@ struct VolumeFileInfo {
   std::optional<glm::dvec2> value_range;  // declared by the header (e.g. NIfTI cal_min/cal_max), rescaled units
   Rescale rescale;                        // slope > 0, both finite (the readers check)
   std::string units;                      // of the rescaled values, where the file says: "HU" for CT
+  std::optional<PatientPose> patient;     // DICOM
   std::optional<double> fill_value;       // voxels holding it are empty (docs/formats.md)
   int time_steps = 1;
   int time_step = 0;                  // the step `data` points to

@@ -1,5 +1,7 @@
 #include "strata/io/voxel_stream.hpp"
 
+#include "strata/io/dicom_reader.hpp"
+
 #include <algorithm>
 #include <climits>
 
@@ -221,6 +223,7 @@ std::vector<std::byte> read_step_bytes(const VolumeFileInfo& info) {
     case Encoding::raw: return read_raw_bytes(info, bytes);
     case Encoding::gzip:
     case Encoding::zlib: return read_inflated_bytes(info, bytes);
+    case Encoding::dicom: return read_dicom_voxels(info);
     case Encoding::netcdf: break;
   }
   throw std::logic_error("read_step_bytes: NetCDF data is read by the NetCDF reader");

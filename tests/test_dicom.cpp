@@ -1,0 +1,181 @@
+// DICOM series written here by GDCM (the library Strata reads them with, writing through its own
+// ImageWriter), read back: slices ordered by position along the normal whatever their names, the
+// spacing from the positions, the rescale to HU, the pose; every broken series refused with its
+// reason.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gdcmAttribute.h>
+#include <gdcmImageWriter.h>
+#include <gdcmMediaStorage.h>
+#include <gdcmReader.h>
+#include <gdcmWriter.h>
+#include <gdcmUIDGenerator.h>
+#include <gtest/gtest.h>
+
+#include "temp_dir.hpp"
+#include "test_files.hpp"
+
+#include <strata/core/volume.hpp>
+#include <strata/io/volume_file.hpp>
+
+namespace strata {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::error_of;
+using testing::TempDir;
+
+#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+
+// A CT series: `slices` slices of columns x rows uint16 stored values (HU + 1024, rescale intercept
+// -1024), in the plane of `row` and `column`, stepping `step` along the normal (plus `shift` within
+// the plane per slice: a gantry tilt). Files are named in the reverse of their position order.
+struct Series {
+  int columns = 6, rows = 5, slices = 4;
+  glm::dvec3 row{1, 0, 0}, column{0, 1, 0}, origin{-10, 20, 30};
+  glm::dvec2 pixel_spacing{0.8, 0.6};  // between rows, between columns (DICOM's order)
+  double step = 2.5;
+  glm::dvec3 shift{0.0};
+  std::string series_uid = "1.2.826.0.1.3680043.2.1125.1.1";
+  // The HU of voxel (x, y, z), z in position order.
+  static std::int16_t hu(int x, int y, int z) { return std::int16_t(-1000 + 100 * x + 37 * y + 450 * z); }
+  glm::dvec3 normal() const { return glm::cross(row, column); }
+  glm::dvec3 position(int z) const { return origin + double(z) * (step * normal() + shift); }
+};
+
+void write_slice(const fs::path& file, const Series& s, int z) {
+  gdcm::ImageWriter writer;
+  gdcm::Image& image = writer.GetImage();
+  image.SetNumberOfDimensions(2);
+  image.SetDimension(0, unsigned(s.columns));
+  image.SetDimension(1, unsigned(s.rows));
+  image.SetPixelFormat(gdcm::PixelFormat::UINT16);
+  image.SetPhotometricInterpretation(gdcm::PhotometricInterpretation::MONOCHROME2);
+  image.SetTransferSyntax(gdcm::TransferSyntax::ExplicitVRLittleEndian);
+  image.SetSpacing(0, s.pixel_spacing.y);
+  image.SetSpacing(1, s.pixel_spacing.x);
+  const glm::dvec3 p = s.position(z);
+  const double origin[3] = {p.x, p.y, p.z};
+  image.SetOrigin(origin);
+  const double cosines[6] = {s.row.x, s.row.y, s.row.z, s.column.x, s.column.y, s.column.z};
+  image.SetDirectionCosines(cosines);
+  image.SetIntercept(-1024.0);
+  image.SetSlope(1.0);
+  std::vector<std::uint16_t> pixels;
+  for (int y = 0; y < s.rows; ++y)
+    for (int x = 0; x < s.columns; ++x) pixels.push_back(std::uint16_t(Series::hu(x, y, z) + 1024));
+  gdcm::DataElement data(gdcm::Tag(0x7fe0, 0x0010));
+  data.SetByteValue(reinterpret_cast<const char*>(pixels.data()), std::uint32_t(pixels.size() * 2));
+  image.SetDataElement(data);
+  gdcm::DataSet& ds = writer.GetFile().GetDataSet();
+  gdcm::Attribute<0x0008, 0x0016> sop_class = {gdcm::MediaStorage::GetMSString(gdcm::MediaStorage::CTImageStorage)};
+  ds.Replace(sop_class.GetAsDataElement());
+  gdcm::UIDGenerator uids;
+  gdcm::Attribute<0x0008, 0x0018> sop_instance = {uids.Generate()};
+  ds.Replace(sop_instance.GetAsDataElement());
+  gdcm::Attribute<0x0008, 0x0060> modality = {"CT"};
+  ds.Replace(modality.GetAsDataElement());
+  gdcm::Attribute<0x0020, 0x000d> study = {"1.2.826.0.1.3680043.2.1125.1"};
+  ds.Replace(study.GetAsDataElement());
+  gdcm::Attribute<0x0020, 0x000e> series = {s.series_uid.c_str()};
+  ds.Replace(series.GetAsDataElement());
+  gdcm::Attribute<0x0020, 0x0013> instance = {z + 1};
+  ds.Replace(instance.GetAsDataElement());
+  writer.SetFileName(file.c_str());
+  if (!writer.Write()) throw std::runtime_error("GDCM cannot write " + file.string());
+  // GDCM writes a 2-D image's position without its z: the position is set again, whole.
+  gdcm::Reader reader;
+  reader.SetFileName(file.c_str());
+  if (!reader.Read()) throw std::runtime_error("GDCM cannot read back " + file.string());
+  gdcm::Attribute<0x0020, 0x0032> position = {{p.x, p.y, p.z}};
+  reader.GetFile().GetDataSet().Replace(position.GetAsDataElement());
+  gdcm::Writer rewrite;
+  rewrite.SetFile(reader.GetFile());
+  rewrite.SetFileName(file.c_str());
+  if (!rewrite.Write()) throw std::runtime_error("GDCM cannot write " + file.string());
+}
+
+fs::path write_series(const fs::path& folder, const Series& s, std::vector<int> slices = {}) {
+  fs::create_directories(folder);
+  if (slices.empty())
+    for (int z = 0; z < s.slices; ++z) slices.push_back(z);
+  for (int z : slices) write_slice(folder / ("im" + std::to_string(100 - z) + ".dcm"), s, z);
+  return folder;
+}
+
+Volume load(const fs::path& path) { return read_volume_file(read_volume_file_info(path, {}), std::nullopt); }
+
+std::int64_t stored(const Volume& v, int x, int y, int z) {
+  std::uint16_t value;
+  std::memcpy(&value, v.voxels().data() + 2 * v.index(std::size_t(x), std::size_t(y), std::size_t(z)), 2);
+  return value;
+}
+
+// An oblique series: rotated 30 degrees about x, then 20 about z.
+Series oblique() {
+  Series s;
+  const double a = 30.0 * 3.14159265358979323846 / 180.0, b = 20.0 * 3.14159265358979323846 / 180.0;
+  const glm::dvec3 column(0, std::cos(a), std::sin(a));
+  s.row = glm::dvec3(std::cos(b), std::sin(b), 0.0);
+  s.column = glm::normalize(column - glm::dot(column, s.row) * s.row);
+  return s;
+}
+
+TEST(Dicom, ASeriesIsOrderedByPositionWithItsSpacingRescaleAndPose) {
+  TempDir dir;
+  const Series s = oblique();
+  const VolumeFileInfo info = read_volume_file_info(write_series(dir / "ct", s), {});
+  EXPECT_EQ(info.format, FileFormat::dicom);
+  EXPECT_EQ(info.dims, glm::ivec3(6, 5, 4));
+  EXPECT_EQ(info.stored_type, StoredType::uint16);
+  EXPECT_NEAR(info.spacing.x, 0.6, 1e-9);
+  EXPECT_NEAR(info.spacing.y, 0.8, 1e-9);
+  EXPECT_NEAR(info.spacing.z, 2.5, 1e-6);
+  EXPECT_EQ(info.rescale.intercept, -1024.0);
+  EXPECT_EQ(info.units, "HU");
+  ASSERT_TRUE(info.patient);
+  EXPECT_LT(glm::length(info.patient->origin - s.origin), 1e-4);
+  EXPECT_LT(glm::length(info.patient->directions[2] - s.normal()), 1e-4);
+  const Volume v = read_volume_file(info, glm::dvec2(-1000, 1000));
+  for (int z = 0; z < 4; ++z)
+    for (int y = 0; y < 5; ++y)
+      for (int x = 0; x < 6; ++x) {
+        ASSERT_EQ(stored(v, x, y, z) - 1024, Series::hu(x, y, z)) << x << " " << y << " " << z;
+        ASSERT_NEAR(v.normalized(std::size_t(x), std::size_t(y), std::size_t(z)), (Series::hu(x, y, z) + 1000) / 2000.0,
+                    1e-12);
+      }
+}
+
+TEST(Dicom, BrokenSeriesAreRefusedWithTheirReason) {
+  TempDir dir;
+  const Series s;
+  EXPECT_CONTAINS(error_of([&] { load(write_series(dir / "gap", s, {0, 1, 3})); }),
+                  "gap: uneven slice spacing: ");
+  EXPECT_CONTAINS(error_of([&] { load(write_series(dir / "one", s, {2})); }),
+                  "one: a DICOM series of one slice is an image, not a volume");
+  Series tilted = s;
+  tilted.shift = {0.0, 0.4, 0.0};
+  EXPECT_CONTAINS(error_of([&] { load(write_series(dir / "tilt", tilted)); }), "(a gantry tilt of");
+  Series other = s;
+  other.series_uid = "1.2.826.0.1.3680043.2.1125.1.2";
+  write_series(dir / "two", s);
+  write_slice(dir / "two" / "other.dcm", other, 0);
+  EXPECT_CONTAINS(error_of([&] { load(dir / "two"); }), "two: 2 DICOM series in one folder; give a folder of one series");
+  Series wide = s;
+  wide.columns = 7;
+  write_series(dir / "mixed", s);
+  write_slice(dir / "mixed" / "wide.dcm", wide, 9);
+  EXPECT_CONTAINS(error_of([&] { load(dir / "mixed"); }), "wide.dcm: its size (Rows, Columns) differs");
+  write_series(dir / "same", s);
+  write_slice(dir / "same" / "again.dcm", s, 1);
+  EXPECT_CONTAINS(error_of([&] { load(dir / "same"); }), "lie at the same position along the slice normal");
+}
+
+}  // namespace
+}  // namespace strata
