@@ -22,6 +22,8 @@ add_executable(strata
   bench_composite.cpp
   viewer/view_command.cpp
   bench_composite_ranks.cpp
+  bench_composite_model.cpp
+  bench_composite_model_check.cpp
   bench_sweep.cpp
   bench_residency.cpp
   bench_sweep_scenes.cpp

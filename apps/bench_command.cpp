@@ -75,6 +75,8 @@ int run_sampling_bench(const BenchOptions& options) {
 Command add_bench_composite(CLI::App& bench);
 // `bench composite-ranks`, in bench_composite_ranks.cpp.
 Command add_bench_composite_ranks(CLI::App& bench);
+// `bench composite-model`, in bench_composite_model.cpp.
+Command add_bench_composite_model(CLI::App& bench);
 // `bench sweep`, in bench_sweep.cpp.
 Command add_bench_sweep(CLI::App& bench);
 // `bench residency`, in bench_residency.cpp.
@@ -93,10 +95,12 @@ Command add_bench_command(CLI::App& app) {
   sampling->add_option("--frames", options->frames, "Timed frames of each program")->check(CLI::Range(1, 1000));
   Command composite = add_bench_composite(*sub);
   Command ranks = add_bench_composite_ranks(*sub);
+  Command model = add_bench_composite_model(*sub);
   Command sweep = add_bench_sweep(*sub);
   Command residency = add_bench_residency(*sub);
-  return {sub, [options, composite, ranks, sweep, residency] {
+  return {sub, [options, composite, ranks, model, sweep, residency] {
             if (ranks.subcommand->parsed()) return ranks.run();
+            if (model.subcommand->parsed()) return model.run();
             if (residency.subcommand->parsed()) return residency.run();
             if (sweep.subcommand->parsed()) return sweep.run();
             return composite.subcommand->parsed() ? composite.run() : run_sampling_bench(*options);

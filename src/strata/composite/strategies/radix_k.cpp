@@ -11,10 +11,9 @@
 #include "strata/composite/strategies/strategy.hpp"
 
 namespace strata {
-namespace {
 
 // Prime factors, largest first, merged greedily while the product stays <= k.
-std::vector<int> radix_factors(int ranks, int k) {
+std::vector<int> radix_k_factors(int ranks, int k) {
   std::vector<int> primes;
   for (int n = ranks, p = 2; n > 1;) {
     if (p * p > n) p = n;
@@ -30,13 +29,11 @@ std::vector<int> radix_factors(int ranks, int k) {
   return factors;
 }
 
-}  // namespace
-
 void radix_k_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
                       int width, int height, int k, CompositeBuffers& buffers, Image& out) {
   if (k < 2) throw std::invalid_argument("radix-k: k must be at least 2, not " + std::to_string(k));
   exchange::State state = exchange::begin(communicator, std::move(local), order, width, height);
-  exchange::rounds(communicator, state, radix_factors(int(state.ranks.size()), k), buffers);
+  exchange::rounds(communicator, state, radix_k_factors(int(state.ranks.size()), k), buffers);
   exchange::gather_on_root(communicator, state, buffers, out);
 }
 

@@ -65,6 +65,9 @@ void binary_swap_strategy(Communicator& communicator, std::vector<PartialImage> 
 // direct send. Throws std::invalid_argument for k < 2.
 void radix_k_strategy(Communicator& communicator, std::vector<PartialImage> local, const CompositeOrder& order,
                       int width, int height, int k, CompositeBuffers& buffers, Image& out);
+// The group sizes of radix-k's rounds for `ranks` exchanging ranks: prime factors, largest first,
+// merged greedily while the product stays <= k (the cost model replays the same rounds).
+std::vector<int> radix_k_factors(int ranks, int k);
 
 // Binary tree (reduce): rounds in which neighbours in the visibility order pair up and the farther
 // sends its whole layer to the nearer; the last layer is the image, sent to rank 0.
