@@ -104,6 +104,7 @@ int render_static(const ClusterRenderRequest& request, const ClusterStart& start
       std::cerr << "strata: " << renderer->strategy()->decision() << "\n";
   }
   report.composite_strategy = to_string(*renderer->strategy()->kind());
+  report.composite_decision = renderer->strategy()->decision();
   report.uploads = renderer->devices().uploads();
   gather_rank_shares(mpi, {summary_of(mpi.rank(), mine, input), renderer->devices().devices_lost(), events}, report);
   agreement.step([&] {  // rank 0 writes, all or nothing; a failure there is every rank's exit code

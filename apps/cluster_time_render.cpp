@@ -167,6 +167,7 @@ int render_time_varying_on_rank(const ClusterRenderRequest& request, const Clust
   } else {
     play_bricks(run, renderer);
     report.composite_strategy = to_string(*renderer.strategy()->kind());
+    report.composite_decision = renderer.strategy()->decision();
   }
   agreement.step([] {});  // the last frame's writes on rank 0, before the others take part in more
   RankRecord mine{mpi.rank(), median(run.render_ms), median(run.composite_ms), median(run.bytes), 0.0,

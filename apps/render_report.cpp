@@ -119,6 +119,7 @@ std::string stats_json(const RenderReport& report) {
   if (report.tolerance) stats["tolerance"] = tolerance_json(*report.tolerance);
   if (!report.ranks.empty()) {
     stats["composite_strategy"] = report.composite_strategy;
+    if (!report.composite_decision.empty()) stats["composite_decision"] = report.composite_decision;
     stats["mpi_ranks"] = report.ranks.size();
     stats["volume_bytes"] = report.volume_bytes;
     stats["volume_voxels"] = report.volume_voxels;

@@ -57,6 +57,7 @@ struct RenderReport {
   std::vector<std::string> events;  // devices dropped, bricks moved
   std::vector<FrameRecord> frames;
   std::string composite_strategy;  // across MPI ranks; empty in one process
+  std::string composite_decision;  // --composite auto: which strategy and why (StrategySelector::decision)
   std::vector<RankRecord> ranks;   // under MPI, on rank 0
   double volume_bytes = 0.0, volume_voxels = 0.0;  // under MPI: one whole time step, for comparison
   double ert_error_bound = 0.0;    // per channel, from early termination (render_error.hpp)

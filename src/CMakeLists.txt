@@ -36,6 +36,7 @@ strata_library(composite
           run_length_codec.cpp strategy_selector.cpp synthetic_layer.cpp
           strategies/exchange.cpp strategies/direct_send.cpp strategies/binary_swap.cpp strategies/radix_k.cpp
           strategies/tree.cpp strategies/select.cpp
+          model/composite_model.cpp model/active_fractions.cpp model/calibration.cpp model/parameters.cpp
   PUBLIC strata_partition)
 
 strata_library(io

@@ -17,6 +17,7 @@ add_executable(strata_unit_tests
   test_degenerate_eyes.cpp
   test_partial_files.cpp
   test_strategies.cpp
+  test_composite_model.cpp
   test_region_reader.cpp
   test_macro_cells.cpp
   test_transparency.cpp
