@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ struct ModelBenchOptions {
   std::vector<int> check_ranks = {1, 2, 3, 4, 5, 6, 7, 8};
   std::vector<int> check_sizes = {512, 1024};
   int repetitions = 5;
+  // A network of one's own instead of the two examples, when any of these is given.
+  std::optional<double> latency_us, link_gb_per_s, injection_gb_per_s;
+  std::optional<int> ranks_per_node;
+  double cost_scale = 1.0;  // slower (or faster) cores than the development machine's
+  bool breakdown = false;   // each strategy's phases for every cell
 };
 
 void print_costs(const model::PixelCosts& c, const char* where) {
@@ -100,6 +106,20 @@ std::string short_name(StrategyKind kind) {
   return "?";
 }
 
+// Each strategy's phases: compute and network ms, and what the typical sender of the phase sends.
+void print_breakdown(const model::Scenario& s, const model::PixelCosts& costs, const model::Network& net,
+                     const model::Coverage& coverage) {
+  for (StrategyKind k : {StrategyKind::direct, StrategyKind::binary_swap, StrategyKind::radix_k, StrategyKind::tree}) {
+    const model::Prediction p = model::predict(k, s, costs, net, coverage);
+    std::cout << "      " << std::setw(8) << short_name(k) << ":";
+    for (const model::Phase& phase : p.phases)
+      std::cout << " " << phase.name << " " << phase.compute_s * 1e3 << " + " << phase.network_s * 1e3 << " ms ("
+                << phase.messages << " x " << (phase.messages ? phase.bytes_sent / phase.messages / 1e6 : 0.0)
+                << " MB);";
+    std::cout << "\n";
+  }
+}
+
 void print_table(const ModelBenchOptions& o, const model::PixelCosts& costs, const model::Network& net,
                  const model::Coverage& coverage) {
   std::cout << "\n" << net.name << ": latency " << net.latency_s * 1e6 << " us, link " << net.link_bytes_per_s / 1e9
@@ -117,9 +137,13 @@ void print_table(const ModelBenchOptions& o, const model::PixelCosts& costs, con
       std::cout << " |";
       for (StrategyKind k : kinds)
         std::cout << " " << std::setw(7) << model::predict(k, s, costs, net, coverage).bytes_sent_per_rank / 1e6;
+      // The next is the best of another exchange: on 2 ranks direct send, binary swap and radix-k are one.
       const std::vector<model::Prediction> ranked = model::rank_strategies(s, costs, net, coverage);
-      std::cout << " | " << short_name(ranked[0].kind) << " (" << short_name(ranked[1].kind) << ", "
-                << std::setprecision(2) << ranked[1].seconds / ranked[0].seconds << std::setprecision(3) << ")\n";
+      std::size_t next = 1;
+      while (next + 1 < ranked.size() && ranked[next].seconds <= ranked[0].seconds * (1.0 + 1e-9)) ++next;
+      std::cout << " | " << short_name(ranked[0].kind) << " (" << short_name(ranked[next].kind) << ", "
+                << std::setprecision(2) << ranked[next].seconds / ranked[0].seconds << std::setprecision(3) << ")\n";
+      if (o.breakdown) print_breakdown(s, costs, net, coverage);
     }
 }
 
@@ -129,7 +153,22 @@ int run_model_bench(const ModelBenchOptions& o) {
   model::Coverage coverage = o.partials.empty() ? named_coverage(o.coverage) : coverage_from_partials(o.partials);
   print_coverage(coverage);
   if (o.check) return run_model_check(o.check_ranks, o.check_sizes, o.radix_k, o.repetitions, costs);
-  for (const model::Network& net : {model::infiniband_100g(), model::ethernet_10g()}) print_table(o, costs, net, coverage);
+  model::PixelCosts scaled = costs;
+  for (double* c : {&scaled.blend_dense, &scaled.blend_active, &scaled.encode_scan, &scaled.encode_active,
+                    &scaled.decode_active, &scaled.copy})
+    *c *= o.cost_scale;
+  if (o.cost_scale != 1.0) std::cout << "per-pixel costs scaled by " << o.cost_scale << "\n";
+  if (o.latency_us || o.link_gb_per_s || o.injection_gb_per_s || o.ranks_per_node) {
+    model::Network own = model::infiniband_100g();
+    own.name = "given network";
+    if (o.latency_us) own.latency_s = *o.latency_us * 1e-6;
+    if (o.link_gb_per_s) own.link_bytes_per_s = own.injection_bytes_per_s = *o.link_gb_per_s * 1e9;
+    if (o.injection_gb_per_s) own.injection_bytes_per_s = *o.injection_gb_per_s * 1e9;
+    if (o.ranks_per_node) own.ranks_per_node = *o.ranks_per_node;
+    print_table(o, scaled, own, coverage);
+    return 0;
+  }
+  for (const model::Network& net : {model::infiniband_100g(), model::ethernet_10g()}) print_table(o, scaled, net, coverage);
   return 0;
 }
 
@@ -140,11 +179,20 @@ Command add_bench_composite_model(CLI::App& bench) {
   auto o = std::make_shared<ModelBenchOptions>();
   CLI::App* sub = bench.add_subcommand(
       "composite-model", "The compositing model's predicted time and bytes per rank, R = 2..4096, two networks");
-  sub->add_option("--ranks", o->ranks, "Rank counts to predict")->check(CLI::Range(2, 4096));
+  sub->add_option("--ranks", o->ranks, "Rank counts to predict")->check(CLI::Range(2, 65536));
   sub->add_option("--sizes", o->sizes, "Square image sizes to predict")->check(CLI::Range(1, 8192));
   sub->add_option("--coverage", o->coverage, "Built-in coverage: ml256, sparse or full")
       ->check(CLI::IsMember({"ml256", "sparse", "full"}));
   sub->add_option("--radix-k", o->radix_k, "k of radix-k")->check(CLI::Range(2, 1024));
+  sub->add_option("--latency-us", o->latency_us, "A network of your own: latency per message, us")
+      ->check(CLI::Range(0.0, 1e6));
+  sub->add_option("--link-gbs", o->link_gb_per_s, "... bandwidth per link, GB/s (also the injection unless given)")
+      ->check(CLI::Range(1e-6, 1e6));
+  sub->add_option("--injection-gbs", o->injection_gb_per_s, "... bandwidth per node, GB/s")->check(CLI::Range(1e-6, 1e6));
+  sub->add_option("--ranks-per-node", o->ranks_per_node, "... ranks sharing a node's injection")->check(CLI::Range(1, 1024));
+  sub->add_option("--cost-scale", o->cost_scale, "Per-pixel costs times this (cores slower than this machine's)")
+      ->check(CLI::Range(1e-3, 1e3));
+  sub->add_flag("--breakdown", o->breakdown, "Each strategy's phases (compute + network ms, messages) per cell");
   sub->add_flag("--calibrate", o->calibrate, "Measure the per-pixel costs on this machine first");
   sub->add_option("--calibration-size", o->calibration_size, "Layer size the calibration times")
       ->check(CLI::Range(16, 8192));

@@ -2,6 +2,8 @@
 // synthetic layers of `bench composite-ranks` (synthetic_layer.hpp), R ranks on threads sharing this
 // machine's cores. The model is given this machine's network (messages moved between threads) and the
 // synthetic layers' own coverage, measured per R, so what differs is the model's reading of the work.
+// The last column is the model for the same ranks as Open MPI processes, to set beside
+// `mpirun -np R strata bench composite-ranks --mpi`.
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -67,7 +69,8 @@ int run_model_check(const std::vector<int>& check_ranks, const std::vector<int>&
   std::cout << "model against in-process ranks on " << std::thread::hardware_concurrency()
             << " cores, synthetic layers (each 60% rect, elliptic), median of " << repetitions
             << "; model network: in-process threads (cores shared)\n"
-            << "   R   size     strategy | measured ms  model ms  model/measured | measured MB/rank  model MB/rank\n";
+            << "   R   size     strategy | measured ms  model ms  model/measured | measured MB/rank  model MB/rank | "
+               "model ms, Open MPI shared memory\n";
   const StrategyKind kinds[] = {StrategyKind::direct, StrategyKind::binary_swap, StrategyKind::radix_k,
                                 StrategyKind::tree};
   for (int size : check_sizes)
@@ -83,10 +86,11 @@ int run_model_check(const std::vector<int>& check_ranks, const std::vector<int>&
       for (StrategyKind kind : kinds) {
         const Measured m = measure(kind, radix_k, layers, size, repetitions);
         const model::Prediction p = model::predict(kind, s, costs, net, coverage);
+        const model::Prediction shm = model::predict(kind, s, costs, model::this_machine(ranks, false), coverage);
         std::cout << std::setw(4) << ranks << " " << std::setw(6) << size << " " << std::setw(12) << to_string(kind)
                   << " | " << std::setw(11) << m.ms << " " << std::setw(9) << p.seconds * 1e3 << " " << std::setw(15)
                   << p.seconds * 1e3 / m.ms << " | " << std::setw(16) << m.bytes_per_rank / 1e6 << " " << std::setw(14)
-                  << p.bytes_sent_per_rank / 1e6 << "\n";
+                  << p.bytes_sent_per_rank / 1e6 << " | " << std::setw(9) << shm.seconds * 1e3 << "\n";
       }
     }
   return 0;
