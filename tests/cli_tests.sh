@@ -35,6 +35,13 @@ check "composite the partial files" "$strata" composite --quiet "$work"/partials
 check "composite reproduces the in-process image exactly" "$strata" compare "$work/four.exr" "$work/composited.exr" \
   --tolerance 0
 first_partial=$(ls "$work"/partials/*.exr | head -1)
+# The compositing model reads a coverage from the partials and prints a choice for each cell.
+check "bench composite-model measures a coverage from partials" bash -c \
+  "'$strata' bench composite-model --partials '$work/partials' --ranks 64 4096 --sizes 96 | grep -q 'coverage .partials.'"
+check "bench composite-model prints a choice per cell" bash -c \
+  "[ \$('$strata' bench composite-model --ranks 2 3 --sizes 64 1024 | grep -cE '\\| (direct|bswap|radix-k|tree) \\(') -eq 8 ]"
+expect_error "bench composite-model --partials names a missing folder" 2 '^strata: --partials: .* is not a folder$' \
+  bench composite-model --partials "$work/no-such-folder"
 expect_error "CompositeRefusesAPartialGivenTwice" 2 'given twice' composite --quiet "$work"/partials/*.exr \
   "$first_partial" --out "$work/twice.exr"
 check "four devices again, another render" "$strata" render "${small[@]}" --devices 4 --bricks-per-device 2 \
