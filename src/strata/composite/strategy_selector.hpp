@@ -16,7 +16,7 @@
 namespace strata {
 
 // What auto gives the model, and how close its two best may be before it measures. The margin is
-// the model's error between strategies here (docs/compositing-model.md#choosing): a predicted lead
+// the model's error between strategies here (docs/compositing-model.md, "Choosing"): a predicted lead
 // smaller than that is as likely to be the model's error as a real one.
 struct AutoModel {
   model::PixelCosts costs;
