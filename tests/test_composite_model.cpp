@@ -10,6 +10,7 @@
 #include <strata/composite/composite.hpp>
 #include <strata/composite/counting_communicator.hpp>
 #include <strata/composite/in_process_communicator.hpp>
+#include <strata/composite/model/active_fractions.hpp>
 #include <strata/composite/model/calibration.hpp>
 #include <strata/composite/model/composite_model.hpp>
 #include <strata/composite/model/parameters.hpp>
@@ -81,8 +82,19 @@ PartialImage full_layer(int rank, int size) {
   return p;
 }
 
+// A small footprint, as a brick's at many ranks: a rank-dependent 24x24 square, an active disc in it.
+PartialImage small_footprint(int rank, int size) {
+  const int side = 24, x = (rank * 37) % (size - side), y = (rank * 61) % (size - side);
+  PartialImage p{rank, Rect{x, y, side, side}, std::vector<glm::vec4>(std::size_t(side * side), glm::vec4(0.0f))};
+  for (int j = 0; j < side; ++j)
+    for (int i = 0; i < side; ++i)
+      if ((i - 11.5) * (i - 11.5) + (j - 11.5) * (j - 11.5) <= 144.0)
+        p.pixels[std::size_t(j * side + i)] = {0.2f, 0.1f, 0.3f, 0.5f};
+  return p;
+}
+
 // The bytes every rank sent, summed, for one strategy on in-process ranks.
-uint64_t measured_bytes(StrategyKind kind, int ranks, int size) {
+uint64_t measured_bytes(StrategyKind kind, int ranks, int size, PartialImage (*layer)(int, int)) {
   InProcessHub hub(ranks);
   const CompositeOrder order = identity_order(ranks);
   const CompositeStrategy strategy = make_strategy(kind, 4);
@@ -94,7 +106,7 @@ uint64_t measured_bytes(StrategyKind kind, int ranks, int size) {
       threads.emplace_back([&, r] {
         try {
           CountingCommunicator counted(hub.rank(r));
-          strategy(counted, {full_layer(r, size)}, order, size, size);
+          strategy(counted, {layer(r, size)}, order, size, size);
           bytes[std::size_t(r)] = counted.bytes_sent();
         } catch (...) {
           errors[std::size_t(r)] = std::current_exception();
@@ -117,9 +129,27 @@ TEST(CompositeModel, BytesAreWhatTheStrategiesSendOnFullLayers) {
       // The model splits pieces evenly; split() cuts whole columns, so with 3 or 5 ranks rank 0 keeps
       // a piece a column narrower than 64 / R and the gather carries that column more.
       const double tolerance = (ranks & (ranks - 1)) == 0 ? 1e-6 : 16.0 * 64.0;
-      EXPECT_NEAR(p.bytes_sent_per_rank * ranks, double(measured_bytes(kind, ranks, 64)), tolerance)
+      EXPECT_NEAR(p.bytes_sent_per_rank * ranks, double(measured_bytes(kind, ranks, 64, full_layer)), tolerance)
           << to_string(kind) << ", " << ranks << " ranks";
     }
+}
+
+TEST(CompositeModel, DirectSendToManyRanksCarriesRunsOnlyWhereAPieceMeetsTheFootprint) {
+  // 64 ranks, 256^2: most of a rank's 63 pieces (4 columns wide) miss its 24-pixel footprint and
+  // carry a 24-byte header alone; the model's bytes must see that (it once charged every piece runs).
+  constexpr int ranks = 64, size = 256;
+  std::vector<PartialImage> layers;
+  std::vector<const PartialImage*> order;
+  for (int r = 0; r < ranks; ++r) layers.push_back(small_footprint(r, size));
+  for (const PartialImage& p : layers) order.push_back(&p);
+  const model::Coverage coverage = model::measure_coverage(order, size, size, "footprints", true);
+  const model::Scenario s{ranks, size, size, 4, true};
+  const model::Prediction p = model::predict(StrategyKind::direct, s, model::development_machine_costs(),
+                                             model::infiniband_100g(), coverage);
+  const double measured = double(measured_bytes(StrategyKind::direct, ranks, size, small_footprint)) / ranks;
+  // The even spread still puts a fifth too many bytes here (16.1 against 13.0 kB); charging every
+  // piece runs, as the model once did, put twice as many (27.3 kB).
+  EXPECT_NEAR(p.bytes_sent_per_rank, measured, 0.3 * measured);
 }
 
 TEST(CompositeModel, ReproducesTheCalibrationPointsItWasFittedTo) {

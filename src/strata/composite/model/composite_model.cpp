@@ -27,13 +27,14 @@ double interpolate(const std::vector<CoveragePoint>& points, double share, doubl
 struct Crop {
   double rect_pixels = 0.0;    // the layer's bounding rectangle inside the piece
   double active_pixels = 0.0;  // its active pixels there
-  double rows = 0.0;           // rows of that rectangle
+  double rows = 0.0;           // rows of that rectangle, in a piece it meets
+  double meets = 1.0;          // the chance that the rectangle meets the piece at all
   double message_bytes() const {
     if (rect_pixels <= 0.0) return kHeaderBytes;
     // A fully active rectangle is one run pair; otherwise about one active run per row (a footprint
-    // is convex), so two counts per row.
+    // is convex), so two counts per row. A piece the rectangle misses carries the header alone.
     const double runs = active_pixels >= rect_pixels ? 2.0 : 2.0 + 2.0 * rows;
-    return kHeaderBytes + kRunBytes * runs + kPixelBytes * active_pixels;
+    return kHeaderBytes + meets * kRunBytes * runs + kPixelBytes * active_pixels;
   }
 };
 
@@ -111,7 +112,13 @@ class Replay {
     c.active_pixels = std::min(c.rect_pixels, v_.active_at(merged, s_.ranks) * piece);
     // The piece is cut along its longer side, so a part of it keeps the shorter side's rows or less.
     const double piece_rows = piece_w_ >= piece_h_ ? piece_h_ : piece_h_ * part;
-    c.rows = c.rect_pixels > 0.0 ? std::max(1.0, piece_rows * std::sqrt(c.rect_pixels / piece)) : 0.0;
+    const double side = std::sqrt(c.rect_pixels / piece);  // the rectangle's share of either side
+    c.rows = c.rect_pixels > 0.0 ? std::max(1.0, piece_rows * side) : 0.0;
+    // Along the cut, a rectangle `side` of the region long meets a part (of whole pixels: with more
+    // parts than pixels, most are empty) when it overlaps it: (extent + part) / region.
+    const double length = piece_w_ >= piece_h_ ? piece_w_ : piece_h_, parts = 1.0 / part;
+    const double part_length = std::max(1.0, length * part);
+    c.meets = std::min(1.0, (side * length + part_length) / (parts * part_length));
     return c;
   }
   double encode(const Crop& c) const {
