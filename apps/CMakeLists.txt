@@ -24,6 +24,8 @@ add_executable(strata
   viewer/view_command.cpp
   viewer/path_recorder.cpp
   bench_composite_ranks.cpp
+  bench_composite_model.cpp
+  bench_composite_model_check.cpp
   bench_sweep.cpp
   bench_residency.cpp
   bench_sweep_scenes.cpp
