@@ -42,7 +42,7 @@ strata_library(composite
 strata_library(io
   SOURCES camera_path_file.cpp checked_file.cpp coarse_rows_scan.cpp declared_volume.cpp default_scene.cpp dicom_reader.cpp
           exr_output.cpp file_series.cpp image_files.cpp input_file.cpp invesalius_reader.cpp metaimage_reader.cpp
-          netcdf_classic_header.cpp netcdf_reader.cpp nifti_reader.cpp nrrd_reader.cpp partial_files.cpp
+          netcdf_classic_header.cpp netcdf_reader.cpp nifti_reader.cpp nrrd_reader.cpp partial_files.cpp patient_camera.cpp
           reader_support.cpp region_reader.cpp scene_checks.cpp scene_json.cpp scene_overrides.cpp sidecar_reader.cpp
           stereo_images.cpp strict_json.cpp volume_file.cpp volume_sequence.cpp voxel_decode.cpp voxel_stream.cpp
   PUBLIC strata_composite nlohmann_json::nlohmann_json

@@ -22,7 +22,11 @@
 #include "test_files.hpp"
 
 #include <strata/core/volume.hpp>
+#include <strata/io/patient_camera.hpp>
+#include <strata/io/scene_file.hpp>
 #include <strata/io/volume_file.hpp>
+#include <nlohmann/json.hpp>
+#include <strata/core/scene.hpp>
 
 namespace strata {
 namespace {
@@ -30,6 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::error_of;
 using testing::TempDir;
+using testing::write_file;
 
 #define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
 
@@ -175,6 +180,72 @@ TEST(Dicom, BrokenSeriesAreRefusedWithTheirReason) {
   write_series(dir / "same", s);
   write_slice(dir / "same" / "again.dcm", s, 1);
   EXPECT_CONTAINS(error_of([&] { load(dir / "same"); }), "lie at the same position along the slice normal");
+  // A file cut short inside its pixel data: GDCM reads it without an error, Strata does not.
+  write_series(dir / "cut", s);
+  fs::resize_file(dir / "cut" / "im99.dcm", fs::file_size(dir / "cut" / "im99.dcm") - 20);
+  EXPECT_CONTAINS(error_of([&] { load(dir / "cut"); }), "im99.dcm: its pixel data is cut short: 40 of 60 bytes");
+}
+
+// camera.space: a point given in patient coordinates lands where that point of the patient is in the
+// volume's frame. The patient position of voxel (i, j, k) is built here from the slice's own
+// ImagePositionPatient and direction cosines, not from Strata's pose.
+TEST(Dicom, ACameraInPatientCoordinatesSeesThePatientAsTheyLay) {
+  TempDir dir;
+  const Series s = oblique();
+  const fs::path folder = write_series(dir / "ct", s);
+  const glm::ivec3 voxel(4, 1, 2);
+  const glm::dvec3 in_patient = s.position(voxel.z) + double(voxel.x) * s.pixel_spacing.y * s.row +
+                                double(voxel.y) * s.pixel_spacing.x * s.column;
+  const glm::dvec3 extent(6 * 0.6, 5 * 0.8, 4 * 2.5);
+  const glm::dvec3 in_volume = -0.5 * extent + (glm::dvec3(voxel) + 0.5) * glm::dvec3(0.6, 0.8, 2.5);
+  const glm::dvec3 eye = in_patient + glm::dvec3(0, -300, 40);
+  auto scene_with = [&](const std::string& space, glm::dvec3 e, glm::dvec3 t, glm::dvec3 up) {
+    const std::string text = R"({"volume": {"file": ")" + folder.string() + R"("}, "camera": {"space": ")" + space +
+                             R"(", "eye": [)" + std::to_string(e.x) + "," + std::to_string(e.y) + "," +
+                             std::to_string(e.z) + R"(], "target": [)" + std::to_string(t.x) + "," +
+                             std::to_string(t.y) + "," + std::to_string(t.z) + R"(], "up": [)" +
+                             std::to_string(up.x) + "," + std::to_string(up.y) + "," + std::to_string(up.z) + "]}}";
+    return parse_scene(nlohmann::json::parse(text), dir / "scene.json");
+  };
+  const Scene lps = scene_with("LPS", eye, in_patient, {0, 0, 1});
+  EXPECT_LT(glm::length(lps.camera.target - in_volume), 1e-4);
+  EXPECT_NEAR(glm::length(lps.camera.eye - lps.camera.target), glm::length(eye - in_patient), 1e-6);  // rigid
+  EXPECT_LT(glm::length(lps.camera.up - glm::transpose(glm::dmat3(s.row, s.column, s.normal())) * glm::dvec3(0, 0, 1)),
+            1e-6);
+  // RAS is LPS with x and y turned around.
+  auto ras = [](glm::dvec3 p) { return glm::dvec3(-p.x, -p.y, p.z); };
+  const Scene in_ras = scene_with("RAS", ras(eye), ras(in_patient), {0, 0, 1});
+  EXPECT_LT(glm::length(in_ras.camera.eye - lps.camera.eye), 1e-6);
+  EXPECT_LT(glm::length(in_ras.camera.target - lps.camera.target), 1e-6);
+}
+
+TEST(Dicom, PatientCoordinatesNeedARotationPose) {
+  TempDir dir;
+  write_file(dir / "v.raw", std::string(8, 'a'));
+  const std::string raw = R"({"volume": {"file": ")" + (dir / "v.raw").string() +
+                          R"(", "dims": [2, 2, 2]}, "camera": {"space": "LPS"}})";
+  EXPECT_CONTAINS(error_of([&] { parse_scene(nlohmann::json::parse(raw), dir / "s.json"); }),
+                  "camera.space: " + (dir / "v.raw").string() + " states no pose in patient space (raw)");
+  EXPECT_CONTAINS(error_of([&] {
+                    parse_scene(nlohmann::json::parse(R"({"volume": {"generator": "sphere", "dims": [2, 2, 2]},
+                                                          "camera": {"space": "RAS"}})"),
+                                dir / "s.json");
+                  }),
+                  "camera.space: patient coordinates need a volume file");
+  EXPECT_CONTAINS(error_of([&] {
+                    parse_scene(nlohmann::json::parse(R"({"volume": {"generator": "sphere", "dims": [2, 2, 2]},
+                                                          "camera": {"space": "patient"}})"),
+                                dir / "s.json");
+                  }),
+                  "camera.space: unknown \"patient\", expected volume, LPS or RAS");
+  // A mirrored pose: a series whose column direction is turned around has the same normal sense
+  // only if the row is too, so here a NIfTI-like left-handed pose is made by hand.
+  VolumeFileInfo info;
+  info.file = dir / "m.nii";
+  info.dims = {2, 2, 2};
+  info.patient = PatientPose{glm::dvec3(0.0), glm::dmat3(glm::dvec3(-1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1))};
+  EXPECT_CONTAINS(error_of([&] { camera_in_volume_frame(Camera{}, CameraSpace::lps, info, "s.json"); }),
+                  "s.json: camera.space: the volume's axes are left-handed in patient space");
 }
 
 }  // namespace

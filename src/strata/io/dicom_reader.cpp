@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -296,6 +297,31 @@ VolumeFileInfo multi_frame_info(const fs::path& file) {
   return info;
 }
 
+// GDCM reads a file cut short inside uncompressed pixel data without an error, and the element
+// keeps its declared length. So the element is found in the file itself: the last (7FE0,0010) tag
+// whose length field is the slice's exact byte count (explicit VR: "OW" or "OB", two reserved bytes,
+// a 4-byte length; implicit VR: the 4-byte length), and its value must fit in the file.
+void require_whole_pixel_data(const fs::path& file, std::uint64_t bytes) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto u32 = [&](std::size_t at) {
+    std::uint32_t x;
+    std::memcpy(&x, data.data() + at, 4);
+    return std::uint64_t(x);  // the little-endian transfer syntaxes; GDCM checks the rest
+  };
+  const char tag[4] = {'\xe0', '\x7f', '\x10', '\x00'};
+  for (std::size_t at = data.size() >= 8 ? data.size() - 8 + 1 : 0; at-- > 0;) {
+    if (std::memcmp(data.data() + at, tag, 4) != 0) continue;
+    const bool explicit_vr = at + 6 <= data.size() && data[at + 4] == 'O' && (data[at + 5] == 'W' || data[at + 5] == 'B');
+    const std::size_t value = at + (explicit_vr ? 12 : 8);
+    if (value > data.size() || u32(value - 4) != bytes) continue;
+    if (value + bytes > data.size())
+      throw InputError(file.string() + ": its pixel data is cut short: " + std::to_string(data.size() - value) +
+                       " of " + std::to_string(bytes) + " bytes");
+    return;
+  }
+}
+
 }  // namespace
 
 bool is_dicom_file(const fs::path& file) {
@@ -336,12 +362,7 @@ std::vector<std::byte> read_dicom_voxels(const VolumeFileInfo& info) {
     if (image.GetBufferLength() != per_file)
       throw InputError(file.string() + ": its pixel data is " + std::to_string(image.GetBufferLength()) +
                        " bytes, but the series' header needs " + std::to_string(per_file));
-    // GDCM reads a file cut short inside uncompressed pixel data without complaint: the element's
-    // bytes must all be there.
-    const gdcm::ByteValue* stored = image.GetDataElement().GetByteValue();
-    if (stored != nullptr && stored->GetLength() < per_file)
-      throw InputError(file.string() + ": its pixel data is cut short (" + std::to_string(stored->GetLength()) +
-                       " of " + std::to_string(per_file) + " bytes)");
+    if (!image.GetTransferSyntax().IsEncapsulated()) require_whole_pixel_data(file, per_file);
     if (!image.GetBuffer(reinterpret_cast<char*>(bytes.data() + at)))
       throw InputError(file.string() + ": GDCM cannot decode its pixel data");
     at += per_file;

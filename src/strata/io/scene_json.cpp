@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "strata/io/input_file.hpp"
+#include "strata/io/patient_camera.hpp"
 #include "strata/core/number_text.hpp"
 #include "strata/core/scene.hpp"
 #include "strata/io/strict_json.hpp"
@@ -333,8 +334,19 @@ void check_camera_geometry(const Reader& r, const Camera& camera) {
   if (std::string problem = camera_problem(camera); !problem.empty()) r.fail("", problem);
 }
 
-Camera parse_camera(const Reader& r, const json& j) {
-  r.allow_keys(j, "camera", {"projection", "eye", "target", "up", "fov_y_deg", "height"});
+// `space` null: a camera in the volume's frame only (a camera path's), without the "space" key.
+Camera parse_camera(const Reader& r, const json& j, CameraSpace* space = nullptr) {
+  if (space != nullptr)
+    r.allow_keys(j, "camera", {"projection", "eye", "target", "up", "fov_y_deg", "height", "space"});
+  else
+    r.allow_keys(j, "camera", {"projection", "eye", "target", "up", "fov_y_deg", "height"});
+  if (space != nullptr && j.contains("space")) {
+    const std::string name = r.string(j["space"], "camera.space");
+    if (name == "volume") *space = CameraSpace::volume;
+    else if (name == "LPS") *space = CameraSpace::lps;
+    else if (name == "RAS") *space = CameraSpace::ras;
+    else r.fail("camera.space", "unknown \"" + name + "\", expected volume, LPS or RAS");
+  }
   Camera camera;
   if (j.contains("projection")) camera.projection = parse_projection(r, j["projection"]);
   bool perspective = camera.projection == Projection::perspective;
@@ -458,14 +470,16 @@ glm::dvec3 parse_spacing(const Reader& r, const json& j) {
   return {r.positive(j[0], "spacing[0]"), r.positive(j[1], "spacing[1]"), r.positive(j[2], "spacing[2]")};
 }
 
-// Everything but the volume's source.
-void parse_scene_settings(const Reader& r, const json& json, Scene& scene) {
+// Everything but the volume's source. The camera's space is returned, for parse_scene to take the
+// camera into the volume's frame once it knows the file.
+CameraSpace parse_scene_settings(const Reader& r, const json& json, Scene& scene) {
+  CameraSpace space = CameraSpace::volume;
   if (json.contains("spacing")) scene.spacing = parse_spacing(r, json["spacing"]);
   scene.spacing_from_scene = json.contains("spacing");
   if (json.contains("transfer_function"))
     scene.transfer_function =
         parse_transfer_function(r, json["transfer_function"], scene.transfer_function, scene.volume);
-  if (json.contains("camera")) scene.camera = parse_camera(r, json["camera"]);
+  if (json.contains("camera")) scene.camera = parse_camera(r, json["camera"], &space);
   if (json.contains("image")) parse_image(r, json["image"], scene);
   if (json.contains("render")) scene.render = parse_render(r, json["render"]);
   if (json.contains("stereo")) scene.stereo = parse_stereo(r, json["stereo"]);
@@ -473,6 +487,20 @@ void parse_scene_settings(const Reader& r, const json& json, Scene& scene) {
   scene.render.shading = json.contains("lighting");
   if (scene.stereo.mode != StereoMode::mono && scene.camera.projection != Projection::perspective)
     r.fail("stereo.mode", "stereo needs a perspective camera");
+  return space;
+}
+
+// A camera in patient coordinates, taken into the volume's frame through the file's pose: read from
+// its header here, once, so that everything after the scene works in one frame.
+void camera_from_patient_space(const Reader& r, Scene& scene, CameraSpace space, const std::string& origin) {
+  if (space == CameraSpace::volume) return;
+  if (scene.volume.file.empty() && scene.volume.files.empty())
+    r.fail("camera.space", "patient coordinates need a volume file whose header gives its pose");
+  if (scene.spacing_from_scene)
+    r.fail("camera.space", "patient coordinates take the file's own spacing; remove the scene's \"spacing\"");
+  const VolumeFileInfo info = volume_file_info(single_file_source(scene.volume));
+  scene.camera = camera_in_volume_frame(scene.camera, space, info, origin);
+  if (std::string problem = camera_problem(scene.camera); !problem.empty()) r.fail("", problem);
 }
 
 void check_top_level(const Reader& r, const json& json) {
@@ -488,7 +516,8 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
   if (!json.contains("volume")) r.fail("volume", "missing (required)");
   Scene scene;
   scene.volume = parse_volume(r, json["volume"], origin);
-  parse_scene_settings(r, json, scene);
+  const CameraSpace space = parse_scene_settings(r, json, scene);
+  camera_from_patient_space(r, scene, space, origin.string());
   return scene;
 }
 
@@ -509,7 +538,8 @@ Scene parse_scene(const nlohmann::json& json, const std::filesystem::path& origi
         r.fail(join("volume", item.key()), "not a key of an array's volume, which may hold \"range\" alone");
     if (volume.contains("range")) scene.volume.range = parse_range(r, volume["range"]);
   }
-  parse_scene_settings(r, json, scene);
+  if (parse_scene_settings(r, json, scene) != CameraSpace::volume)
+    r.fail("camera.space", "patient coordinates need a volume file whose header gives its pose, not an array");
   const std::string where = "volume";
   if (array.voxels == nullptr) throw InputError(where + ": the voxel pointer is null");
   if (reinterpret_cast<std::uintptr_t>(array.voxels) % voxel_size(array.type) != 0)
