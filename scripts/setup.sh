@@ -11,7 +11,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libpng-dev
   libopenmpi-dev openmpi-bin
   zlib1g-dev libnifti2-dev libnetcdf-dev netcdf-bin
-  libgdcm-dev  # DICOM
+  libgdcm-dev dcm2niix  # DICOM, and the independent converter its tests check against
   clang libclang-rt-14-dev
 )
 # A script that sources this one may name more packages first (scripts/make-images: its converters).

@@ -1,12 +1,15 @@
 // DICOM series written here by GDCM (the library Strata reads them with, writing through its own
 // ImageWriter), read back: slices ordered by position along the normal whatever their names, the
 // spacing from the positions, the rescale to HU, the pose; every broken series refused with its
-// reason.
+// reason; and the same series converted by dcm2niix (an independent reader) gives the same HU at the
+// same patient positions.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -27,6 +30,9 @@
 #include <strata/io/volume_file.hpp>
 #include <nlohmann/json.hpp>
 #include <strata/core/scene.hpp>
+#include <strata/core/camera.hpp>
+#include <strata/core/image_difference.hpp>
+#include <strata/reference/reference_renderer.hpp>
 
 namespace strata {
 namespace {
@@ -92,6 +98,14 @@ void write_slice(const fs::path& file, const Series& s, int z) {
   ds.Replace(series.GetAsDataElement());
   gdcm::Attribute<0x0020, 0x0013> instance = {z + 1};
   ds.Replace(instance.GetAsDataElement());
+  // One study date and time for every slice: GDCM stamps the time of writing, and dcm2niix splits a
+  // series whose slices disagree on it.
+  gdcm::Attribute<0x0008, 0x0020> study_date = {"20261218"};
+  ds.Replace(study_date.GetAsDataElement());
+  gdcm::Attribute<0x0008, 0x0030> study_time = {"120000"};
+  ds.Replace(study_time.GetAsDataElement());
+  gdcm::Attribute<0x0008, 0x0070> manufacturer = {"Strata tests"};
+  ds.Replace(manufacturer.GetAsDataElement());
   writer.SetFileName(file.c_str());
   if (!writer.Write()) throw std::runtime_error("GDCM cannot write " + file.string());
   // GDCM writes a 2-D image's position without its z: the position is set again, whole.
@@ -112,6 +126,11 @@ fs::path write_series(const fs::path& folder, const Series& s, std::vector<int> 
     for (int z = 0; z < s.slices; ++z) slices.push_back(z);
   for (int z : slices) write_slice(folder / ("im" + std::to_string(100 - z) + ".dcm"), s, z);
   return folder;
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 Volume load(const fs::path& path) { return read_volume_file(read_volume_file_info(path, {}), std::nullopt); }
@@ -184,6 +203,72 @@ TEST(Dicom, BrokenSeriesAreRefusedWithTheirReason) {
   write_series(dir / "cut", s);
   fs::resize_file(dir / "cut" / "im99.dcm", fs::file_size(dir / "cut" / "im99.dcm") - 20);
   EXPECT_CONTAINS(error_of([&] { load(dir / "cut"); }), "im99.dcm: its pixel data is cut short: 40 of 60 bytes");
+}
+
+// The stored value of voxel i of `v` (uint16, int16 or float32) through `info`'s rescale: HU.
+double rescaled(const Volume& v, const VolumeFileInfo& info, glm::ivec3 i) {
+  const std::size_t n = v.index(std::size_t(i.x), std::size_t(i.y), std::size_t(i.z));
+  double raw = 0.0;
+  if (v.type == VoxelType::float32) raw = reinterpret_cast<const float*>(v.voxels().data())[n];
+  else if (v.type == VoxelType::int16) raw = reinterpret_cast<const std::int16_t*>(v.voxels().data())[n];
+  else raw = reinterpret_cast<const std::uint16_t*>(v.voxels().data())[n];
+  return raw * info.rescale.slope + info.rescale.intercept;
+}
+
+// dcm2niix (Debian's, an independent converter) turns the oblique series into NIfTI; both give the
+// same HU at the same patient position, and the same image from one camera in patient coordinates
+// (dcm2niix writes a mirrored pose, which the scene reads with x reversed). NIfTI is RAS, DICOM LPS.
+TEST(Dicom, Dcm2niixGivesTheSameHuAtTheSamePositionsAndTheSameImage) {
+  TempDir dir;
+  const Series s = oblique();
+  const fs::path folder = write_series(dir / "ct", s);
+  fs::create_directories(dir / "nii");
+  const std::string command = "dcm2niix -b n -z n -f ct -o '" + (dir / "nii").string() + "' '" + folder.string() +
+                              "' >'" + (dir / "log").string() + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const VolumeFileInfo dicom = read_volume_file_info(folder, {});
+  const VolumeFileInfo nifti = read_volume_file_info(dir / "nii" / "ct.nii", {});
+  ASSERT_TRUE(nifti.patient);
+  const Volume a = read_volume_file(dicom, std::nullopt), b = read_volume_file(nifti, std::nullopt);
+  glm::dmat3 b_axes = nifti.patient->directions;
+  for (int c = 0; c < 3; ++c) b_axes[c] *= nifti.spacing[c];
+  const glm::dmat3 b_inverse = glm::inverse(b_axes);
+  for (int z = 0; z < dicom.dims.z; ++z)
+    for (int y = 0; y < dicom.dims.y; ++y)
+      for (int x = 0; x < dicom.dims.x; ++x) {
+        const glm::dvec3 p = dicom.patient->origin + dicom.patient->directions * (dicom.spacing * glm::dvec3(x, y, z));
+        const glm::dvec3 j = b_inverse * (p - nifti.patient->origin);
+        const glm::ivec3 k(glm::round(j));
+        ASSERT_LT(glm::length(j - glm::dvec3(k)), 1e-2) << x << " " << y << " " << z;
+        ASSERT_TRUE(glm::all(glm::greaterThanEqual(k, glm::ivec3(0))) && glm::all(glm::lessThan(k, nifti.dims)))
+            << x << " " << y << " " << z << " -> " << k.x << " " << k.y << " " << k.z << " of " << nifti.dims.x
+            << "x" << nifti.dims.y << "x" << nifti.dims.z << "; dcm2niix said: " << read_text(dir / "log");
+        ASSERT_EQ(rescaled(a, dicom, {x, y, z}), rescaled(b, nifti, k)) << x << " " << y << " " << z;
+      }
+  // The same image: one camera in patient coordinates, each file's pose taking it into its own
+  // frame, the CPU reference rendering both. Trilinear sampling does not care which way the index
+  // axes run, and the step lattice lies along the same ray from the same eye.
+  const glm::dvec3 centre =
+      dicom.patient->origin + dicom.patient->directions * (dicom.spacing * 0.5 * glm::dvec3(dicom.dims - 1));
+  auto image_of = [&](const fs::path& file) {
+    nlohmann::json j = nlohmann::json::parse(R"({"volume": {"range": [-1000, 2000]},
+        "transfer_function": {"points": [[0, 0, 0, 0, 0], [0.3, 0.2, 0.5, 0.9, 0.2], [1, 1, 0.9, 0.8, 1]]},
+        "camera": {"space": "LPS", "up": [0, 0, 1], "fov_y_deg": 12}, "image": {"width": 24, "height": 20},
+        "render": {"step": 0.25}})");
+    j["volume"]["file"] = file.string();
+    const glm::dvec3 eye = centre + glm::dvec3(20, -40, 15);
+    j["camera"]["eye"] = {eye.x, eye.y, eye.z};
+    j["camera"]["target"] = {centre.x, centre.y, centre.z};
+    const Scene scene = parse_scene(j, dir / "scene.json");
+    return render_reference(make_volume(scene), scene.transfer_function, camera_rays(scene.camera, 24, 20), 24, 20,
+                            scene.render);
+  };
+  const Image from_dicom = image_of(folder), from_nifti = image_of(dir / "nii" / "ct.nii");
+  const ImageDifference d = image_difference(from_dicom, from_nifti);
+  EXPECT_TRUE(d.within(1e-5)) << d.max_abs;
+  float alpha = 0.0f;
+  for (const glm::vec4& p : from_dicom.pixels) alpha = std::max(alpha, p.a);
+  EXPECT_GT(alpha, 0.1f);  // the volume is in view
 }
 
 // camera.space: a point given in patient coordinates lands where that point of the patient is in the

@@ -35,6 +35,10 @@ struct VolumeSource {
   // The values that map to 0 and 1, in the file's rescaled units (HU for CT: io/volume_file.hpp,
   // Rescale); for integer data a window, without which the type's full range maps.
   std::optional<glm::dvec2> range;
+  // The camera is in patient coordinates (camera.space): a file whose pose is mirrored (left-handed,
+  // as radiological NIfTI files and dcm2niix store it) is read with x reversed, which makes its pose
+  // a rotation that a camera can follow (volume_file_info).
+  bool right_handed = false;
   double value = 0.5;                       // constant
   double value_inside = 1.0;                // sphere
   double value_outside = 0.0;               // sphere

@@ -20,10 +20,9 @@ void check_rotation(const glm::dmat3& d, const std::string& where) {
       if (std::abs(should_be_identity[c][r] - (r == c ? 1.0 : 0.0)) > kRotationTolerance)
         throw InputError(where + ": camera.space: the volume's axes are not orthogonal in patient space (a sheared "
                                  "pose); Strata renders in the volume's own frame and does not resample");
-  if (glm::determinant(d) < 0.0)
+  if (glm::determinant(d) < 0.0)  // make_right_handed turns a mirrored file's pose into a rotation first
     throw InputError(where + ": camera.space: the volume's axes are left-handed in patient space (a mirrored "
-                             "pose, as radiological NIfTI files store it); no camera undoes a mirror, and "
-                             "Strata does not resample");
+                             "pose); no camera undoes a mirror: read the file with make_right_handed");
 }
 
 }  // namespace

@@ -16,8 +16,9 @@ enum class CameraSpace { volume, lps, ras };
 
 // `camera` (eye, target and up in `space`) in the volume's frame for a volume described by `info`
 // with `spacing` (the header's). Throws InputError starting "WHERE: camera.space: " when the file
-// states no pose, or a pose that is not a rotation: a sheared one, or a left-handed one (a mirror,
-// which no camera can undo; Strata does not resample).
+// states no pose, or a pose that is not a rotation: a sheared one (Strata does not resample), or a
+// left-handed one, which no camera can undo (make_right_handed, volume_file.hpp, reads such a
+// file with x reversed first; a scene with camera.space does).
 Camera camera_in_volume_frame(const Camera& camera, CameraSpace space, const VolumeFileInfo& info,
                               const std::string& where);
 

@@ -498,6 +498,7 @@ void camera_from_patient_space(const Reader& r, Scene& scene, CameraSpace space,
     r.fail("camera.space", "patient coordinates need a volume file whose header gives its pose");
   if (scene.spacing_from_scene)
     r.fail("camera.space", "patient coordinates take the file's own spacing; remove the scene's \"spacing\"");
+  scene.volume.right_handed = true;
   const VolumeFileInfo info = volume_file_info(single_file_source(scene.volume));
   scene.camera = camera_in_volume_frame(scene.camera, space, info, origin);
   if (std::string problem = camera_problem(scene.camera); !problem.empty()) r.fail("", problem);

@@ -273,7 +273,19 @@ Volume read_volume_file(const VolumeFileInfo& info, std::optional<glm::dvec2> ra
 VolumeFileInfo volume_file_info(const VolumeSource& source) {
   VolumeFileRequest request{source.variable, source.time_step, std::nullopt, std::nullopt};
   if (source.dims.x > 0) request.dims = source.dims, request.type = source.type;
-  return read_volume_file_info(source.file, request);
+  VolumeFileInfo info = read_volume_file_info(source.file, request);
+  if (source.right_handed) make_right_handed(info);
+  return info;
+}
+
+void make_right_handed(VolumeFileInfo& info) {
+  if (!info.patient || glm::determinant(info.patient->directions) >= 0.0) return;
+  // Voxel k of the reversed axis is the file's dims - 1 - k, so the patient position of voxel 0 is the
+  // old far end and the axis points back.
+  PatientPose& pose = *info.patient;
+  pose.origin += pose.directions[0] * (info.spacing.x * double(info.dims.x - 1));
+  pose.directions[0] = -pose.directions[0];
+  info.flipped.x = !info.flipped.x;
 }
 
 glm::dvec2 stored_range(const VolumeFileInfo& info, glm::dvec2 rescaled) {

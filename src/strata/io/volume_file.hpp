@@ -137,6 +137,9 @@ Volume load_volume_file(const VolumeSource& source, glm::dvec3 scene_spacing, bo
 // The header of a scene's file volume (what load_volume_file reads first), with the scene's
 // requests checked against it.
 VolumeFileInfo volume_file_info(const VolumeSource& source);
+// A mirrored pose (a left-handed `patient`) made a rotation by reading x reversed (`flipped`);
+// nothing for a right-handed pose or none. Called for a scene whose camera is in patient space.
+void make_right_handed(VolumeFileInfo& info);
 // The scene's spacing over the header's, as load_volume_file applies it.
 void apply_scene_spacing(Volume& volume, const VolumeFileInfo& info, glm::dvec3 scene_spacing, bool spacing_from_scene);
 
