@@ -39,6 +39,12 @@ if ! cmp -s python/requirements.txt "$python_env/requirements.txt"; then
   "$python_env/bin/python" -m pip install -q --disable-pip-version-check -r python/requirements.txt
   cp python/requirements.txt "$python_env/requirements.txt"
 fi
+if ! cmp -s tests/data-requirements.txt "$python_env/data-requirements.txt"; then
+  echo "setup: installing tests/data-requirements.txt (test data) into $python_env"
+  "$python_env/bin/python" -m pip install -q --disable-pip-version-check --require-hashes --no-deps \
+    -r tests/data-requirements.txt
+  cp tests/data-requirements.txt "$python_env/data-requirements.txt"
+fi
 
 if [ ! -f build/build.ninja ] || ! grep -q '^STRATA_PYTHON:BOOL=ON' build/CMakeCache.txt; then
   cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTRATA_PYTHON=ON \

@@ -75,7 +75,12 @@ add_executable(strata_volume_file_tests
 )
 target_link_libraries(strata_volume_file_tests PRIVATE strata_engine ZLIB::ZLIB netCDF::netcdf strata_nifti gdcmMSFF
                       GTest::gtest_main)
-target_compile_definitions(strata_volume_file_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The DICOM files of tests/data-requirements.txt, which scripts/setup.sh installs into build/python-env
+# (the source tree's build/, so that build-asan/ finds them too).
+file(GLOB STRATA_PYDICOM_DATA LIST_DIRECTORIES true
+     "${PROJECT_SOURCE_DIR}/build/python-env/lib/python3*/site-packages/data_store/data")
+target_compile_definitions(strata_volume_file_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           STRATA_PYDICOM_DATA="${STRATA_PYDICOM_DATA}")
 gtest_discover_tests(strata_volume_file_tests TEST_FILTER "-RealData.*" DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(strata_volume_file_tests TEST_FILTER "RealData.*" DISCOVERY_TIMEOUT 60
   PROPERTIES FIXTURES_REQUIRED real_data ENVIRONMENT "STRATA_VALIDATION=1" TIMEOUT 600)

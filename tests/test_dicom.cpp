@@ -271,6 +271,48 @@ TEST(Dicom, Dcm2niixGivesTheSameHuAtTheSamePositionsAndTheSameImage) {
   EXPECT_GT(alpha, 0.1f);  // the volume is in view
 }
 
+// pydicom's test files (tests/data-requirements.txt, sha256-pinned, installed by scripts/setup.sh).
+fs::path pydicom_file(const std::string& name) {
+  const fs::path dir = STRATA_PYDICOM_DATA;
+  if (dir.empty() || !fs::exists(dir / name))
+    throw std::runtime_error("pydicom-data is missing (" + (dir / name).string() + "): run scripts/setup.sh");
+  return dir / name;
+}
+
+// One enhanced MR (10 frames of 64 x 64 uint16) in five transfer syntaxes: GDCM decodes each to the
+// same voxels, which Strata reads as one multi-frame volume.
+TEST(DicomFiles, AnEnhancedMrInEveryTransferSyntaxGivesTheSameVolume) {
+  const Volume plain = load(pydicom_file("emri_small.dcm"));
+  EXPECT_EQ(plain.dims, glm::ivec3(64, 64, 10));
+  EXPECT_EQ(plain.type, VoxelType::uint16);
+  ASSERT_TRUE(plain.file_info && plain.file_info->patient);
+  bool varies = false;
+  for (std::size_t i = 1; i < plain.voxel_count(); ++i) varies = varies || plain.normalized(i) != plain.normalized(0);
+  EXPECT_TRUE(varies);
+  for (const char* name : {"emri_small_RLE.dcm", "emri_small_big_endian.dcm", "emri_small_jpeg_2k_lossless.dcm",
+                           "emri_small_jpeg_ls_lossless.dcm"}) {
+    const Volume other = load(pydicom_file(name));
+    ASSERT_EQ(other.dims, plain.dims) << name;
+    EXPECT_TRUE(std::equal(plain.voxels().begin(), plain.voxels().end(), other.voxels().begin(), other.voxels().end()))
+        << name;
+  }
+  EXPECT_CONTAINS(error_of([&] { load(pydicom_file("emri_small_jpeg_2k_lossless_too_short.dcm")); }),
+                  "emri_small_jpeg_2k_lossless_too_short.dcm: ");
+}
+
+// An enhanced CT: its rescale makes a range in HU, and its frames step against the normal.
+TEST(DicomFiles, AnEnhancedCtComesInHu) {
+  const VolumeFileInfo info = read_volume_file_info(pydicom_file("eCT_Supplemental.dcm"), {});
+  EXPECT_EQ(info.dims, glm::ivec3(512, 512, 2));
+  EXPECT_EQ(info.units, "HU");
+  EXPECT_EQ(info.rescale.intercept, -1024.0);
+  EXPECT_NEAR(info.spacing.z, 10.0, 1e-9);
+  ASSERT_TRUE(info.patient);
+  EXPECT_LT(glm::determinant(info.patient->directions), 0.0);  // (-1, 0, 0), (0, 1, 0) and back along z
+  const Volume v = read_volume_file(info, glm::dvec2(-1024.0, 3071.0));
+  EXPECT_EQ(v.integer_range, glm::dvec2(0.0, 4095.0));  // the HU window as stored values
+}
+
 // camera.space: a point given in patient coordinates lands where that point of the patient is in the
 // volume's frame. The patient position of voxel (i, j, k) is built here from the slice's own
 // ImagePositionPatient and direction cosines, not from Strata's pose.

@@ -284,14 +284,17 @@ VolumeFileInfo multi_frame_info(const fs::path& file) {
   first.rescale = {image.GetSlope(), image.GetIntercept()};
   first.position = {image.GetOrigin(0), image.GetOrigin(1), image.GetOrigin(2)};
   const double* c = image.GetDirectionCosines();
-  const glm::dmat3 axes = directions(name, {c[0], c[1], c[2]}, {c[3], c[4], c[5]});
+  glm::dmat3 axes = directions(name, {c[0], c[1], c[2]}, {c[3], c[4], c[5]});
+  // GDCM gives frames that step against the normal a negative z spacing: the third axis points back.
+  const double z_spacing = std::abs(image.GetSpacing(2));
+  if (image.GetSpacing(2) < 0.0) axes[2] = -axes[2];
   gdcm::Scanner scanner;
   scanner.AddTag(kModality);
   if (scanner.Scan({file.string()}) && scanner.GetValue(file.c_str(), kModality))
     first.modality = scanner.GetValue(file.c_str(), kModality);
   VolumeFileInfo info;
   info.file = file;
-  describe(info, name, first, frames, image.GetSpacing(2), axes);
+  describe(info, name, first, frames, z_spacing, axes);
   info.data.slices = {file};
   info.data.file = file;
   return info;
