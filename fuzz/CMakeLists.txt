@@ -7,7 +7,7 @@ endif()
 
 # The sanitizers and the fuzzer's coverage are on for every target of this build (the root
 # CMakeLists.txt adds STRATA_FUZZ_FLAGS before the libraries); a fuzz target links the io stage only.
-foreach(reader nrrd nifti metaimage netcdf invesalius plist sidecar)
+foreach(reader nrrd nifti metaimage netcdf invesalius plist sidecar dicom)
   add_executable(fuzz_${reader} fuzz_${reader}.cpp)
   target_link_libraries(fuzz_${reader} PRIVATE strata_io)
   target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer ${STRATA_FUZZ_FLAGS})

@@ -202,7 +202,7 @@ TEST(Dicom, BrokenSeriesAreRefusedWithTheirReason) {
   // A file cut short inside its pixel data: GDCM reads it without an error, Strata does not.
   write_series(dir / "cut", s);
   fs::resize_file(dir / "cut" / "im99.dcm", fs::file_size(dir / "cut" / "im99.dcm") - 20);
-  EXPECT_CONTAINS(error_of([&] { load(dir / "cut"); }), "im99.dcm: its pixel data is cut short: 40 of 60 bytes");
+  EXPECT_CONTAINS(error_of([&] { load(dir / "cut"); }), "im99.dcm: element (7FE0,0010) at byte 874 declares 60 bytes, more than the file holds");
 }
 
 // The stored value of voxel i of `v` (uint16, int16 or float32) through `info`'s rescale: HU.
@@ -269,6 +269,34 @@ TEST(Dicom, Dcm2niixGivesTheSameHuAtTheSamePositionsAndTheSameImage) {
   float alpha = 0.0f;
   for (const glm::vec4& p : from_dicom.pixels) alpha = std::max(alpha, p.a);
   EXPECT_GT(alpha, 0.1f);  // the volume is in view
+}
+
+// A Part 10 file by hand: preamble, "DICM", a meta group naming explicit VR little endian, then
+// `data_set` as given. Debian's GDCM aborts (an assert) or allocates a declared length on files like
+// these; Strata refuses them first.
+std::string part10(const std::string& data_set) {
+  std::string syntax = "1.2.840.10008.1.2.1";
+  syntax.push_back('\0');  // an even length
+  std::string meta = std::string("\x02\x00\x10\x00UI", 6) + char(syntax.size()) + '\0' + syntax;
+  std::string group_length = std::string("\x02\x00\x00\x00UL\x04\x00", 8) + char(meta.size()) + std::string(3, '\0');
+  return std::string(128, '\0') + "DICM" + group_length + meta + data_set;
+}
+
+TEST(Dicom, FilesThatWouldStopGdcmAreRefusedFirst) {
+  TempDir dir;
+  auto refused = [&](const std::string& name, const std::string& data_set) {
+    return error_of([&] { load(write_file(dir / name, part10(data_set))); });
+  };
+  EXPECT_CONTAINS(refused("meta.dcm", ""), "meta.dcm: it holds file meta information and no data set");
+  // (0010,0010) PN declaring 65535 bytes; (7FE0,0010) OW declaring 4 GiB - 1.
+  EXPECT_CONTAINS(refused("long.dcm", std::string("\x10\x00\x10\x00PN\xff\xff", 8) + "ab"),
+                  "long.dcm: element (0010,0010) at byte 172 declares 65535 bytes, more than the file holds");
+  EXPECT_CONTAINS(refused("huge.dcm", std::string("\xe0\x7f\x10\x00OW\0\0\xfe\xff\xff\xff", 12) + "abcd"),
+                  "huge.dcm: element (7FE0,0010) at byte 172 declares 4294967294 bytes");
+  EXPECT_CONTAINS(refused("item.dcm", std::string("\xfe\xff\x00\xe0\x00\x00\x00\x00", 8)),
+                  "item.dcm: an item outside a sequence at byte 172");
+  EXPECT_CONTAINS(refused("vr.dcm", std::string("\x10\x00\x10\x00U1\x02\x00" "ab", 10)),
+                  "vr.dcm: element (0010,0010) at byte 172 has no known value representation");
 }
 
 // pydicom's test files (tests/data-requirements.txt, sha256-pinned, installed by scripts/setup.sh).

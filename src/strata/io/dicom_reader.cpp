@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -47,6 +49,176 @@ void quiet_gdcm() {
     return true;
   }();
   (void)once;
+}
+
+// Every element's length checked against the file before GDCM sees it: Debian's GDCM keeps its
+// asserts (one aborts on a file meta element cut short) and allocates an element's declared length
+// before reading it (a 16 KiB file can ask for 4 GiB). This walks the element headers only, in the
+// file's transfer syntax, entering sequences and items; it does not interpret a value.
+class ElementBounds {
+ public:
+  ElementBounds(const fs::path& file, std::vector<unsigned char> data) : file_(file), d_(std::move(data)) {}
+
+  void check() {
+    std::size_t at = 132;
+    // The file meta information is explicit VR little endian whatever the data set's syntax.
+    std::string syntax;
+    bool any = false;
+    while (at + 4 <= d_.size() && u16(at, false) == 0x0002) {
+      const std::size_t value = header(at, true, false);
+      const std::uint64_t length = last_length_;
+      if (length == kUndefined) fail("its file meta information has an element of undefined length");
+      // The meta group's elements are of these VRs only, and GDCM asserts on others (a sequence).
+      const std::string vr(reinterpret_cast<const char*>(d_.data() + at + 4), 2);
+      if (vr != "UL" && vr != "OB" && vr != "UI" && vr != "SH" && vr != "AE" && vr != "UR")
+        fail("its file meta information has an element of VR " + vr + " at byte " + std::to_string(at));
+      if (u16(at + 2, false) == 0x0010) syntax.assign(reinterpret_cast<const char*>(d_.data() + value), length);
+      at = value + std::size_t(length);
+      any = true;
+    }
+    if (!any) fail("its file meta information is missing (no group 0002 after \"DICM\")");
+    // GDCM asserts when the file ends with its meta information.
+    if (at + 8 > d_.size()) fail("it holds file meta information and no data set");
+    while (!syntax.empty() && (syntax.back() == '\0' || syntax.back() == ' ')) syntax.pop_back();
+    const bool implicit = syntax == "1.2.840.10008.1.2";
+    const bool big = syntax == "1.2.840.10008.1.2.2";
+    if (syntax == "1.2.840.10008.1.2.1.99") return;  // deflated: GDCM inflates it; nothing to walk here
+    walk_data_set(at, implicit, big);
+  }
+
+ private:
+  static constexpr std::uint64_t kUndefined = 0xffffffffu;
+  static constexpr std::size_t kOpen = std::size_t(-1);  // a container of undefined length
+  static constexpr std::uint32_t kItem = 0xfffee000u, kItemEnd = 0xfffee00du, kSequenceEnd = 0xfffee0ddu;
+
+  // Sequences hold items, items hold elements, and GDCM asserts on anything else (an item outside a
+  // sequence, say), so the walk keeps the nesting. Implicit VR does not name sequences: an element
+  // whose value starts with an item is one.
+  void walk_data_set(std::size_t at, bool implicit, bool big) {
+    struct Container {
+      bool sequence;
+      std::size_t end;
+    };
+    std::vector<Container> open;
+    bool fragments = false;  // inside encapsulated pixel data: items are compressed bytes, not elements
+    for (;;) {
+      while (!open.empty() && open.back().end != kOpen && at >= open.back().end) {
+        if (at > open.back().end) fail("an element at byte " + std::to_string(at) + " runs past its sequence or item");
+        open.pop_back();
+      }
+      if (at >= d_.size()) break;
+      if (open.size() > 64) fail("its sequences nest deeper than 64");
+      const std::size_t value = header(at, !implicit, big);
+      const std::uint64_t length = last_length_;
+      const std::size_t end = length == kUndefined ? kOpen : value + std::size_t(length);
+      const bool in_sequence = !open.empty() && open.back().sequence;
+      const std::string where = " at byte " + std::to_string(at);
+      if (fragments) {
+        if (last_tag_ == kSequenceEnd) fragments = false;
+        else if (last_tag_ != kItem || end == kOpen) fail("its encapsulated pixel data holds a bad fragment" + where);
+        at = end == kOpen ? value : end;
+        continue;
+      }
+      if (last_tag_ == kItem) {
+        if (!in_sequence) fail("an item outside a sequence" + where);
+        open.push_back({false, end});
+        at = value;
+        continue;
+      }
+      if (last_tag_ == kItemEnd || last_tag_ == kSequenceEnd) {
+        const bool closes_item = last_tag_ == kItemEnd;
+        if (open.empty() || open.back().sequence == closes_item || open.back().end != kOpen)
+          fail("a delimiter outside a container of undefined length" + where);
+        open.pop_back();
+        at = value;
+        continue;
+      }
+      if ((last_tag_ >> 16) == 0xfffe || in_sequence) fail("a sequence holds something other than items" + where);
+      const bool starts_with_item = value + 4 <= d_.size() && u16(value, big) == 0xfffe && u16(value + 2, big) == 0xe000;
+      const bool sequence = last_is_container_ || (implicit && starts_with_item && length != 0);
+      if (sequence) {
+        open.push_back({true, end});
+        at = value;
+      } else if (end == kOpen) {
+        // Encapsulated pixel data (GDCM checks the fragments' contents as it decodes them); an
+        // undefined-length UN holds implicit-VR elements, which this walk does not follow.
+        if (last_tag_ != 0x7fe00010u) return;
+        fragments = true;
+        at = value;
+      } else {
+        at = end;
+      }
+    }
+    if (fragments || !open.empty()) fail("it ends inside a sequence, an item or its pixel data");
+  }
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(file_.string() + ": " + what); }
+  unsigned u16(std::size_t at, bool big) const {
+    return big ? unsigned(d_[at]) << 8 | d_[at + 1] : unsigned(d_[at]) | unsigned(d_[at + 1]) << 8;
+  }
+  std::uint64_t u32(std::size_t at, bool big) const {
+    return big ? std::uint64_t(u16(at, true)) << 16 | u16(at + 2, true)
+               : std::uint64_t(u16(at, false)) | std::uint64_t(u16(at + 2, false)) << 16;
+  }
+  // The element header at `at`: where its value starts; its length and whether it holds elements.
+  std::size_t header(std::size_t at, bool explicit_vr, bool big) {
+    if (at + 8 > d_.size()) fail("an element header is cut short at byte " + std::to_string(at));
+    const unsigned group = u16(at, big), element = u16(at + 2, big);
+    last_tag_ = std::uint32_t(group) << 16 | element;
+    std::size_t value = at + 8;
+    last_is_container_ = false;
+    if (group == 0xfffe) {  // items and delimiters: no VR, a 4-byte length
+      last_length_ = u32(at + 4, big);
+      last_is_container_ = element == 0xe000;
+    } else if (explicit_vr) {
+      const std::string vr(reinterpret_cast<const char*>(d_.data() + at + 4), 2);
+      // GDCM asserts on a value representation it does not know.
+      static const std::string known = "AE AS AT CS DA DS DT FL FD IS LO LT OB OD OF OL OV OW PN SH SL SQ SS ST SV TM "
+                                       "UC UI UL UN UR US UT UV";
+      if (vr.find(' ') != std::string::npos || known.find(vr) == std::string::npos || known.find(vr) % 3 != 0)
+        fail("element (" + hex(group) + "," + hex(element) + ") at byte " + std::to_string(at) +
+             " has no known value representation");
+      const bool long_length = vr == "OB" || vr == "OW" || vr == "OF" || vr == "SQ" || vr == "UT" || vr == "UN" ||
+                               vr == "OD" || vr == "OL" || vr == "OV" || vr == "UC" || vr == "UR" || vr == "SV" ||
+                               vr == "UV";
+      if (long_length) {
+        if (at + 12 > d_.size()) fail("an element header is cut short at byte " + std::to_string(at));
+        last_length_ = u32(at + 8, big);
+        value = at + 12;
+      } else {
+        last_length_ = u16(at + 6, big);
+      }
+      last_is_container_ = vr == "SQ";
+      // GDCM asserts on an undefined length anywhere else.
+      const bool may_be_undefined = vr == "SQ" || vr == "UN" || (last_tag_ == 0x7fe00010u && (vr == "OB" || vr == "OW"));
+      if (last_length_ == kUndefined && !may_be_undefined)
+        fail("element (" + hex(group) + "," + hex(element) + ") at byte " + std::to_string(at) + " of VR " + vr +
+             " has an undefined length, which only sequences and pixel data may have");
+    } else {
+      last_length_ = u32(at + 4, big);
+    }
+    if (last_length_ != kUndefined && value + last_length_ > d_.size())
+      fail("element (" + hex(group) + "," + hex(element) + ") at byte " + std::to_string(at) + " declares " +
+           std::to_string(last_length_) + " bytes, more than the file holds: it is cut short or lies");
+    return value;
+  }
+  static std::string hex(unsigned x) {
+    char text[8];
+    std::snprintf(text, sizeof text, "%04X", x);
+    return text;
+  }
+
+  fs::path file_;
+  std::vector<unsigned char> d_;
+  std::uint64_t last_length_ = 0;
+  std::uint32_t last_tag_ = 0;
+  bool last_is_container_ = false;
+};
+
+void require_bounded_elements(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  ElementBounds(file, std::vector<unsigned char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()))
+      .check();
 }
 
 // The numbers of a DICOM multi-valued decimal or integer string ("0.5\0.5").
@@ -189,6 +361,7 @@ double order_slices(const std::string& name, std::vector<Slice>& slices, glm::dv
 
 // The folder's DICOM files grouped by series; refused unless there is exactly one.
 std::vector<Slice> one_series(const fs::path& folder, const std::vector<fs::path>& files) {
+  for (const fs::path& f : files) require_bounded_elements(f);
   gdcm::Scanner scanner;
   for (const gdcm::Tag& tag : {kSeriesUid, kPosition, kOrientation, kRows, kColumns, kPixelSpacing, kSamples,
                                kBitsAllocated, kPixelRepresentation, kIntercept, kSlope, kModality, kFrames})
@@ -300,31 +473,6 @@ VolumeFileInfo multi_frame_info(const fs::path& file) {
   return info;
 }
 
-// GDCM reads a file cut short inside uncompressed pixel data without an error, and the element
-// keeps its declared length. So the element is found in the file itself: the last (7FE0,0010) tag
-// whose length field is the slice's exact byte count (explicit VR: "OW" or "OB", two reserved bytes,
-// a 4-byte length; implicit VR: the 4-byte length), and its value must fit in the file.
-void require_whole_pixel_data(const fs::path& file, std::uint64_t bytes) {
-  std::ifstream in(file, std::ios::binary);
-  std::vector<char> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto u32 = [&](std::size_t at) {
-    std::uint32_t x;
-    std::memcpy(&x, data.data() + at, 4);
-    return std::uint64_t(x);  // the little-endian transfer syntaxes; GDCM checks the rest
-  };
-  const char tag[4] = {'\xe0', '\x7f', '\x10', '\x00'};
-  for (std::size_t at = data.size() >= 8 ? data.size() - 8 + 1 : 0; at-- > 0;) {
-    if (std::memcmp(data.data() + at, tag, 4) != 0) continue;
-    const bool explicit_vr = at + 6 <= data.size() && data[at + 4] == 'O' && (data[at + 5] == 'W' || data[at + 5] == 'B');
-    const std::size_t value = at + (explicit_vr ? 12 : 8);
-    if (value > data.size() || u32(value - 4) != bytes) continue;
-    if (value + bytes > data.size())
-      throw InputError(file.string() + ": its pixel data is cut short: " + std::to_string(data.size() - value) +
-                       " of " + std::to_string(bytes) + " bytes");
-    return;
-  }
-}
-
 }  // namespace
 
 bool is_dicom_file(const fs::path& file) {
@@ -347,6 +495,7 @@ VolumeFileInfo read_dicom_info(const fs::path& path) {
   if (fs::is_directory(path)) return series_info(path);
   require_input_file(path, path.string(), "volume file");
   if (!is_dicom_file(path)) throw InputError(path.string() + ": not a DICOM file (no \"DICM\" after the 128-byte preamble)");
+  require_bounded_elements(path);
   return multi_frame_info(path);
 }
 
@@ -365,7 +514,6 @@ std::vector<std::byte> read_dicom_voxels(const VolumeFileInfo& info) {
     if (image.GetBufferLength() != per_file)
       throw InputError(file.string() + ": its pixel data is " + std::to_string(image.GetBufferLength()) +
                        " bytes, but the series' header needs " + std::to_string(per_file));
-    if (!image.GetTransferSyntax().IsEncapsulated()) require_whole_pixel_data(file, per_file);
     if (!image.GetBuffer(reinterpret_cast<char*>(bytes.data() + at)))
       throw InputError(file.string() + ": GDCM cannot decode its pixel data");
     at += per_file;
