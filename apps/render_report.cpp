@@ -62,6 +62,20 @@ nlohmann::json tolerance_json(const ToleranceChoice& choice) {
           {"choose_ms", choice.choose_ms},           {"tried", tried}};
 }
 
+// Per device: the peak of the volume slots (what --device-memory budgets) and of everything Strata
+// allocated there, with the budget beside them.
+nlohmann::json device_memory_json(const RenderReport& report) {
+  nlohmann::json devices = nlohmann::json::array();
+  for (std::size_t d = 0; d < report.device_memory.size(); ++d) {
+    const vk::MemoryCounts& counts = report.device_memory[d];
+    devices.push_back({{"device", d},
+                       {"volume_peak_bytes", counts.volume.peak},
+                       {"total_peak_bytes", counts.total.peak},
+                       {"allocations", counts.total.allocations}});
+  }
+  return {{"budget_bytes", report.device_budget}, {"budget_covers", "volume"}, {"devices", devices}};
+}
+
 }  // namespace
 
 std::string stats_json(const RenderReport& report) {
@@ -117,6 +131,7 @@ std::string stats_json(const RenderReport& report) {
                                {"max_abs", e.estimate.max_abs}, {"ms", e.ms}};
   }
   if (report.tolerance) stats["tolerance"] = tolerance_json(*report.tolerance);
+  if (!report.device_memory.empty()) stats["device_memory"] = device_memory_json(report);
   if (!report.ranks.empty()) {
     stats["composite_strategy"] = report.composite_strategy;
     if (!report.composite_decision.empty()) stats["composite_decision"] = report.composite_decision;

@@ -13,6 +13,7 @@
 #include "output_files.hpp"
 #include <strata/core/render_error.hpp>
 #include <strata/render/tolerance.hpp>
+#include <strata/vk/device_memory.hpp>
 
 namespace strata::app {
 
@@ -69,6 +70,10 @@ struct RenderReport {
   int slots_per_brick = 1;
   std::string partition;  // bricks or time
   std::vector<std::string> transfer_queues;  // per device: which queue uploads
+  // What was allocated on each device (vk/device_memory.hpp), taken after the last frame; the budget
+  // covers the volume slots only. Empty for the reference.
+  std::uint64_t device_budget = 0;
+  std::vector<vk::MemoryCounts> device_memory;
 };
 
 double median(std::vector<double> values);

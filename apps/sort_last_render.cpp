@@ -61,6 +61,8 @@ void describe_renderer(const MultiDeviceRenderer& renderer, const Scene& scene, 
   report.slots_per_brick = renderer.residency().slots;
   report.partition = to_string(renderer.partition_mode());
   report.transfer_queues = renderer.transfer_queue_descriptions();
+  report.device_budget = renderer.device_budget();
+  report.device_memory = renderer.device_memory();
   if (!options.quiet)
     for (const std::string& note : renderer.notes()) std::cerr << "strata: " << note << "\n";
 }
@@ -130,6 +132,7 @@ RenderedViews render_sort_last(const Scene& scene, const VolumeSequence& sequenc
   report.dispatches = renderer.devices().dispatches() - dispatches_before;
   report.uploads = renderer.devices().uploads();  // bricks moved to surviving devices upload again
   report.devices_lost = renderer.devices().devices_lost();
+  report.device_memory = renderer.devices().device_memory();  // the peaks include every frame's outputs
   return images;
 }
 

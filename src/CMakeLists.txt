@@ -52,7 +52,7 @@ strata_library(reference SOURCES reference_renderer.cpp exact_reference.cpp exac
   PUBLIC strata_core PRIVATE strata_partition)
 
 strata_library(vk
-  SOURCES compute_pipeline.cpp device.cpp gpu_resources.cpp instance.cpp queue_selection.cpp swapchain.cpp
+  SOURCES compute_pipeline.cpp device.cpp device_memory.cpp gpu_resources.cpp instance.cpp queue_selection.cpp swapchain.cpp
           transfer_queue.cpp vk_check.cpp
   PUBLIC Vulkan::Vulkan Threads::Threads)
 

@@ -56,6 +56,7 @@ add_executable(strata_vulkan_tests
   test_tolerance.cpp
   test_adaptive_sampling.cpp
   test_clipping_gpu.cpp
+  test_device_budget.cpp
 )
 target_link_libraries(strata_vulkan_tests PRIVATE strata_compositor strata_engine GTest::gtest_main)
 target_compile_definitions(strata_vulkan_tests PRIVATE STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

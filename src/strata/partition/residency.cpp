@@ -36,6 +36,18 @@ std::pair<int, int> time_partition_range(int steps, int rank, int ranks, int dev
   return {lo + (hi - lo) * device / devices, lo + (hi - lo) * (device + 1) / devices};
 }
 
+void check_brick_fits(std::uint64_t brick_bytes, std::uint64_t step_bytes, std::uint64_t budget, int device,
+                      bool at_least) {
+  if (brick_bytes <= budget) return;
+  const std::uint64_t mib = (brick_bytes + (1u << 20) - 1) >> 20;
+  const std::string bound = at_least ? "at least " : "";
+  throw InputError("--device-memory: one time step needs " + byte_size_text(std::max(step_bytes, brick_bytes)) +
+                   " on device " + std::to_string(device) + ", more than its budget of " + byte_size_text(budget) +
+                   ", and one brick with its ghost layers needs " + bound + byte_size_text(brick_bytes) +
+                   ": the smallest budget that holds one brick is " + bound + "--device-memory " +
+                   std::to_string(mib) + "; or use more devices (--devices)");
+}
+
 ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint64_t step_bytes,
                              std::uint64_t budget, int device) {
   const std::string where = "device " + std::to_string(device);
@@ -45,6 +57,7 @@ ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint6
   const std::uint64_t fit = budget / std::max<std::uint64_t>(step_bytes, 1);
   const int fitting = int(std::min<std::uint64_t>(fit, std::uint64_t(steps)));
   ResidencyPlan plan;
+  plan.step_bytes = step_bytes;
   if (mode == Residency::automatic) {
     plan.mode = fitting >= steps ? Residency::cache : Residency::async;
     plan.note = "residency auto: " + to_string(plan.mode) + " (" + std::to_string(steps) + " steps of " +

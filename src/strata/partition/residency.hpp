@@ -28,6 +28,7 @@ std::pair<int, int> time_partition_range(int steps, int rank, int ranks, int dev
 struct ResidencyPlan {
   Residency mode = Residency::cache;  // never automatic
   int slots = 1;                      // per brick
+  std::uint64_t step_bytes = 0;       // one step of the bricks of the device holding the most
   std::string note;                   // a choice made for the user (auto, a ring shrunk to fit), or empty
 };
 
@@ -35,6 +36,14 @@ struct ResidencyPlan {
 // `budget`: bytes the device may use for them. automatic is cache when every step fits, else async.
 // async shrinks its ring to what fits (down to stream). Throws InputError (scene.hpp) when even one
 // step does not fit, or cache was asked for and the steps do not, saying what would fit.
+// Throws InputError when one brick's resident voxels with their ghost layers, `brick_bytes`, exceed
+// `budget`: no residency could hold it. The message is plan_residency's for a step that does not fit
+// (`step_bytes`, the device's share of one step, on `device`), followed by the smallest budget, in
+// whole MiB as --device-memory takes it, that holds the brick. `at_least`: brick_bytes is only a
+// lower bound (judged before the partition is built, from an even share), and the message says so.
+void check_brick_fits(std::uint64_t brick_bytes, std::uint64_t step_bytes, std::uint64_t budget, int device,
+                      bool at_least = false);
+
 ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint64_t step_bytes,
                              std::uint64_t budget, int device);
 

@@ -31,6 +31,11 @@ void BrickStorage::reclassify(int brick_handle, int slot_index, const Volume& vo
   vk::upload_image(device_, brick.slots.at(std::size_t(slot_index)).occupancy, std::as_bytes(std::span(occupancy)));
 }
 
+vk::ImageCreateInfo slot_image_info(VoxelType type, glm::ivec3 size, VolumeStorage storage) {
+  return {VK_IMAGE_TYPE_3D, texture_format(type, storage), {uint32_t(size.x), uint32_t(size.y), uint32_t(size.z)},
+          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, vk::MemoryUse::volume};
+}
+
 int BrickStorage::add(const Volume& volume, const BrickRegion& region, int slots) {
   uint32_t max_3d = device_.limits().maxImageDimension3D;
   glm::ivec3 size = region.resident_hi - region.resident_lo;
@@ -43,9 +48,7 @@ int BrickStorage::add(const Volume& volume, const BrickRegion& region, int slots
   brick->region = region;
   brick->slots.resize(std::size_t(std::max(slots, 1)));
   for (StoredSlot& slot : brick->slots) {
-    slot.image = vk::Image(device_, {VK_IMAGE_TYPE_3D, texture_format(volume.type, storage_),
-                                     {uint32_t(size.x), uint32_t(size.y), uint32_t(size.z)},
-                                     VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
+    slot.image = vk::Image(device_, slot_image_info(volume.type, size, storage_));
     slot.occupancy = vk::Image(device_, {VK_IMAGE_TYPE_3D, VK_FORMAT_R8_UNORM, OccupancyClassifier::extent(region),
                                          VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT});
   }

@@ -50,6 +50,11 @@ struct SlotState {
   glm::dvec2 value_range{0.0, 1.0};
 };
 
+// The image of one slot of a brick whose resident box is `size` voxels of `type`, stored as
+// `storage`: BrickStorage makes it, and the budget's checks ask the driver what it will cost
+// (vk::image_memory_bytes).
+vk::ImageCreateInfo slot_image_info(VoxelType type, glm::ivec3 size, VolumeStorage storage);
+
 class BrickStorage {
  public:
   BrickStorage(vk::Device& device, const TransferFunction& transfer_function, VolumeStorage storage,

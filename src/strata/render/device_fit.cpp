@@ -6,8 +6,10 @@
 #include "strata/core/ray_cast_setup.hpp"
 #include "strata/partition/residency.hpp"
 #include "strata/io/voxel_stream.hpp"
+#include "strata/render/brick_storage.hpp"
 #include "strata/render/brick_texels.hpp"
 #include "strata/vk/device.hpp"
+#include "strata/vk/gpu_resources.hpp"
 
 namespace strata {
 
@@ -54,6 +56,14 @@ void check_image_limit(const vk::Instance& instance, const DeclaredVolume& volum
                    " bricks at the least, but the render has " + layout_text(options) + "; use more bricks");
 }
 
+// One slot of the whole volume as device 0's driver would allocate it, padding included, so that the
+// smallest budget named is one the renderer accepts. A device just for the question, made only on
+// the way to refusing the render (milliseconds on lavapipe).
+std::uint64_t whole_volume_slot_bytes(const vk::Instance& instance, const DeclaredVolume& volume) {
+  const vk::Device device(instance, 0);
+  return vk::image_memory_bytes(device, slot_image_info(volume.type, volume.dims, VolumeStorage::filter_exact));
+}
+
 void check_memory_budget(const vk::Instance& instance, const DeclaredVolume& volume, const MultiDeviceOptions& options) {
   const auto& physical = instance.physical_devices();
   if (physical.empty()) return;
@@ -71,6 +81,15 @@ void check_memory_budget(const vk::Instance& instance, const DeclaredVolume& vol
     std::uint64_t devices = std::uint64_t(options.ranks) * std::uint64_t(std::max(options.devices, 1));
     bytes = (bytes + devices - 1) / devices;
   }
+  // Some brick is at least an even share of the device's: a budget under that holds no brick at all.
+  // With one brick in all (or each device holding the whole volume) the share is that brick exactly.
+  const std::uint64_t per_device =
+      options.partition == Partition::time ? 1 : std::uint64_t(std::max(options.bricks_per_device, 1));
+  const bool exact = options.partition == Partition::time ||
+                     std::uint64_t(options.ranks) * std::uint64_t(std::max(options.devices, 1)) * per_device == 1;
+  std::uint64_t brick = (bytes + per_device - 1) / per_device;
+  if (exact && brick > budget) brick = whole_volume_slot_bytes(instance, volume);
+  check_brick_fits(brick, std::max(bytes, brick), budget, 0, !exact);
   plan_residency(options.residency, options.prefetch, std::max(steps, 1), bytes, budget, 0);  // throws if it cannot
 }
 

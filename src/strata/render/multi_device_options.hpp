@@ -41,7 +41,9 @@ struct MultiDeviceOptions {
   Residency residency = Residency::automatic;
   int prefetch = 2;  // async: steps uploaded ahead of the one rendering
   Partition partition = Partition::bricks;
-  std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
+  // Bytes of volume data per device, the brick slots' texels (what MultiDeviceRenderer::device_memory
+  // counts as volume); default: its heap. Occupancy grids, staging, tables and outputs are not budgeted.
+  std::optional<std::uint64_t> device_memory;
   std::uint64_t staging_slot_bytes = 4u << 20;  // each slot of a device's staging ring (transfer_queue.hpp)
   // How far past its box each brick is read and held (ghost layers): at least what the settings of
   // every render need, sample_reach(settings, spacing); render throws std::invalid_argument otherwise.

@@ -7,6 +7,7 @@
 #include "strata/core/errors.hpp"
 #include "strata/render/brick_assignment.hpp"
 #include "strata/render/brick_layout.hpp"
+#include "strata/render/brick_storage.hpp"
 #include "strata/render/brick_texels.hpp"
 #include "strata/render/device_pool.hpp"
 #include "strata/render/schedulers.hpp"
@@ -80,23 +81,28 @@ std::vector<std::vector<int>> bricks_by_device(const MultiDeviceOptions& options
 }
 
 // The slots per brick, the same on every device: sized for the device holding the most (empty bricks
-// counted: a later step may fill them).
+// counted: a later step may fill them), each slot at what its device's driver will allocate for it
+// (padding included), so that the ledger's peak stays within the budget the plan was made for. Before
+// the slots, the largest brick alone: when it cannot fit, no residency could.
 ResidencyPlan plan_slots(const BrickLayout& layout, int steps, const MultiDeviceOptions& options,
-                         std::uint64_t device_bytes) {
-  std::uint64_t most_bytes = 0;
+                         const DevicePool& pool, std::uint64_t budget) {
+  std::uint64_t most_bytes = 0, largest_brick = 0;
   int most_device = 0, most_steps = 1;
   std::vector<std::vector<int>> bricks = bricks_by_device(options, steps);
   for (int d = 0; d < options.devices; ++d) {
     std::uint64_t bytes = 0;
     for (int id : bricks[std::size_t(d)]) {
-      BrickRegion region = layout.region(id);
-      glm::ivec3 size = region.resident_hi - region.resident_lo;
-      bytes += resident_bytes(layout.volume(), region, VolumeStorage::filter_exact, 0, size.z);
+      const BrickRegion region = layout.region(id);
+      const vk::ImageCreateInfo slot =
+          slot_image_info(layout.volume().type, region.resident_hi - region.resident_lo, VolumeStorage::filter_exact);
+      const std::uint64_t brick = vk::image_memory_bytes(pool.device(d), slot);
+      largest_brick = std::max(largest_brick, brick);
+      bytes += brick;
     }
     if (bytes > most_bytes) most_bytes = bytes, most_device = d;
     most_steps = std::max(most_steps, steps_of(d, steps, options).count());
   }
-  std::uint64_t budget = options.device_memory ? *options.device_memory : device_bytes;
+  check_brick_fits(largest_brick, most_bytes, budget, most_device);
   Residency mode = steps == 1 ? Residency::cache : options.residency;
   return plan_residency(mode, options.prefetch, most_steps, most_bytes, budget, most_device);
 }
@@ -116,7 +122,8 @@ MultiDeviceRenderer::MultiDeviceRenderer(const vk::Instance& instance, std::uniq
   layout_ = std::make_unique<BrickLayout>(sequence_, transfer_function, std::move(bricks), options.reach, judged_,
                                           options.clip);
   pool_ = std::make_unique<DevicePool>(instance, options.devices, options.fault, options.adopted_devices);
-  plan_ = plan_slots(*layout_, sequence_.steps(), options, pool_->device(0).device_local_bytes());
+  budget_ = options.device_memory ? *options.device_memory : pool_->device(0).device_local_bytes();
+  plan_ = plan_slots(*layout_, sequence_.steps(), options, *pool_, budget_);
   if (!plan_.note.empty() && sequence_.steps() > 1) notes_.push_back(plan_.note);
   create_lanes(transfer_function, options);
   assign_initial_bricks(options);
@@ -243,6 +250,12 @@ vk::Device& MultiDeviceRenderer::final_image_device() const {
   std::vector<int> alive = pool_->alive_devices();
   if (alive.empty()) throw std::runtime_error("no device is left");
   return pool_->device(alive.front());
+}
+
+std::vector<vk::MemoryCounts> MultiDeviceRenderer::device_memory() const {
+  std::vector<vk::MemoryCounts> counts;
+  for (int d = 0; d < pool_->size(); ++d) counts.push_back(pool_->device(d).memory_counts());
+  return counts;
 }
 
 std::vector<std::string> MultiDeviceRenderer::transfer_queue_descriptions() const {

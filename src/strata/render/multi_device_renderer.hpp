@@ -101,6 +101,12 @@ class MultiDeviceRenderer {
   Partition partition_mode() const { return partition_mode_; }
   const ResidencyPlan& residency() const { return plan_; }
   std::vector<std::string> notes() const { return notes_; }  // choices made for the user, said once
+  // What Strata has allocated on each device of this rank so far (vk/device_memory.hpp), by device
+  // index, dropped devices included: the brick slots' texels, which the budget covers, and the total.
+  std::vector<vk::MemoryCounts> device_memory() const;
+  // The volume bytes per device that the residency was planned within: --device-memory, or the first
+  // device's largest device-local heap.
+  std::uint64_t device_budget() const { return budget_; }
   // How each device uploads (its transfer queue), one line per device.
   std::vector<std::string> transfer_queue_descriptions() const;
 
@@ -141,6 +147,7 @@ class MultiDeviceRenderer {
   std::pair<int, int> judged_{0, 0};  // this rank's bricks that the layout judges (static volumes)
   std::vector<int> owner_;            // by brick id: the device the partition gave it
   ResidencyPlan plan_;
+  std::uint64_t budget_ = 0;
   std::vector<std::string> notes_;
   std::unique_ptr<UploadProgress> progress_;
   std::unique_ptr<DevicePool> pool_;  // declared last: its threads and lanes use everything above

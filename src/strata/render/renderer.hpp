@@ -56,7 +56,9 @@ struct RendererOptions {
   Residency residency = Residency::automatic;  // time-varying volumes (residency.hpp)
   int prefetch = 2;
   Partition partition = Partition::bricks;
-  std::optional<std::uint64_t> device_memory;  // bytes of volume data per device; default: its heap
+  // Bytes of volume data per device, the brick slots' texels (what MultiDeviceRenderer::device_memory
+  // counts as volume); default: its heap. Occupancy grids, staging, tables and outputs are not budgeted.
+  std::optional<std::uint64_t> device_memory;
   Blend blend = Blend::cpu;
   // The settings the frames will use, for the ghost layers each brick holds (sample_reach); a frame
   // whose settings reach further makes the bricks again, once. Their clipping (settings.clip) decides

@@ -19,6 +19,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "strata/vk/device_memory.hpp"
 #include "strata/vk/instance.hpp"
 #include "strata/vk/queue_selection.hpp"
 #include "strata/vk/vk_owner.hpp"
@@ -126,11 +127,17 @@ class Device {
   std::mutex& compute_queue_mutex() { return *compute_mutex_; }
   // A memory type among type_bits with all of `required`; throws if there is none.
   uint32_t memory_type(uint32_t type_bits, VkMemoryPropertyFlags required) const;
+  // What Strata has allocated on this device (device_memory.hpp); thread-safe.
+  MemoryLedger& memory_ledger() const { return ledger_; }
+  MemoryCounts memory_counts() const { return ledger_.counts(); }
 
  private:
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VkPhysicalDeviceProperties properties_{};
   VkPhysicalDeviceMemoryProperties memory_{};
+  // Written through const Devices: allocating (Buffer, Image) takes a const Device. Outlives every
+  // DeviceMemory made on the device, as the device does.
+  mutable MemoryLedger ledger_;
   std::string name_;
   QueueChoice queues_;
   VkDevice device_ = VK_NULL_HANDLE;

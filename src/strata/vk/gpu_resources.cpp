@@ -8,15 +8,6 @@
 namespace strata::vk {
 namespace {
 
-Owned<VkDeviceMemory> allocate(const Device& device, VkMemoryRequirements needs, VkMemoryPropertyFlags flags) {
-  VkMemoryAllocateInfo allocate{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  allocate.allocationSize = needs.size;
-  allocate.memoryTypeIndex = device.memory_type(needs.memoryTypeBits, flags);
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  STRATA_VK(vkAllocateMemory(device.get(), &allocate, nullptr, &memory));
-  return Owned<VkDeviceMemory>(device.get(), memory);
-}
-
 VkImageViewType view_type(VkImageType type) {
   switch (type) {
     case VK_IMAGE_TYPE_1D: return VK_IMAGE_VIEW_TYPE_1D;
@@ -25,32 +16,7 @@ VkImageViewType view_type(VkImageType type) {
   }
 }
 
-}  // namespace
-
-Buffer::Buffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage, MemoryAccess access)
-    : size_(size) {
-  VkBufferCreateInfo create{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
-  create.size = size;
-  create.usage = usage;
-  create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-  VkBuffer buffer = VK_NULL_HANDLE;
-  STRATA_VK(vkCreateBuffer(device.get(), &create, nullptr, &buffer));
-  buffer_ = Owned<VkBuffer>(device.get(), buffer);
-  VkMemoryRequirements needs;
-  vkGetBufferMemoryRequirements(device.get(), buffer, &needs);
-  bool host = access == MemoryAccess::host_mapped;
-  memory_ = allocate(device, needs,
-                     host ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                          : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  STRATA_VK(vkBindBufferMemory(device.get(), buffer, memory_.get(), 0));
-  if (host) {
-    void* pointer = nullptr;
-    STRATA_VK(vkMapMemory(device.get(), memory_.get(), 0, VK_WHOLE_SIZE, 0, &pointer));
-    mapped_ = static_cast<std::byte*>(pointer);
-  }
-}
-
-Image::Image(const Device& device, const ImageCreateInfo& info) : info_(info) {
+VkImageCreateInfo image_create_info(const ImageCreateInfo& info) {
   VkImageCreateInfo create{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   create.imageType = info.type;
   create.format = info.format;
@@ -62,12 +28,53 @@ Image::Image(const Device& device, const ImageCreateInfo& info) : info_(info) {
   create.usage = info.usage;
   create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
   create.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  return create;
+}
+
+}  // namespace
+
+VkDeviceSize image_memory_bytes(const Device& device, const ImageCreateInfo& info) {
+  const VkImageCreateInfo create = image_create_info(info);
+  VkDeviceImageMemoryRequirements query{VK_STRUCTURE_TYPE_DEVICE_IMAGE_MEMORY_REQUIREMENTS};
+  query.pCreateInfo = &create;
+  VkMemoryRequirements2 needs{VK_STRUCTURE_TYPE_MEMORY_REQUIREMENTS_2};
+  vkGetDeviceImageMemoryRequirements(device.get(), &query, &needs);
+  return needs.memoryRequirements.size;
+}
+
+Buffer::Buffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage, MemoryAccess access,
+               MemoryUse use)
+    : size_(size) {
+  VkBufferCreateInfo create{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  create.size = size;
+  create.usage = usage;
+  create.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  VkBuffer buffer = VK_NULL_HANDLE;
+  STRATA_VK(vkCreateBuffer(device.get(), &create, nullptr, &buffer));
+  buffer_ = Owned<VkBuffer>(device.get(), buffer);
+  VkMemoryRequirements needs;
+  vkGetBufferMemoryRequirements(device.get(), buffer, &needs);
+  bool host = access == MemoryAccess::host_mapped;
+  memory_ = DeviceMemory(device, needs,
+                         host ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                              : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                         use);
+  STRATA_VK(vkBindBufferMemory(device.get(), buffer, memory_.get(), 0));
+  if (host) {
+    void* pointer = nullptr;
+    STRATA_VK(vkMapMemory(device.get(), memory_.get(), 0, VK_WHOLE_SIZE, 0, &pointer));
+    mapped_ = static_cast<std::byte*>(pointer);
+  }
+}
+
+Image::Image(const Device& device, const ImageCreateInfo& info) : info_(info) {
+  const VkImageCreateInfo create = image_create_info(info);
   VkImage image = VK_NULL_HANDLE;
   STRATA_VK(vkCreateImage(device.get(), &create, nullptr, &image));
   image_ = Owned<VkImage>(device.get(), image);
   VkMemoryRequirements needs;
   vkGetImageMemoryRequirements(device.get(), image, &needs);
-  memory_ = allocate(device, needs, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  memory_ = DeviceMemory(device, needs, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, info.use);
   STRATA_VK(vkBindImageMemory(device.get(), image, memory_.get(), 0));
 
   VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
