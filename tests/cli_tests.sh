@@ -176,5 +176,23 @@ check "a scene's spacing over the header's warns" \
   grep -q "strata: warning: .*good\.nrrd: the scene's spacing \[2, 2, 2\] overrides the file's \[1, 1, 1\]" "$vf/over.err"
 check "the image is written" test -s "$vf/over.png"
 
+# --device-memory budgets the volume slots, counted as they are allocated (docs/performance.md). A
+# budget under one brick names the smallest that holds one: before any voxel is made (1 MiB), or once
+# the driver's padding is known (2 MiB: 2 MB of texels, 2.44 MiB allocated on lavapipe). The budget
+# named renders, and the stats show the volume's peak within it.
+echo '{"volume": {"generator": "marschner-lobb", "dims": [100, 100, 100]}}' >"$work/budget.json"
+for mb in 1 2; do
+  expect_error "a budget of $mb MiB under one brick names the smallest that holds one" 2 \
+    '^strata: --device-memory: one time step needs .*, and one brick with its ghost layers needs .*: the smallest budget that holds one brick is --device-memory [0-9]+; or use more devices' \
+    render --scene "$work/budget.json" --device-memory "$mb" --width 16 --height 16 --quiet
+done
+smallest=$(grep -oE 'holds one brick is --device-memory [0-9]+' "$work/err" | grep -oE '[0-9]+$')
+check "the smallest budget named renders" "$strata" render --scene "$work/budget.json" --device-memory "${smallest:-0}" \
+  --width 16 --height 16 --quiet --out "$work/budget.exr" --stats "$work/budget.stats"
+budget_number() { grep -oE "\"$1\": [0-9]+" "$work/budget.stats" | head -1 | grep -oE '[0-9]+$'; }
+peak=$(budget_number volume_peak_bytes); budget=$(budget_number budget_bytes)
+check "the volume's peak is within the budget" test "${peak:-1}" -le "${budget:-0}"
+check "the ledger saw every voxel (2 bytes each)" test "${peak:-0}" -ge 2000000
+
 echo "cli: $passes passed, $failures failed"
 [ "$failures" -eq 0 ]
