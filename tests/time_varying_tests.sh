@@ -63,6 +63,8 @@ check "async shrinks its ring to the budget" bash -c "'$strata' render --scene '
   --residency async --prefetch 4 --device-memory 1 --out '$work/mid/%d.exr' --stats '$work/mid.json.stats' 2>'$work/mid.err'"
 check "and says so" grep -q "residency async: 2 slots per brick fit the budget of 1 MiB" "$work/mid.err"
 check "stats give the slots" grep -q '"slots_per_brick": 2' "$work/mid.json.stats"
+peak=$(grep -oE '"volume_peak_bytes": [0-9]+' "$work/mid.json.stats" | grep -oE '[0-9]+$')
+check "the ring's counted peak is within the budget, two slots of 512 KiB" test "${peak:-0}" -eq 1048576
 sed 's/"dims": \[32, 28, 24\]/"dims": [256, 256, 16]/' "$work/blobs.json" >"$work/big.json"
 expect_command_error "one step beyond the budget" 2 '--device-memory: one time step needs 2 MiB on device 0' \
   "$strata" render --scene "$work/big.json" --frames all --device-memory 1 --quiet --out "$work/b/%d.exr"
