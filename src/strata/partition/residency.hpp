@@ -3,7 +3,8 @@
 // each of its bricks in a number of slots (RayCaster): `cache` keeps every step it renders resident,
 // `stream` uploads each step into one slot and then renders it, `async` keeps a ring of prefetch + 1
 // slots, filled on the transfer queue by an uploader thread while the step before renders. The memory
-// budget counts the volume slots only (outputs and tables are small beside them).
+// budget counts the volume slots only (outputs and tables are small beside them), each at the size
+// the driver allocates for it; vk/device_memory.hpp counts what was really allocated.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -32,10 +33,6 @@ struct ResidencyPlan {
   std::string note;                   // a choice made for the user (auto, a ring shrunk to fit), or empty
 };
 
-// `steps`: the time steps the device renders; `step_bytes`: its bricks' voxels of one step;
-// `budget`: bytes the device may use for them. automatic is cache when every step fits, else async.
-// async shrinks its ring to what fits (down to stream). Throws InputError (scene.hpp) when even one
-// step does not fit, or cache was asked for and the steps do not, saying what would fit.
 // Throws InputError when one brick's resident voxels with their ghost layers, `brick_bytes`, exceed
 // `budget`: no residency could hold it. The message is plan_residency's for a step that does not fit
 // (`step_bytes`, the device's share of one step, on `device`), followed by the smallest budget, in
@@ -44,6 +41,11 @@ struct ResidencyPlan {
 void check_brick_fits(std::uint64_t brick_bytes, std::uint64_t step_bytes, std::uint64_t budget, int device,
                       bool at_least = false);
 
+// `steps`: the time steps the device renders; `step_bytes`: one step of its bricks' slots, as the
+// device allocates them (the renderer asks the driver; the preflight, before any device, counts texels);
+// `budget`: bytes the device may use for them. automatic is cache when every step fits, else async.
+// async shrinks its ring to what fits (down to stream). Throws InputError (scene.hpp) when even one
+// step does not fit, or cache was asked for and the steps do not, saying what would fit.
 ResidencyPlan plan_residency(Residency mode, int prefetch, int steps, std::uint64_t step_bytes,
                              std::uint64_t budget, int device);
 
