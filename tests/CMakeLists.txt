@@ -157,7 +157,7 @@ set_tests_properties(mpi_failure_tests PROPERTIES ENVIRONMENT "STRATA_VALIDATION
 
 # The viewer: its host-side parts (CPU), and `strata view` end to end under Xvfb with validation on
 # (viewer_tests.sh; it fails when xvfb-run is missing). png_diff compares its 8-bit screenshots.
-add_executable(strata_viewer_tests test_viewer_parts.cpp)
+add_executable(strata_viewer_tests test_viewer_parts.cpp test_window_level.cpp)
 target_link_libraries(strata_viewer_tests PRIVATE strata_viewer GTest::gtest_main)
 gtest_discover_tests(strata_viewer_tests DISCOVERY_TIMEOUT 60)
 add_executable(png_diff png_diff.cpp)

@@ -11,6 +11,7 @@ add_library(strata_viewer STATIC
   transfer_presets.cpp
   view_renderer.cpp
   window.cpp
+  window_level.cpp
 )
 # Headers are included as "viewer/...", from apps/.
 target_include_directories(strata_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -31,6 +31,7 @@ FrameLoop::FrameLoop(Window& window, Presenter& presenter, ViewRenderer& rendere
       controller_(scene.camera, renderer.volume().box_lo(), renderer.volume().box_hi()),
       mode_(mode),
       settings_(scene.render),
+      units_(renderer.volume()),
       largest_step_(std::max(scene.render.step, glm::length(renderer.volume().extent()))),
       playing_(options.play && renderer.steps() > 1) {}
 
@@ -74,7 +75,13 @@ bool FrameLoop::apply(const InputEvents& input) {
               settings_.clip);
     redraw_ = true;
   }
-  return input.orbit != glm::dvec2(0.0) || input.pan != glm::dvec2(0.0) || input.zoom != 0.0;
+  const bool windowed = input.window_level != glm::dvec2(0.0);
+  if (windowed) {  // a drag like the camera's: drawn at the moving resolution, refined when it stops
+    const VkExtent2D extent = presenter_.extent();
+    renderer_.set_window_level(dragged(renderer_.window_level(), input.window_level.x, input.window_level.y,
+                                       double(extent.width), double(extent.height)));
+  }
+  return windowed || input.orbit != glm::dvec2(0.0) || input.pan != glm::dvec2(0.0) || input.zoom != 0.0;
 }
 
 void FrameLoop::on_typed(unsigned codepoint) {
@@ -88,6 +95,7 @@ void FrameLoop::on_typed(unsigned codepoint) {
     case '+': case '=': cut_.push(kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
     case '-': cut_.push(-kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
     case 'k': case 'K': record_keyframe(); break;
+    case 'w': case 'W': renderer_.set_window_level({}); break;
     case ' ': playing_ = !playing_ && renderer_.steps() > 1; break;
     case '.':
       playing_ = false;
@@ -139,7 +147,8 @@ bool FrameLoop::draw(bool half_resolution, bool read_back) {
   timer_.end_frame();
   window_.set_title(window_title({view.width, view.height, timer_.recent_ms(), to_string(mode_),
                                   renderer_.transfer_function_name(), renderer_.step_shown(), step_limit(),
-                                  half_resolution, step_, renderer_.steps(), cut_.describe(), keyframes_}));
+                                  half_resolution, step_, renderer_.steps(), cut_.describe(), keyframes_,
+                                  units_.describe(renderer_.window_level())}));
   return true;
 }
 

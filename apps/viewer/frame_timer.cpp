@@ -25,9 +25,10 @@ double FrameTimer::fps_after_first() const {
 std::string window_title(const TitleInfo& info) {
   const std::string limit = info.step_limit.empty() ? "" : " (" + info.step_limit + ")";
   char text[320];
-  std::snprintf(text, sizeof text, "strata view: %dx%d, %.1f ms (%.1f fps), %s, step %.4g%s, tf %s%s", info.width,
+  const std::string window_level = info.window_level.empty() ? "" : ", " + info.window_level;
+  std::snprintf(text, sizeof text, "strata view: %dx%d, %.1f ms (%.1f fps), %s, step %.4g%s, tf %s%s%s", info.width,
                 info.height, info.frame_ms, info.frame_ms > 0.0 ? 1000.0 / info.frame_ms : 0.0, info.stereo.c_str(),
-                info.step, limit.c_str(), info.transfer_function.c_str(),
+                info.step, limit.c_str(), info.transfer_function.c_str(), window_level.c_str(),
                 info.half_resolution ? " [moving: half resolution]" : "");
   std::string title = text;
   if (info.time_steps > 1)

@@ -34,9 +34,11 @@ struct TitleInfo {
   int time_step = 0, time_steps = 1;  // shown as "t 3/16" when there are several
   std::string cut;  // the cut plane (cut_plane.hpp), when on
   int keyframes = 0;  // recorded with K (--record), shown as "keyframes 2" once there is one
+  std::string window_level;  // "W 400 L 40 HU" (window_level.hpp)
 };
 
-// "strata view: 512x512, 140.2 ms (7.1 fps), mono, step 0.0078 (largest), tf scene [moving: half resolution]"
+// "strata view: 512x512, 140.2 ms (7.1 fps), mono, step 0.0078 (largest), tf scene, W 1 L 0.5 [moving: half
+// resolution]"
 std::string window_title(const TitleInfo& info);
 
 }  // namespace strata::viewer

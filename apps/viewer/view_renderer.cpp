@@ -42,7 +42,17 @@ ViewRenderer::ViewRenderer(const vk::Instance& instance, const Scene& scene, con
 
 void ViewRenderer::next_transfer_function() {
   preset_ = (preset_ + 1) % presets_.size();
-  renderer_.set_transfer_function(presets_[preset_].function);
+  renderer_.set_transfer_function(windowed(presets_[preset_].function, window_level_));
+}
+
+void ViewRenderer::set_window_level(WindowLevel wl) {
+  window_level_ = wl;
+  renderer_.set_transfer_function(windowed(presets_[preset_].function, window_level_));
+}
+
+int ViewRenderer::bricks_resident() const {
+  const MultiDeviceRenderer& devices = renderer_.devices();
+  return devices.partition().bricks().size() - devices.empty_bricks();
 }
 
 double ViewRenderer::smallest_step(const ViewRequest& request) const {

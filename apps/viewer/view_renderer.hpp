@@ -12,6 +12,7 @@
 #include <strata/core/stereo.hpp>
 #include <strata/io/volume_sequence.hpp>
 #include "viewer/transfer_presets.hpp"
+#include "viewer/window_level.hpp"
 
 namespace strata::viewer {
 
@@ -43,9 +44,16 @@ class ViewRenderer {
   // The step the last render() used, and whether it was the smallest its eyes allow.
   double step_shown() const { return step_shown_; }
   bool step_shown_is_smallest() const { return step_shown_is_smallest_; }
-  // The next transfer-function preset (the renderer sets its devices up again: the bricks' emptiness
-  // and every device's lookup table depend on it).
+  // The next transfer-function preset, under the window shown. For a static volume the renderer
+  // rewrites its tables and emptiness and uploads only bricks that turn non-empty
+  // (Renderer::set_transfer_function); a time-varying one sets its devices up again.
   void next_transfer_function();
+  // The preset shown, squeezed into another window (window_level.hpp), by the same path as T.
+  void set_window_level(WindowLevel wl);
+  WindowLevel window_level() const { return window_level_; }
+  // The last frame's statistics (samples, uploads) and the bricks the devices hold.
+  const FrameStats& stats() const { return frame_.stats; }
+  int bricks_resident() const;
   const std::string& transfer_function_name() const { return presets_[preset_].name; }
 
  private:
@@ -54,6 +62,7 @@ class ViewRenderer {
   const Volume& volume_;  // the steps' description
   std::vector<TransferPreset> presets_;
   std::size_t preset_ = 0;
+  WindowLevel window_level_;
   Renderer renderer_;
   Frame frame_;  // reused across frames: the compositor writes into its images
   Image shown_;

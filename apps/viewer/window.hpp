@@ -21,11 +21,12 @@ struct InputEvents {
   glm::dvec2 pan{0.0};    // right or middle button
   double zoom = 0.0;      // wheel steps, positive away from the user
   double cut = 0.0;       // shift and left button, pixels down: the cut plane deeper
+  glm::dvec2 window_level{0.0};  // ctrl and left button: x the window's width, y its level
   std::vector<unsigned> typed;
   bool resized = false;   // the framebuffer changed size (or the window was minimized or restored)
   bool any() const {
-    return orbit != glm::dvec2(0.0) || pan != glm::dvec2(0.0) || zoom != 0.0 || cut != 0.0 || !typed.empty() ||
-           resized;
+    return orbit != glm::dvec2(0.0) || pan != glm::dvec2(0.0) || zoom != 0.0 || cut != 0.0 ||
+           window_level != glm::dvec2(0.0) || !typed.empty() || resized;
   }
 };
 
