@@ -12,6 +12,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   zlib1g-dev libnifti2-dev libnetcdf-dev netcdf-bin
   libgdcm-dev  # DICOM
+  libimgui-dev  # the viewer's overlay (Dear ImGui with its GLFW and Vulkan backends compiled in)
   clang libclang-rt-14-dev
 )
 # A script that sources this one may name more packages first (scripts/make-images: its converters).

@@ -1,6 +1,7 @@
 #include "viewer/frame_loop.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "viewer/display_pixels.hpp"
 
@@ -22,7 +23,7 @@ StereoMode next_stereo_mode(StereoMode mode, const Camera& camera) {
 }  // namespace
 
 FrameLoop::FrameLoop(Window& window, Presenter& presenter, ViewRenderer& renderer, const Scene& scene,
-                     StereoMode mode, LoopOptions options)
+                     StereoMode mode, LoopOptions options, Overlay* overlay)
     : window_(window),
       presenter_(presenter),
       renderer_(renderer),
@@ -33,7 +34,9 @@ FrameLoop::FrameLoop(Window& window, Presenter& presenter, ViewRenderer& rendere
       settings_(scene.render),
       units_(renderer.volume()),
       largest_step_(std::max(scene.render.step, glm::length(renderer.volume().extent()))),
-      playing_(options.play && renderer.steps() > 1) {}
+      playing_(options.play && renderer.steps() > 1),
+      overlay_(overlay),
+      stereo_(scene.stereo) {}
 
 const FrameTimer& FrameLoop::run() {
   bool last_was_half = false;
@@ -41,8 +44,10 @@ const FrameTimer& FrameLoop::run() {
     // Sleep only when there is nothing to draw: no benchmark frames, no change, nothing to refine.
     // A minimized window has nothing to draw into: sleep until it is restored.
     const bool minimized = size_change(window_.framebuffer_size(), presenter_.extent()) == SizeChange::minimized;
-    const bool idle = minimized || (options_.frames == 0 && !redraw_ && !last_was_half);
+    const bool idle = minimized || (options_.frames == 0 && !redraw_ && !last_was_half && !edits_.any());
+    window_.set_pointer_taken(overlay_ && overlay_->wants_pointer());
     bool moved = apply(window_.poll(idle));
+    moved = apply_overlay_edits() || moved;
     if (options_.orbit) {
       controller_.orbit(kOrbitPerFrame);
       moved = touched_ = true;
@@ -51,8 +56,11 @@ const FrameTimer& FrameLoop::run() {
       step_ = (step_ + 1) % renderer_.steps();
       redraw_ = true;
     }
-    if (!moved && !redraw_ && !last_was_half && options_.frames == 0) continue;
     const bool last = options_.frames == 0 || timer_.frames() + 1 == options_.frames;
+    if (!moved && !redraw_ && !last_was_half && options_.frames == 0) {
+      if (overlay_ && overlay_->shown() && !minimized) redraw_overlay(options_.keep_last);  // hover, clicks
+      continue;
+    }
     if (!draw(moved, last && options_.keep_last)) {  // resized or minimized: draw again at the new size
       redraw_ = true;
       continue;
@@ -96,6 +104,9 @@ void FrameLoop::on_typed(unsigned codepoint) {
     case '-': cut_.push(-kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
     case 'k': case 'K': record_keyframe(); break;
     case 'w': case 'W': renderer_.set_window_level({}); break;
+    case 'o': case 'O':
+      if (overlay_) overlay_->toggle();
+      break;
     case ' ': playing_ = !playing_ && renderer_.steps() > 1; break;
     case '.':
       playing_ = false;
@@ -112,7 +123,7 @@ void FrameLoop::record_keyframe() {
     redraw_ = false;
     return;
   }
-  Keyframe key{controller_.camera(), scene_.stereo};
+  Keyframe key{controller_.camera(), stereo_};
   key.stereo.mode = mode_;
   options_.record(key);
   ++keyframes_;
@@ -121,7 +132,7 @@ void FrameLoop::record_keyframe() {
 ViewRequest FrameLoop::request(bool half_resolution) const {
   const VkExtent2D extent = presenter_.extent();
   return {controller_.camera(), mode_, int(extent.width), int(extent.height), half_resolution ? 2 : 1, settings_,
-          touched_, step_};
+          touched_, step_, stereo_};
 }
 
 std::string FrameLoop::step_limit() const {
@@ -139,17 +150,66 @@ bool FrameLoop::draw(bool half_resolution, bool read_back) {
   timer_.start_frame();
   const ViewRequest view = request(half_resolution);
   const Image& image = renderer_.render(view);
-  const vk::PixelOrder order = presenter_.format().order;
-  auto fill = [&](std::byte* pixels) {
-    encode_for_display(image, scene_.render.background, order, view.width, view.height, pixels);
-  };
-  if (!presenter_.present(fill, read_back, window)) return false;
+  shown_ = &image;
+  shown_size_ = {view.width, view.height};
+  shown_half_ = half_resolution;
+  if (!present(image, view.width, view.height, read_back)) return false;
   timer_.end_frame();
   window_.set_title(window_title({view.width, view.height, timer_.recent_ms(), to_string(mode_),
                                   renderer_.transfer_function_name(), renderer_.step_shown(), step_limit(),
                                   half_resolution, step_, renderer_.steps(), cut_.describe(), keyframes_,
                                   units_.describe(renderer_.window_level())}));
   return true;
+}
+
+bool FrameLoop::present(const Image& image, int width, int height, bool read_back) {
+  if (overlay_ && overlay_->shown()) {
+    const FrameStats& stats = renderer_.stats();
+    char view[96];
+    std::snprintf(view, sizeof view, "%s, step %.4g%s", to_string(mode_).c_str(), renderer_.step_shown(),
+                  shown_half_ ? ", moving: half resolution" : "");
+    const OverlayStats shown{timer_.recent_ms(),
+                             stats.render_ms > 0.0 ? double(stats.samples) / (stats.render_ms * 1e-3) : 0.0,
+                             renderer_.bricks_resident(), renderer_.bricks(), view};
+    OverlayEdits edits = overlay_->build(shown, renderer_.window_level(), units_, stereo_knobs());
+    if (edits.window_level) edits_.window_level = edits.window_level;
+    if (edits.stereo) edits_.stereo = edits.stereo;
+  }
+  const vk::PixelOrder order = presenter_.format().order;
+  auto fill = [&](std::byte* pixels) {
+    encode_for_display(image, scene_.render.background, order, width, height, pixels);
+  };
+  return presenter_.present(fill, read_back, window_.framebuffer_size());
+}
+
+void FrameLoop::redraw_overlay(bool read_back) {
+  const VkExtent2D extent = presenter_.extent();
+  if (shown_ == nullptr || shown_size_ != glm::ivec2(int(extent.width), int(extent.height)) ||
+      size_change(window_.framebuffer_size(), extent) != SizeChange::none) {
+    redraw_ = true;  // nothing of this size to show again: render
+    return;
+  }
+  present(*shown_, shown_size_.x, shown_size_.y, read_back);
+}
+
+bool FrameLoop::apply_overlay_edits() {
+  const bool changed = edits_.any();
+  if (edits_.window_level) renderer_.set_window_level(*edits_.window_level);
+  if (edits_.stereo) {
+    stereo_.eye_separation = edits_.stereo->eye_separation;
+    stereo_.convergence = edits_.stereo->convergence;
+  }
+  edits_ = {};
+  return changed;
+}
+
+// What the stereo sliders start from: the scene's or the flags' settings, else the defaults each
+// frame's camera gives (StereoSettings).
+StereoKnobs FrameLoop::stereo_knobs() const {
+  if (mode_ == StereoMode::mono) return {};
+  const Camera& camera = controller_.camera();
+  const double convergence = stereo_.convergence.value_or(glm::length(camera.target - camera.eye));
+  return {true, stereo_.eye_separation.value_or(convergence / 30.0), convergence};
 }
 
 }  // namespace strata::viewer

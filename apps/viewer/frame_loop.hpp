@@ -13,6 +13,7 @@
 #include "viewer/cut_plane.hpp"
 #include "viewer/frame_timer.hpp"
 #include "viewer/orbit_controller.hpp"
+#include "viewer/overlay.hpp"
 #include "viewer/presenter.hpp"
 #include "viewer/view_renderer.hpp"
 #include "viewer/window.hpp"
@@ -34,8 +35,9 @@ struct LoopOptions {
 
 class FrameLoop {
  public:
+  // `overlay` (may be null) is drawn over every frame while shown; O shows and hides it.
   FrameLoop(Window& window, Presenter& presenter, ViewRenderer& renderer, const Scene& scene, StereoMode mode,
-            LoopOptions options);
+            LoopOptions options, Overlay* overlay = nullptr);
   // Returns the frame timings once the window closes or options.frames frames are drawn.
   const FrameTimer& run();
 
@@ -45,6 +47,11 @@ class FrameLoop {
   void record_keyframe();
   ViewRequest request(bool half_resolution) const;  // the view as it stands, at the swapchain's size
   bool draw(bool half_resolution, bool read_back);  // false when nothing was drawn (resized, minimized)
+  // The image last drawn, again, under an overlay laid out anew (the pointer moved over it).
+  void redraw_overlay(bool read_back);
+  bool present(const Image& image, int width, int height, bool read_back);  // with the overlay, if shown
+  bool apply_overlay_edits();  // true when they change the picture: drawn as a drag is
+  StereoKnobs stereo_knobs() const;
   std::string step_limit() const;
 
   Window& window_;
@@ -66,6 +73,12 @@ class FrameLoop {
   bool playing_ = false;
   int keyframes_ = 0;  // recorded with K
   FrameTimer timer_;
+  Overlay* overlay_;
+  OverlayEdits edits_;               // made on the overlay in the last frame, applied in the next
+  StereoSettings stereo_;            // the scene's, or the overlay's sliders'
+  const Image* shown_ = nullptr;     // the last image drawn (the ViewRenderer's, valid until it renders)
+  glm::ivec2 shown_size_{0};
+  bool shown_half_ = false;
 };
 
 }  // namespace strata::viewer

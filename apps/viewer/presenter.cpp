@@ -83,8 +83,20 @@ SizeChange size_change(VkExtent2D framebuffer, VkExtent2D swapchain) {
 void Presenter::resize(VkExtent2D wanted) {
   wait_until_presents_are_done();
   auto fresh = std::make_unique<vk::Swapchain>(device_, surface_, wanted, swapchain_->get());
+  if (overlay_) overlay_->swapchain_going();
   swapchain_ = std::move(fresh);  // the old one, retired by the new, goes now
   make_slots();
+  if (overlay_) overlay_->swapchain_made(*swapchain_);
+}
+
+void Presenter::set_overlay(OverlayPass* overlay) {
+  wait_until_presents_are_done();
+  if (overlay_) overlay_->swapchain_going();
+  overlay_ = overlay;
+  if (!overlay_) return;
+  if (!swapchain_->color_attachment())
+    throw std::runtime_error("view: the swapchain's images cannot be drawn into; run with --overlay off");
+  overlay_->swapchain_made(*swapchain_);
 }
 
 bool Presenter::present(const Fill& fill, bool read_back, VkExtent2D wanted) {
@@ -96,7 +108,7 @@ bool Presenter::present(const Fill& fill, bool read_back, VkExtent2D wanted) {
     return false;
   }
   fill(slot.staging.mapped());  // host writes before the submit are visible to it
-  record(slot, swapchain_->images()[*index], read_back);
+  record(slot, *index, read_back);
   // The layout transition waits for the acquire at the copy stage, the stage it is chained to.
   VkSemaphoreSubmitInfo wait = semaphore_info(slot.acquired.get(), VK_PIPELINE_STAGE_2_COPY_BIT);
   VkSemaphoreSubmitInfo signal = semaphore_info(ready_[*index].get(), VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT);
@@ -106,27 +118,41 @@ bool Presenter::present(const Fill& fill, bool read_back, VkExtent2D wanted) {
   return true;
 }
 
-void Presenter::record(Slot& slot, VkImage image, bool read_back) const {
+void Presenter::record(Slot& slot, uint32_t index, bool read_back) const {
   VkCommandBuffer cb = slot.commands.get();
+  const VkImage image = swapchain_->images()[index];
   const VkBufferImageCopy region = whole_image(slot.extent);
   slot.commands.begin();
   vk::image_barrier(cb, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
                     VK_ACCESS_2_TRANSFER_WRITE_BIT);
   vkCmdCopyBufferToImage(cb, slot.staging.get(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  // What the image's last writer was: each step below starts from it.
   VkImageLayout layout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  VkPipelineStageFlags2 last_stage = VK_PIPELINE_STAGE_2_COPY_BIT;
   VkAccessFlags2 last_access = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+  if (overlay_ && overlay_->shown()) {
+    // The overlay's render pass loads the copied frame (a read) and blends over it (a write).
+    vk::image_barrier(cb, image, layout, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, last_stage, last_access,
+                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                      VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    overlay_->record(cb, index);
+    layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    last_stage = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+    last_access = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
+  }
   if (read_back) {
-    vk::image_barrier(cb, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                      VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    vk::image_barrier(cb, image, layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, last_stage, last_access,
+                      VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
     vkCmdCopyImageToBuffer(cb, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, slot.readback.get(), 1, &region);
     vk::memory_barrier(cb, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
                        VK_ACCESS_2_HOST_READ_BIT);
     layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    last_stage = VK_PIPELINE_STAGE_2_COPY_BIT;
     last_access = VK_ACCESS_2_NONE;  // a read: nothing to make available
   }
   // The present waits on the semaphore signalled after all commands, which orders it after this.
-  vk::image_barrier(cb, image, layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_PIPELINE_STAGE_2_COPY_BIT, last_access,
+  vk::image_barrier(cb, image, layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, last_stage, last_access,
                     VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE);
   slot.commands.end();
 }

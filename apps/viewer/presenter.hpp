@@ -2,8 +2,9 @@
 // Puts host-made frames on the screen: each frame's bytes go into a host-visible staging buffer and
 // are copied into the acquired swapchain image, which is then presented. Two frames in flight, each
 // with its own staging buffer, command buffer and acquire semaphore; the host waits on the device's
-// timeline for a slot's previous use (never for the whole queue). Optionally the presented image is
-// copied back out of the swapchain image, for screenshots.
+// timeline for a slot's previous use (never for the whole queue). An OverlayPass may draw over the
+// copied frame in the swapchain image. Optionally the presented image (overlay and all) is copied back
+// out of the swapchain image, for screenshots.
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -28,6 +29,21 @@ struct Screenshot {
 enum class SizeChange { none, resized, minimized };
 SizeChange size_change(VkExtent2D framebuffer, VkExtent2D swapchain);
 
+// Something drawn over the frame in the swapchain image before it is presented (overlay.hpp). The
+// presenter's barriers order its drawing after the copy and before the read-back and the present.
+class OverlayPass {
+ public:
+  virtual ~OverlayPass() = default;
+  // The swapchain was made, or made anew: framebuffers over its images. The queue is idle.
+  virtual void swapchain_made(const vk::Swapchain& swapchain) = 0;
+  // The swapchain is about to go (the queue is idle): what was made over its images goes first.
+  virtual void swapchain_going() = 0;
+  // Whether to draw over this frame; record() is called only then.
+  virtual bool shown() const = 0;
+  // Records the drawing into image `index`, which is in COLOR_ATTACHMENT_OPTIMAL before and after.
+  virtual void record(VkCommandBuffer commands, uint32_t index) = 0;
+};
+
 class Presenter {
  public:
   Presenter(vk::Device& device, VkSurfaceKHR surface, VkExtent2D wanted);
@@ -48,11 +64,15 @@ class Presenter {
   // A new swapchain, staging and read-back buffers for a window now `wanted` (not 0 x 0) in size.
   // Waits for the queue: only on a resize.
   void resize(VkExtent2D wanted);
+  // Draw `overlay` over every frame it is shown() on, from the next present on; null: no overlay (the
+  // queue is waited for, so the old one's objects may go). Borrowed until replaced.
+  void set_overlay(OverlayPass* overlay);
+  const vk::Swapchain& swapchain() const { return *swapchain_; }
 
  private:
   struct Slot;
   void make_slots();
-  void record(Slot& slot, VkImage image, bool read_back) const;
+  void record(Slot& slot, uint32_t index, bool read_back) const;
   void wait_until_presents_are_done() const;
   void keep_screenshot(const Slot& slot);
 
@@ -63,6 +83,7 @@ class Presenter {
   std::vector<vk::Owned<VkSemaphore>> ready_;  // per swapchain image: the copy is done, present it
   std::size_t frame_ = 0;
   std::optional<Screenshot> screenshot_;
+  OverlayPass* overlay_ = nullptr;
 };
 
 }  // namespace strata::viewer

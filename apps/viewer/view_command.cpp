@@ -16,6 +16,7 @@
 #include <strata/core/scene.hpp>
 #include "viewer/display_pixels.hpp"
 #include "viewer/frame_loop.hpp"
+#include "viewer/overlay.hpp"
 #include "viewer/path_recorder.hpp"
 #include <strata/io/volume_sequence.hpp>
 #include <strata/vk/device.hpp>
@@ -41,7 +42,15 @@ struct ViewOptions {
   bool quiet = false;
   ClippingFlags clipping;
   std::string record;  // K appends the view to this camera path file
+  std::string overlay = "auto";  // shown at the start: auto is on, but off for --frames and --screenshot
 };
+
+// Tests and benchmarks (--frames, --screenshot) see the volume alone unless they ask, so their
+// pixels and timings are those of a viewer without an overlay.
+bool overlay_shown_at_start(const ViewOptions& options) {
+  if (options.overlay != "auto") return options.overlay == "on";
+  return options.frames == 0 && options.screenshot.empty();
+}
 
 SceneOverrides scene_overrides(const ViewOptions& options) {
   SceneOverrides o;
@@ -124,7 +133,10 @@ void view_in(viewer::Window& window, const vk::Instance& instance, Scene scene, 
   viewer::ViewRenderer renderer(instance, scene, sequence, devices);
   viewer::LoopOptions loop{options.frames, options.orbit, !options.screenshot.empty(), options.play,
                           keyframe_recorder(recorder, options)};
-  viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop);
+  // Where the swapchain's images cannot be drawn into, there is no overlay (O does nothing).
+  std::optional<viewer::Overlay> overlay;
+  if (presenter.swapchain().color_attachment()) overlay.emplace(window, instance, device, presenter, overlay_shown_at_start(options));
+  viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop, overlay ? &*overlay : nullptr);
   const viewer::FrameTimer& timer = frames.run();
   report(timer, presenter, options);
   if (options.screenshot.empty()) return;
@@ -173,6 +185,10 @@ Command add_view_command(CLI::App& app) {
   add_clipping_flags(sub, options->clipping);
   sub->add_option("--record", options->record,
                   "K appends the camera (and stereo settings) to this camera path file, for strata render --path");
+  sub->add_option("--overlay", options->overlay,
+                  "Show the overlay (stats, window/level, stereo) at the start: auto shows it unless --frames or "
+                  "--screenshot is given; O shows and hides it")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   sub->add_flag("--orbit", options->orbit, "With --frames: turn the camera 2 degrees a frame (the benchmark)");
   sub->add_flag("--play", options->play, "Start playing a time-varying scene (one time step a frame; space pauses)");
   sub->add_flag("--quiet", options->quiet, "Print nothing but errors");

@@ -14,9 +14,9 @@ glm::ivec2 eye_size(const ViewRequest& request) {
 }
 
 // The engine's view of a request: each eye's size, the pair for side by side and anaglyph.
-View view_of_request(const ViewRequest& request, const StereoSettings& stereo) {
+View view_of_request(const ViewRequest& request) {
   const glm::ivec2 size = eye_size(request);
-  View view{request.camera, stereo, size.x, size.y, request.settings, request.step};
+  View view{request.camera, request.stereo, size.x, size.y, request.settings, request.step};
   view.stereo.mode = request.mode == StereoMode::mono ? StereoMode::mono : StereoMode::separate;
   return view;
 }
@@ -50,17 +50,17 @@ void ViewRenderer::set_window_level(WindowLevel wl) {
   renderer_.set_transfer_function(windowed(presets_[preset_].function, window_level_));
 }
 
-int ViewRenderer::bricks_resident() const {
-  const MultiDeviceRenderer& devices = renderer_.devices();
-  return devices.partition().bricks().size() - devices.empty_bricks();
-}
+// Bricks neither empty nor clipped away: those held and dispatched (MultiDeviceRenderer::brick_empty).
+int ViewRenderer::bricks_resident() const { return bricks() - renderer_.devices().empty_bricks(); }
+
+int ViewRenderer::bricks() const { return int(renderer_.devices().partition().bricks().size()); }
 
 double ViewRenderer::smallest_step(const ViewRequest& request) const {
-  return smallest_step_of(volume_, view_of_request(request, scene_.stereo));
+  return smallest_step_of(volume_, view_of_request(request));
 }
 
 const Image& ViewRenderer::render(const ViewRequest& request) {
-  View view = view_of_request(request, scene_.stereo);
+  View view = view_of_request(request);
   view.step = request.step % sequence_.steps();
   const double smallest = smallest_step_of(volume_, view);
   if (request.clamp_step) view.settings.step = std::max(view.settings.step, smallest);

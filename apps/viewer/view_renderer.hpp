@@ -26,6 +26,7 @@ struct ViewRequest {
   // the scene's own, so that a scene `strata render` refuses is refused here too.
   bool clamp_step = true;
   int step = 0;                        // the time step shown
+  StereoSettings stereo;               // eye separation and convergence (the mode is `mode`)
 };
 
 class ViewRenderer {
@@ -54,6 +55,7 @@ class ViewRenderer {
   // The last frame's statistics (samples, uploads) and the bricks the devices hold.
   const FrameStats& stats() const { return frame_.stats; }
   int bricks_resident() const;
+  int bricks() const;
   const std::string& transfer_function_name() const { return presets_[preset_].name; }
 
  private:

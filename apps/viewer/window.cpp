@@ -100,6 +100,7 @@ void Window::on_cursor(GLFWwindow* window, double x, double y) {
   const glm::dvec2 moved = self->cursor_known_ ? now - self->cursor_ : glm::dvec2(0.0);
   self->cursor_ = now;
   self->cursor_known_ = true;
+  if (self->pointer_taken_) return;
   const bool shift = glfwGetKey(window, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
                      glfwGetKey(window, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
   const bool ctrl = glfwGetKey(window, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
@@ -116,7 +117,8 @@ void Window::on_cursor(GLFWwindow* window, double x, double y) {
 }
 
 void Window::on_scroll(GLFWwindow* window, double, double dy) {
-  static_cast<Window*>(glfwGetWindowUserPointer(window))->pending_.zoom += dy;
+  auto* self = static_cast<Window*>(glfwGetWindowUserPointer(window));
+  if (!self->pointer_taken_) self->pending_.zoom += dy;
 }
 
 void Window::on_char(GLFWwindow* window, unsigned codepoint) {

@@ -1,6 +1,7 @@
 #pragma once
 // The viewer's window (GLFW, no client API: Vulkan presents into it) and the input gathered between
-// two frames. Only this file and window.cpp know GLFW.
+// two frames. Only this file, window.cpp and the overlay (which hands handle() to ImGui's GLFW
+// backend) know GLFW.
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ class Window {
   // nothing to draw into.
   VkExtent2D framebuffer_size() const;
   void set_title(const std::string& title);
+  // While the overlay has the pointer, drags and the wheel are its own: none is gathered here.
+  void set_pointer_taken(bool taken) { pointer_taken_ = taken; }
+  GLFWwindow* handle() const { return window_; }
 
  private:
   static void on_cursor(GLFWwindow* window, double x, double y);
@@ -63,6 +67,7 @@ class Window {
   InputEvents pending_;
   glm::dvec2 cursor_{0.0};
   bool cursor_known_ = false;
+  bool pointer_taken_ = false;
 };
 
 }  // namespace strata::viewer

@@ -35,6 +35,8 @@ class ValueUnits {
   explicit ValueUnits(const Volume& volume);
   double value(double v) const { return v * per_v_ + at_zero_; }  // v in the volume's units
   double width(double w) const { return w * per_v_; }
+  double v_of(double value) const { return (value - at_zero_) / per_v_; }  // and back
+  double width_of(double width) const { return width / per_v_; }
   const std::string& name() const { return name_; }  // "HU"; "" when the file names none, or for v
   bool file_values() const { return file_values_; }   // false: normalized v
   // "W 400 L 40 HU", "W 0.25 L 0.5"

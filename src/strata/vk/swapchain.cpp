@@ -90,7 +90,10 @@ Swapchain::Swapchain(const Device& device, VkSurfaceKHR surface, VkExtent2D want
   create.imageColorSpace = VK_COLOR_SPACE_SRGB_NONLINEAR_KHR;
   create.imageExtent = extent_;
   create.imageArrayLayers = 1;  // no stereo swapchain: see docs/viewer.md
-  create.imageUsage = kUsage;
+  // Drawn into as well where the surface allows it: the viewer's overlay is a render pass over the
+  // copied frame.
+  color_attachment_ = (caps.supportedUsageFlags & VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT) != 0;
+  create.imageUsage = kUsage | (color_attachment_ ? VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT : 0);
   create.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   create.preTransform = caps.currentTransform;
   create.compositeAlpha = (caps.supportedCompositeAlpha & VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR)

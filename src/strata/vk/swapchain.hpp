@@ -2,7 +2,8 @@
 // Presentation: the owner of a window's VkSurfaceKHR, and a swapchain of images the host copies
 // finished frames into. Nothing here knows the window system: the viewer makes the surface (GLFW) and
 // hands it over. Images are written with transfers only (no render pass), so the swapchain asks for
-// TRANSFER_DST usage, and TRANSFER_SRC too so that a presented image can be read back for screenshots.
+// TRANSFER_DST usage, and TRANSFER_SRC too so that a presented image can be read back for screenshots;
+// COLOR_ATTACHMENT too where the surface offers it, so that an application can draw over the copy.
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -59,6 +60,8 @@ class Swapchain {
   const SwapchainFormat& format() const { return format_; }
   VkPresentModeKHR present_mode() const { return present_mode_; }
   const std::vector<VkImage>& images() const { return images_; }
+  // The images may be colour attachments (the surface allows it; lavapipe's does).
+  bool color_attachment() const { return color_attachment_; }
 
   // The next image's index once `acquired` is signalled, or nothing when the swapchain is out of date
   // (the window was resized: make a new one). Suboptimal counts as acquired.
@@ -72,6 +75,7 @@ class Swapchain {
   VkExtent2D extent_{};
   SwapchainFormat format_;
   VkPresentModeKHR present_mode_ = VK_PRESENT_MODE_FIFO_KHR;
+  bool color_attachment_ = false;
   Owned<VkSwapchainKHR> swapchain_;
   std::vector<VkImage> images_;  // owned by the swapchain
 };

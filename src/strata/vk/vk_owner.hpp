@@ -30,6 +30,8 @@ STRATA_DEVICE_CHILD(VkShaderModule, vkDestroyShaderModule)
 STRATA_DEVICE_CHILD(VkFence, vkDestroyFence)
 STRATA_DEVICE_CHILD(VkSemaphore, vkDestroySemaphore)
 STRATA_DEVICE_CHILD(VkQueryPool, vkDestroyQueryPool)
+STRATA_DEVICE_CHILD(VkRenderPass, vkDestroyRenderPass)
+STRATA_DEVICE_CHILD(VkFramebuffer, vkDestroyFramebuffer)
 #undef STRATA_DEVICE_CHILD
 
 // Owns one handle created from `device`; destroys it when it goes out of scope. The owner of the
