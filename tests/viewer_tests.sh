@@ -81,6 +81,8 @@ if command -v xdotool >/dev/null; then
   check "no key or drag ends the viewer" xvfb "$(dirname "$0")/viewer_limits.sh" "$strata" "$work"
   check "the image follows the window's size" xvfb "$(dirname "$0")/viewer_resize.sh" "$strata" "$png_diff" \
     "$work"
+  check "ctrl-drag sets window and level; W resets; O shows the overlay" xvfb \
+    "$(dirname "$0")/viewer_window_level.sh" "$strata" "$png_diff" "$work"
   check "K records keyframes for strata render --path" xvfb "$(dirname "$0")/viewer_record.sh" "$strata" \
     "$png_diff" "$work"
 else
