@@ -17,10 +17,12 @@ ended() {  # ended NAME: true (and a failure) when the viewer is no longer runni
 # A viewer started right after the previous one quit sometimes finds no display (exit 2, "Failed to
 # open display"; about 1 run in 3 at the resize checks), likely while the X server resets after its
 # last client left. Such a start is tried once more, a second later.
+# The overlay is hidden (an interactive viewer would show it, over the place where the scripts drag);
+# set overlay=on before a start to show it.
 start_viewer() {  # start_viewer ARGS...: sets $pid and $window, once the first frame's time is in the title
   local attempt
   for attempt in 1 2; do
-    "$strata" view "$@" &
+    "$strata" view --overlay "${overlay:-off}" "$@" &
     pid=$!
     window=""
     for _ in $(seq 600); do

@@ -52,15 +52,24 @@ same "the window changed the picture" "$work/wl_drag.png" "$work/wl_base.png" --
 start_viewer --quiet --width 96 --height 96 --screenshot "$work/wl_reset.png" || exit 1
 title_has "first frame" "W 1 L 0.5"
 ctrl_drag 60 60 30 80
-title_has "a drag moves the window" "moving"
+for _ in $(seq 600); do
+  case "$(xdotool getwindowname "$window" 2>/dev/null)" in *"W 1 L 0.5"*) sleep 0.1 ;; *) break ;; esac
+done
+case "$(xdotool getwindowname "$window")" in *"W 1 L 0.5"*) fail "a drag moves the window" ;; esac
 xdotool key --window "$window" w
 refined "W: the scene's window again" "W 1 L 0.5"
 xdotool key --window "$window" o o
 quit_viewer "Esc after W, O, O"
 same "W and O twice give the viewer's own pixels" "$work/wl_reset.png" "$work/wl_base.png"
 
-start_viewer --quiet --width 96 --height 96 --overlay on --screenshot "$work/wl_overlay.png" || exit 1
+overlay=on start_viewer --quiet --width 96 --height 96 --screenshot "$work/wl_overlay.png" || exit 1
 title_has "overlay shown" "W 1 L 0.5"
 quit_viewer "Esc with the overlay"
 same "the overlay shows" "$work/wl_overlay.png" "$work/wl_base.png" --min-diff 20
+
+overlay=on start_viewer --quiet --width 96 --height 96 --screenshot "$work/wl_hidden.png" || exit 1
+title_has "overlay shown" "W 1 L 0.5"
+xdotool key --window "$window" o
+quit_viewer "Esc after O"
+same "O hides it: the viewer's own pixels" "$work/wl_hidden.png" "$work/wl_base.png"
 [ "$failures" -eq 0 ]

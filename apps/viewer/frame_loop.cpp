@@ -44,7 +44,9 @@ const FrameTimer& FrameLoop::run() {
     // Sleep only when there is nothing to draw: no benchmark frames, no change, nothing to refine.
     // A minimized window has nothing to draw into: sleep until it is restored.
     const bool minimized = size_change(window_.framebuffer_size(), presenter_.extent()) == SizeChange::minimized;
-    const bool idle = minimized || (options_.frames == 0 && !redraw_ && !last_was_half && !edits_.any());
+    const bool settling = overlay_ && overlay_->settling();
+    const bool idle =
+        minimized || (options_.frames == 0 && !redraw_ && !last_was_half && !edits_.any() && !settling);
     window_.set_pointer_taken(overlay_ && overlay_->wants_pointer());
     bool moved = apply(window_.poll(idle));
     moved = apply_overlay_edits() || moved;
@@ -58,7 +60,9 @@ const FrameTimer& FrameLoop::run() {
     }
     const bool last = options_.frames == 0 || timer_.frames() + 1 == options_.frames;
     if (!moved && !redraw_ && !last_was_half && options_.frames == 0) {
-      if (overlay_ && overlay_->shown() && !minimized) redraw_overlay(options_.keep_last);  // hover, clicks
+      // The pointer moved over the overlay, or O: the last image again, under the overlay drawn anew.
+      if (overlay_ && (overlay_->shown() || overlay_toggled_) && !minimized) redraw_overlay(options_.keep_last);
+      overlay_toggled_ = false;
       continue;
     }
     if (!draw(moved, last && options_.keep_last)) {  // resized or minimized: draw again at the new size
@@ -67,6 +71,7 @@ const FrameTimer& FrameLoop::run() {
     }
     last_was_half = moved;
     redraw_ = false;
+    overlay_toggled_ = false;
   }
   return timer_;
 }
@@ -104,8 +109,10 @@ void FrameLoop::on_typed(unsigned codepoint) {
     case '-': cut_.push(-kCutStep * glm::length(renderer_.volume().extent()), settings_.clip); break;
     case 'k': case 'K': record_keyframe(); break;
     case 'w': case 'W': renderer_.set_window_level({}); break;
-    case 'o': case 'O':
+    case 'o': case 'O':  // the volume is as it was: only the overlay changes (redraw_overlay)
       if (overlay_) overlay_->toggle();
+      overlay_toggled_ = overlay_ != nullptr;
+      redraw_ = false;
       break;
     case ' ': playing_ = !playing_ && renderer_.steps() > 1; break;
     case '.':

@@ -79,6 +79,7 @@ class FrameLoop {
   const Image* shown_ = nullptr;     // the last image drawn (the ViewRenderer's, valid until it renders)
   glm::ivec2 shown_size_{0};
   bool shown_half_ = false;
+  bool overlay_toggled_ = false;     // O since the last present
 };
 
 }  // namespace strata::viewer

@@ -145,6 +145,7 @@ void Overlay::swapchain_going() {
 }
 
 OverlayEdits Overlay::build(const OverlayStats& stats, WindowLevel wl, const ValueUnits& units, StereoKnobs stereo) {
+  if (settle_ > 0) --settle_;
   ImGui_ImplVulkan_NewFrame();
   ImGui_ImplGlfw_NewFrame();
   ImGui::NewFrame();

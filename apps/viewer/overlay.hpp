@@ -49,7 +49,13 @@ class Overlay final : public OverlayPass {
   Overlay(const Overlay&) = delete;
   Overlay& operator=(const Overlay&) = delete;
 
-  void toggle() { shown_ = !shown_; }
+  void toggle() {
+    shown_ = !shown_;
+    settle_ = kSettleFrames;
+  }
+  // ImGui sizes a window from what it drew the frame before: just shown, the overlay needs a frame or
+  // two more than the volume does before it stands still.
+  bool settling() const { return shown_ && settle_ > 0; }
   // The pointer is over the overlay (or dragging one of its sliders): drags go to it, not the camera.
   bool wants_pointer() const;
   // Lays out this frame's overlay (call once before each present while shown()).
@@ -65,7 +71,9 @@ class Overlay final : public OverlayPass {
 
   vk::Device& device_;
   Presenter& presenter_;
+  static constexpr int kSettleFrames = 2;
   bool shown_;
+  int settle_ = kSettleFrames;
   StereoKnobs stereo_scale_;  // the first stereo settings shown: the sliders' ranges
   vk::Owned<VkDescriptorPool> pool_;
   vk::Owned<VkRenderPass> pass_;
