@@ -17,7 +17,8 @@ namespace {
 // later, by which time the presenter has waited for the frame that used it (two frames in flight).
 constexpr uint32_t kImageCount = 2;
 
-void check_imgui_vk(VkResult result) { STRATA_VK(result); }
+// ImGui's backend reports its own calls' results here, without their text.
+void check_imgui_vk(VkResult result) { vk::check(result, "a Vulkan call of ImGui's Vulkan backend"); }
 
 vk::Owned<VkDescriptorPool> font_pool(VkDevice device) {
   VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
