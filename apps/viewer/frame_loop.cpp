@@ -177,7 +177,7 @@ bool FrameLoop::present(const Image& image, int width, int height, bool read_bac
                   shown_half_ ? ", moving: half resolution" : "");
     const OverlayStats shown{timer_.recent_ms(),
                              stats.render_ms > 0.0 ? double(stats.samples) / (stats.render_ms * 1e-3) : 0.0,
-                             renderer_.bricks_resident(), renderer_.bricks(), view};
+                             renderer_.bricks_drawn(), renderer_.bricks_uploaded(), renderer_.bricks(), view};
     OverlayEdits edits = overlay_->build(shown, renderer_.window_level(), units_, stereo_knobs());
     if (edits.window_level) edits_.window_level = edits.window_level;
     if (edits.stereo) edits_.stereo = edits.stereo;

@@ -157,7 +157,7 @@ OverlayEdits Overlay::build(const OverlayStats& stats, WindowLevel wl, const Val
   ImGui::PushItemWidth(120.0f);
   ImGui::Text("%.1f ms (%.1f fps)", stats.frame_ms, stats.frame_ms > 0.0 ? 1000.0 / stats.frame_ms : 0.0);
   ImGui::Text("%.3g samples/s", stats.samples_per_second);
-  ImGui::Text("bricks resident %d of %d", stats.bricks_resident, stats.bricks);
+  ImGui::Text("bricks: %d drawn, %d uploaded, of %d", stats.bricks_drawn, stats.bricks_uploaded, stats.bricks);
   ImGui::TextUnformatted(stats.view.c_str());
   ImGui::Separator();
   // Sliders in the volume's units, the window's width on a log scale (as the drag moves it).

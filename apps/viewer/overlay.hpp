@@ -25,7 +25,7 @@ namespace strata::viewer {
 struct OverlayStats {
   double frame_ms = 0.0;
   double samples_per_second = 0.0;  // of the last frame rendered (0: none yet)
-  int bricks_resident = 0, bricks = 0;
+  int bricks_drawn = 0, bricks_uploaded = 0, bricks = 0;  // ViewRenderer's counts
   std::string view;  // the stereo mode and step, as the title says them
 };
 

@@ -50,8 +50,8 @@ void ViewRenderer::set_window_level(WindowLevel wl) {
   renderer_.set_transfer_function(windowed(presets_[preset_].function, window_level_));
 }
 
-// Bricks neither empty nor clipped away: those held and dispatched (MultiDeviceRenderer::brick_empty).
-int ViewRenderer::bricks_resident() const { return bricks() - renderer_.devices().empty_bricks(); }
+// Bricks neither empty nor clipped away: those dispatched (MultiDeviceRenderer::brick_empty).
+int ViewRenderer::bricks_drawn() const { return bricks() - renderer_.devices().empty_bricks(); }
 
 int ViewRenderer::bricks() const { return int(renderer_.devices().partition().bricks().size()); }
 

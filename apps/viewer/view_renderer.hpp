@@ -52,9 +52,12 @@ class ViewRenderer {
   // The preset shown, squeezed into another window (window_level.hpp), by the same path as T.
   void set_window_level(WindowLevel wl);
   WindowLevel window_level() const { return window_level_; }
-  // The last frame's statistics (samples, uploads) and the bricks the devices hold.
+  // The last frame's statistics (samples, uploads), and the bricks: drawn (neither empty for the
+  // transfer function nor clipped away), uploaded so far (a static volume's stay resident when a new
+  // function or window empties them), of all.
   const FrameStats& stats() const { return frame_.stats; }
-  int bricks_resident() const;
+  int bricks_drawn() const;
+  int bricks_uploaded() const { return renderer_.devices().uploads(); }
   int bricks() const;
   const std::string& transfer_function_name() const { return presets_[preset_].name; }
 
