@@ -4,7 +4,7 @@
 # window's width (W 0.5), and one an eighth down lowers the level by an eighth of it (L 0.4375): the
 # picture is then `strata render` with the transfer function's points moved from v to 0.1875 + v / 2
 # (window_level.hpp), written out below. The overlay toggled on and off again leaves the pixels of a
-# viewer without one, and shown it changes them.
+# viewer without one, and shown it changes them; it survives resizes.
 # Usage: viewer_window_level.sh path/to/strata path/to/png_diff WORK_DIR
 set -uo pipefail
 strata="$1"
@@ -72,4 +72,13 @@ title_has "overlay shown" "W 1 L 0.5"
 xdotool key --window "$window" o
 quit_viewer "Esc after O"
 same "O hides it: the viewer's own pixels" "$work/wl_hidden.png" "$work/wl_base.png"
+
+# The overlay's framebuffers follow the swapchain through resizes (validation stays silent: exit 0).
+overlay=on start_viewer --quiet --width 96 --height 80 || exit 1
+title_has "overlay shown" "96x80"
+xdotool windowsize "$window" 160 120
+title_has "grown with the overlay" "160x120"
+xdotool windowsize "$window" 50 30
+title_has "shrunk with the overlay" "50x30"
+quit_viewer "Esc after resizes with the overlay"
 [ "$failures" -eq 0 ]
