@@ -32,7 +32,7 @@ FrameLoop::FrameLoop(Window& window, Presenter& presenter, ViewRenderer& rendere
       controller_(scene.camera, renderer.volume().box_lo(), renderer.volume().box_hi()),
       mode_(mode),
       settings_(scene.render),
-      units_(renderer.volume()),
+      units_(renderer.units()),
       largest_step_(std::max(scene.render.step, glm::length(renderer.volume().extent()))),
       playing_(options.play && renderer.steps() > 1),
       overlay_(overlay),

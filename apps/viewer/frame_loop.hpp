@@ -63,7 +63,7 @@ class FrameLoop {
   StereoMode mode_;
   RenderSettings settings_;
   CutPlane cut_;
-  ValueUnits units_;  // the window and level in the title: HU for a CT
+  const ValueUnits& units_;  // the window and level in the title: HU for a CT (the renderer's)
   double largest_step_;  // what ] stops at: the volume's diagonal (a sample or two a ray), or the scene's
   // Until the first input the view is the scene's own and its step is not clamped: a scene that
   // `strata render` refuses ends the viewer with the same message.

@@ -34,6 +34,7 @@ ViewRenderer::ViewRenderer(const vk::Instance& instance, const Scene& scene, con
     : scene_(scene),
       sequence_(sequence),
       volume_(sequence.description()),
+      units_(*sequence.load(0)),
       presets_(transfer_presets(scene.transfer_function, *sequence.load(0))),
       renderer_(instance, sequence, presets_[0].function, [&] {
         options.settings = scene.render;

@@ -37,6 +37,8 @@ class ViewRenderer {
   int steps() const { return sequence_.steps(); }
 
   const Volume& volume() const { return volume_; }
+  // The window's units: from step 0 as read (the description keeps no file header).
+  const ValueUnits& units() const { return units_; }
 
   // The image to present: width/divisor x height/divisor (rounded down, at least 1).
   const Image& render(const ViewRequest& request);
@@ -65,6 +67,7 @@ class ViewRenderer {
   const Scene& scene_;
   const VolumeSequence& sequence_;
   const Volume& volume_;  // the steps' description
+  ValueUnits units_;
   std::vector<TransferPreset> presets_;
   std::size_t preset_ = 0;
   WindowLevel window_level_;
