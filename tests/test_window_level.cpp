@@ -37,7 +37,8 @@ TEST(WindowLevel, ReadsAsTheGivenFunctionAtTheWindowedValue) {
     for (int i = 0; i <= 1000; ++i) {
       const double v = i / 1000.0;
       const glm::dvec4 want = tf.evaluate((v - wl.level) / wl.width + 0.5), got = moved.evaluate(v);
-      for (int c = 0; c < 4; ++c) ASSERT_NEAR(got[c], want[c], 1e-9) << "W " << wl.width << " L " << wl.level << " v " << v;
+      for (int c = 0; c < 4; ++c)
+        ASSERT_NEAR(got[c], want[c], 1e-9) << "W " << wl.width << " L " << wl.level << " v " << v;
     }
   }
 }

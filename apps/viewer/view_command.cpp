@@ -135,8 +135,10 @@ void view_in(viewer::Window& window, const vk::Instance& instance, Scene scene, 
                           keyframe_recorder(recorder, options)};
   // Where the swapchain's images cannot be drawn into, there is no overlay (O does nothing).
   std::optional<viewer::Overlay> overlay;
-  if (presenter.swapchain().color_attachment()) overlay.emplace(window, instance, device, presenter, overlay_shown_at_start(options));
-  viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop, overlay ? &*overlay : nullptr);
+  if (presenter.swapchain().color_attachment())
+    overlay.emplace(window, instance, device, presenter, overlay_shown_at_start(options));
+  viewer::FrameLoop frames(window, presenter, renderer, scene, scene.stereo.mode, loop,
+                           overlay ? &*overlay : nullptr);
   const viewer::FrameTimer& timer = frames.run();
   report(timer, presenter, options);
   if (options.screenshot.empty()) return;
