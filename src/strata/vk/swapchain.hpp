@@ -1,9 +1,9 @@
 #pragma once
 // Presentation: the owner of a window's VkSurfaceKHR, and a swapchain of images the host copies
 // finished frames into. Nothing here knows the window system: the viewer makes the surface (GLFW) and
-// hands it over. Images are written with transfers only (no render pass), so the swapchain asks for
-// TRANSFER_DST usage, and TRANSFER_SRC too so that a presented image can be read back for screenshots;
-// COLOR_ATTACHMENT too where the surface offers it, so that an application can draw over the copy.
+// hands it over. Frames are written with transfers, so the swapchain asks for TRANSFER_DST usage, and
+// TRANSFER_SRC too so that a presented image can be read back for screenshots; COLOR_ATTACHMENT as well
+// where the surface offers it, so that an application can draw over the copy (the viewer's overlay).
 #include <cstdint>
 #include <optional>
 #include <vector>
