@@ -12,6 +12,7 @@
 #include <strata/core/stereo.hpp>
 #include <strata/io/volume_sequence.hpp>
 #include "viewer/transfer_presets.hpp"
+#include "viewer/window_level.hpp"
 
 namespace strata::viewer {
 
@@ -25,6 +26,7 @@ struct ViewRequest {
   // the scene's own, so that a scene `strata render` refuses is refused here too.
   bool clamp_step = true;
   int step = 0;                        // the time step shown
+  StereoSettings stereo;               // eye separation and convergence (the mode is `mode`)
 };
 
 class ViewRenderer {
@@ -35,6 +37,8 @@ class ViewRenderer {
   int steps() const { return sequence_.steps(); }
 
   const Volume& volume() const { return volume_; }
+  // The window's units: from step 0 as read (the description keeps no file header).
+  const ValueUnits& units() const { return units_; }
 
   // The image to present: width/divisor x height/divisor (rounded down, at least 1).
   const Image& render(const ViewRequest& request);
@@ -43,17 +47,30 @@ class ViewRenderer {
   // The step the last render() used, and whether it was the smallest its eyes allow.
   double step_shown() const { return step_shown_; }
   bool step_shown_is_smallest() const { return step_shown_is_smallest_; }
-  // The next transfer-function preset (the renderer sets its devices up again: the bricks' emptiness
-  // and every device's lookup table depend on it).
+  // The next transfer-function preset, under the window shown. For a static volume the renderer
+  // rewrites its tables and emptiness and uploads only bricks that turn non-empty
+  // (Renderer::set_transfer_function); a time-varying one sets its devices up again.
   void next_transfer_function();
+  // The preset shown, squeezed into another window (window_level.hpp), by the same path as T.
+  void set_window_level(WindowLevel wl);
+  WindowLevel window_level() const { return window_level_; }
+  // The last frame's statistics (samples, uploads), and the bricks: drawn (neither empty for the
+  // transfer function nor clipped away), uploaded so far (a static volume's stay resident when a new
+  // function or window empties them), of all.
+  const FrameStats& stats() const { return frame_.stats; }
+  int bricks_drawn() const;
+  int bricks_uploaded() const { return renderer_.devices().uploads(); }
+  int bricks() const;
   const std::string& transfer_function_name() const { return presets_[preset_].name; }
 
  private:
   const Scene& scene_;
   const VolumeSequence& sequence_;
   const Volume& volume_;  // the steps' description
+  ValueUnits units_;
   std::vector<TransferPreset> presets_;
   std::size_t preset_ = 0;
+  WindowLevel window_level_;
   Renderer renderer_;
   Frame frame_;  // reused across frames: the compositor writes into its images
   Image shown_;

@@ -1,6 +1,7 @@
 #pragma once
 // The viewer's window (GLFW, no client API: Vulkan presents into it) and the input gathered between
-// two frames. Only this file and window.cpp know GLFW.
+// two frames. Only this file, window.cpp and the overlay (which hands handle() to ImGui's GLFW
+// backend) know GLFW.
 #include <string>
 #include <vector>
 
@@ -21,11 +22,12 @@ struct InputEvents {
   glm::dvec2 pan{0.0};    // right or middle button
   double zoom = 0.0;      // wheel steps, positive away from the user
   double cut = 0.0;       // shift and left button, pixels down: the cut plane deeper
+  glm::dvec2 window_level{0.0};  // ctrl and left button: x the window's width, y its level
   std::vector<unsigned> typed;
   bool resized = false;   // the framebuffer changed size (or the window was minimized or restored)
   bool any() const {
-    return orbit != glm::dvec2(0.0) || pan != glm::dvec2(0.0) || zoom != 0.0 || cut != 0.0 || !typed.empty() ||
-           resized;
+    return orbit != glm::dvec2(0.0) || pan != glm::dvec2(0.0) || zoom != 0.0 || cut != 0.0 ||
+           window_level != glm::dvec2(0.0) || !typed.empty() || resized;
   }
 };
 
@@ -49,6 +51,9 @@ class Window {
   // nothing to draw into.
   VkExtent2D framebuffer_size() const;
   void set_title(const std::string& title);
+  // While the overlay has the pointer, drags and the wheel are its own: none is gathered here.
+  void set_pointer_taken(bool taken) { pointer_taken_ = taken; }
+  GLFWwindow* handle() const { return window_; }
 
  private:
   static void on_cursor(GLFWwindow* window, double x, double y);
@@ -62,6 +67,7 @@ class Window {
   InputEvents pending_;
   glm::dvec2 cursor_{0.0};
   bool cursor_known_ = false;
+  bool pointer_taken_ = false;
 };
 
 }  // namespace strata::viewer
