@@ -75,7 +75,9 @@ rm -rf "$out"/*
 check "--frames 9 over 4 steps" bash -c "'$strata' render --scene '$work/series.json' --frames 9 --width 8 --height 8 \
   --out '$out/loop/%d.png' >'$work/loop.out' 2>'$work/loop.err'"
 check "reports the 4 files that exist" bash -c "[ \"\$(grep -c '^wrote ' '$work/loop.out')\" = 4 ] && [ \"\$(ls -A '$out/loop' | wc -l)\" = 4 ]"
-check "the residency line gives 1 KiB steps as 1 KiB" grep -q 'residency auto: cache (4 steps of 1 KiB on device 0' "$work/loop.err"
+# A step's size is what the driver allocates for its image (lavapipe pads rows to 64 bytes: 4 KiB for
+# 512 voxels), said in KiB, not rounded to 0 MiB.
+check "the residency line gives KiB steps in KiB" grep -Eq 'residency auto: cache \(4 steps of [0-9]+ KiB on device 0' "$work/loop.err"
 rm -rf "$out"/*
 
 # --- MPI: only rank 0 writes, so only rank 0 makes the --out folder (each rank in its own folder here).

@@ -33,6 +33,9 @@
 #include <strata/core/camera.hpp>
 #include <strata/core/image_difference.hpp>
 #include <strata/reference/reference_renderer.hpp>
+#include <strata/render/multi_device_renderer.hpp>
+#include <strata/render/ray_caster.hpp>
+#include "vulkan_test_support.hpp"
 
 namespace strata {
 namespace {
@@ -372,6 +375,37 @@ TEST(Dicom, ACameraInPatientCoordinatesSeesThePatientAsTheyLay) {
   const Scene in_ras = scene_with("RAS", ras(eye), ras(in_patient), {0, 0, 1});
   EXPECT_LT(glm::length(in_ras.camera.eye - lps.camera.eye), 1e-6);
   EXPECT_LT(glm::length(in_ras.camera.target - lps.camera.target), 1e-6);
+}
+
+// Sort-last on an oblique series seen from patient coordinates: N devices equal one, as on any
+// volume (the pose moves the camera; bricks, order and compositing work in the volume's frame).
+TEST(Dicom, AnObliqueSeriesOnNDevicesEqualsOneDevice) {
+  TempDir dir;
+  Series s = oblique();
+  s.columns = 24, s.rows = 20, s.slices = 12;
+  const fs::path folder = write_series(dir / "ct", s);
+  const VolumeFileInfo info = read_volume_file_info(folder, {});
+  const glm::dvec3 centre = info.patient->origin + info.patient->directions * (info.spacing * 0.5 * glm::dvec3(info.dims - 1));
+  nlohmann::json j = nlohmann::json::parse(R"({"volume": {"range": [-1000, 8000]},
+      "transfer_function": {"points": [[0, 0, 0, 0, 0], [0.4, 0.2, 0.5, 0.9, 0.05], [1, 1, 0.9, 0.8, 0.3]]},
+      "camera": {"space": "LPS", "up": [0, 0, 1], "fov_y_deg": 30}, "image": {"width": 33, "height": 29},
+      "render": {"step": 0.3, "ert_transmittance": 0}})");
+  j["volume"]["file"] = folder.string();
+  for (const glm::dvec3 offset : {glm::dvec3(20, -40, 15), glm::dvec3(-30, 5, -25), glm::dvec3(0.5, 0.5, 60)}) {
+    const glm::dvec3 eye = centre + offset;
+    j["camera"]["eye"] = {eye.x, eye.y, eye.z};
+    j["camera"]["target"] = {centre.x, centre.y, centre.z};
+    const Scene scene = parse_scene(j, dir / "scene.json");
+    const Volume volume = make_volume(scene);
+    RayCaster one(testing::test_device(), volume, scene.transfer_function);
+    const Image single = one.render(camera_rays(scene.camera, scene.width, scene.height), scene.width, scene.height,
+                                    scene.render);
+    for (int devices : {2, 4}) {
+      MultiDeviceRenderer renderer(testing::test_instance(), volume, scene.transfer_function, {devices, 1, {}});
+      const ImageDifference d = image_difference(testing::composited(renderer, scene, volume), single);
+      EXPECT_TRUE(d.within(1e-5)) << devices << " devices: " << d.max_abs;
+    }
+  }
 }
 
 TEST(Dicom, PatientCoordinatesNeedARotationPose) {
