@@ -69,6 +69,12 @@ nb::dict SceneRenderer::render(const std::string& json, const SceneOverrides& ov
   check_same_volume(base_.json, json, base_.origin);
   SceneRequest request{json, base_.origin, base_.volume, overrides, stereo};
   Scene scene = prepared_scene(request);
+  // A transfer function in the volume's values (`"values": "volume"`) without volume.range sets the
+  // range from its first and last points, and the resident voxels were mapped with the first one.
+  if (scene.volume.range != scene_.volume.range)
+    throw InputError("transfer_function: its first and last points set volume.range (\"values\": \"volume\"), "
+                     "which the volume this Renderer holds was mapped with; give volume.range in the scene, or "
+                     "make a new Renderer");
   std::optional<ToleranceChoice> choice;
   Frame frame;
   {

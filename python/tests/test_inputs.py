@@ -52,6 +52,18 @@ def test_scene_keys():
            volume=np.zeros((4, 4, 4), np.uint8))
 
 
+def test_a_renderer_keeps_the_range_its_volume_was_mapped_with():
+    # With "values": "volume" and no volume.range, the points set the range: a Renderer cannot move it.
+    tf = {"values": "volume", "points": [[0, 0, 0, 0, 0], [100, 1, 1, 1, 2]]}
+    renderer = strata.Renderer({"transfer_function": tf, "image": {"width": 8, "height": 8}},
+                               volume=np.full((4, 4, 4), 50, np.int16))
+    renderer.render()
+    same_range = {"values": "volume", "points": [[0, 0, 0, 0, 0], [50, 1, 0, 0, 1], [100, 1, 1, 1, 2]]}
+    renderer.render(transfer_function=same_range)
+    raises(r"^transfer_function: its first and last points set volume.range", renderer.render,
+           transfer_function={"values": "volume", "points": [[0, 0, 0, 0, 0], [200, 1, 1, 1, 2]]})
+
+
 def test_integer_arrays_take_a_window_and_int8():
     # A range on integer voxels is a window: stored 40 of [0, 80] renders as v = 0.5 would.
     tf = {"points": [[0, 1, 1, 1, 0], [1, 1, 1, 1, 4]]}
