@@ -146,6 +146,11 @@ nrrd_head uint8 "4 -4 4" raw >"$vf/negative.nrrd"
 bad_volume "negative dims" negative.nrrd 'negative\.nrrd: sizes 4 -4 4 must'
 { nrrd_head uint8 "1 1 1" raw "spacings: 1 -0.5 1"; printf 'A'; } >"$vf/spacing.nrrd"
 bad_volume "negative spacing" spacing.nrrd 'spacing\.nrrd: spacing 1 -0.5 1: each must be a finite number > 0'
+# A DICOM file whose pixel data declares 60 bytes and holds 4: preamble, DICM, a meta group naming
+# explicit VR little endian, then (7FE0,0010) OW.
+{ head -c 128 /dev/zero; printf 'DICM\002\000\000\000UL\004\000\034\000\000\000\002\000\020\000UI\024\0001.2.840.10008.1.2.1\000'
+  printf '\340\177\020\000OW\000\000\074\000\000\000abcd'; } >"$vf/cut.dcm"
+bad_volume "DICOM pixel data cut short" cut.dcm 'cut\.dcm: element \(7FE0,0010\) at byte 172 declares 60 bytes, more than the file holds'
 printf 'NDims = 3\nDimSize = 1 1 1\nElementType = MET_UCHAR\nElementSpacing = 0 1 1\nElementDataFile = LOCAL\nA' >"$vf/zero.mha"
 bad_volume "zero spacing" zero.mha 'zero\.mha: spacing 0 1 1'
 { nrrd_head int64 "1 1 1" raw; printf 'ABCDEFGH'; } >"$vf/int64.nrrd"
