@@ -12,8 +12,11 @@
 #include <sstream>
 #include <string>
 
+#include <gdcmAttribute.h>
 #include <gdcmImage.h>
+#include <gdcmImageHelper.h>
 #include <gdcmImageReader.h>
+#include <gdcmReader.h>
 #include <gdcmScanner.h>
 #include <gdcmTag.h>
 #include <gdcmTrace.h>
@@ -55,9 +58,42 @@ void quiet_gdcm() {
 // asserts (one aborts on a file meta element cut short) and allocates an element's declared length
 // before reading it (a 16 KiB file can ask for 4 GiB). This walks the element headers only, in the
 // file's transfer syntax, entering sequences and items; it does not interpret a value.
+// A file's bytes read where they are asked for, a block at a time: the walk below reads element
+// headers and skips values, so a series' pixel data is never read for it.
+class FileBytes {
+ public:
+  explicit FileBytes(const fs::path& file) : in_(file, std::ios::binary) {
+    std::error_code error;
+    size_ = std::size_t(fs::file_size(file, error));
+    if (error || !in_) throw InputError(file.string() + ": cannot read the DICOM file");
+  }
+  std::size_t size() const { return size_; }
+  unsigned char operator[](std::size_t at) {
+    if (at < block_at_ || at >= block_at_ + block_.size()) load(at - at % kBlock);
+    return block_[at - block_at_];
+  }
+  std::string text(std::size_t at, std::size_t n) {
+    std::string out;
+    for (std::size_t i = 0; i < n; ++i) out.push_back(char((*this)[at + i]));
+    return out;
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 65536;
+  void load(std::size_t at) {
+    block_.resize(std::min(kBlock, size_ - at));
+    in_.seekg(std::streamoff(at));
+    in_.read(reinterpret_cast<char*>(block_.data()), std::streamsize(block_.size()));
+    block_at_ = at;
+  }
+  std::ifstream in_;
+  std::size_t size_ = 0, block_at_ = 0;
+  std::vector<unsigned char> block_;
+};
+
 class ElementBounds {
  public:
-  ElementBounds(const fs::path& file, std::vector<unsigned char> data) : file_(file), d_(std::move(data)) {}
+  explicit ElementBounds(const fs::path& file) : file_(file), d_(file) {}
 
   void check() {
     std::size_t at = 132;
@@ -69,10 +105,10 @@ class ElementBounds {
       const std::uint64_t length = last_length_;
       if (length == kUndefined) fail("its file meta information has an element of undefined length");
       // The meta group's elements are of these VRs only, and GDCM asserts on others (a sequence).
-      const std::string vr(reinterpret_cast<const char*>(d_.data() + at + 4), 2);
+      const std::string vr = d_.text(at + 4, 2);
       if (vr != "UL" && vr != "OB" && vr != "UI" && vr != "SH" && vr != "AE" && vr != "UR")
         fail("its file meta information has an element of VR " + vr + " at byte " + std::to_string(at));
-      if (u16(at + 2, false) == 0x0010) syntax.assign(reinterpret_cast<const char*>(d_.data() + value), length);
+      if (u16(at + 2, false) == 0x0010) syntax = d_.text(value, std::size_t(std::min<std::uint64_t>(length, 64)));
       at = value + std::size_t(length);
       any = true;
     }
@@ -153,10 +189,10 @@ class ElementBounds {
   }
 
   [[noreturn]] void fail(const std::string& what) const { throw InputError(file_.string() + ": " + what); }
-  unsigned u16(std::size_t at, bool big) const {
+  unsigned u16(std::size_t at, bool big) {
     return big ? unsigned(d_[at]) << 8 | d_[at + 1] : unsigned(d_[at]) | unsigned(d_[at + 1]) << 8;
   }
-  std::uint64_t u32(std::size_t at, bool big) const {
+  std::uint64_t u32(std::size_t at, bool big) {
     return big ? std::uint64_t(u16(at, true)) << 16 | u16(at + 2, true)
                : std::uint64_t(u16(at, false)) | std::uint64_t(u16(at + 2, false)) << 16;
   }
@@ -171,7 +207,7 @@ class ElementBounds {
       last_length_ = u32(at + 4, big);
       last_is_container_ = element == 0xe000;
     } else if (explicit_vr) {
-      const std::string vr(reinterpret_cast<const char*>(d_.data() + at + 4), 2);
+      const std::string vr = d_.text(at + 4, 2);
       // GDCM asserts on a value representation it does not know.
       static const std::string known = "AE AS AT CS DA DS DT FL FD IS LO LT OB OD OF OL OV OW PN SH SL SQ SS ST SV TM "
                                        "UC UI UL UN UR US UT UV";
@@ -209,17 +245,13 @@ class ElementBounds {
   }
 
   fs::path file_;
-  std::vector<unsigned char> d_;
+  FileBytes d_;
   std::uint64_t last_length_ = 0;
   std::uint32_t last_tag_ = 0;
   bool last_is_container_ = false;
 };
 
-void require_bounded_elements(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  ElementBounds(file, std::vector<unsigned char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()))
-      .check();
-}
+void require_bounded_elements(const fs::path& file) { ElementBounds(file).check(); }
 
 // The numbers of a DICOM multi-valued decimal or integer string ("0.5\0.5").
 std::vector<double> numbers(const std::string& text) {
@@ -434,18 +466,25 @@ VolumeFileInfo series_info(const fs::path& folder) {
   return info;
 }
 
-// One enhanced (multi-frame) file: GDCM reads its functional groups into one 3-D image.
+// One enhanced (multi-frame) file: GDCM's ImageHelper reads its functional groups into one 3-D
+// image's geometry, from the elements before the pixel data (read_dicom_voxels reads those).
 VolumeFileInfo multi_frame_info(const fs::path& file) {
   const std::string name = file.string();
-  gdcm::ImageReader reader;
+  gdcm::Reader reader;
   reader.SetFileName(file.c_str());
-  if (!reader.Read()) throw InputError(name + ": GDCM cannot read this DICOM file");
-  const gdcm::Image& image = reader.GetImage();
-  const gdcm::PixelFormat& format = image.GetPixelFormat();
-  const unsigned int* d = image.GetDimensions();
-  const int frames = image.GetNumberOfDimensions() >= 3 ? int(d[2]) : 1;
+  if (!reader.ReadUpToTag(gdcm::Tag(0x7fe0, 0x0010))) throw InputError(name + ": GDCM cannot read this DICOM file");
+  const gdcm::File& header = reader.GetFile();
+  const std::vector<unsigned int> d = gdcm::ImageHelper::GetDimensionsValue(header);
+  const int frames = d.size() >= 3 ? int(d[2]) : 1;
   if (frames < 2)
     throw InputError(name + ": a DICOM image of one frame is not a volume; give the folder of its series");
+  const gdcm::PixelFormat format = gdcm::ImageHelper::GetPixelFormatValue(header);
+  const std::vector<double> spacing = gdcm::ImageHelper::GetSpacingValue(header);
+  const std::vector<double> origin = gdcm::ImageHelper::GetOriginValue(header);
+  const std::vector<double> c = gdcm::ImageHelper::GetDirectionCosinesValue(header);
+  const std::vector<double> rescale = gdcm::ImageHelper::GetRescaleInterceptSlopeValue(header);  // intercept, slope
+  if (spacing.size() < 3 || origin.size() < 3 || c.size() < 6 || rescale.size() < 2)
+    throw InputError(name + ": GDCM finds no geometry (spacing, position, orientation) in this DICOM file");
   Slice first;
   first.file = file;
   first.columns = int(d[0]);
@@ -453,21 +492,20 @@ VolumeFileInfo multi_frame_info(const fs::path& file) {
   first.bits = format.GetBitsAllocated();
   first.representation = format.GetPixelRepresentation();
   first.samples = format.GetSamplesPerPixel();
-  first.pixel_spacing = {image.GetSpacing(1), image.GetSpacing(0)};
-  first.rescale = {image.GetSlope(), image.GetIntercept()};
-  first.position = {image.GetOrigin(0), image.GetOrigin(1), image.GetOrigin(2)};
-  const double* c = image.GetDirectionCosines();
+  first.pixel_spacing = {spacing[1], spacing[0]};
+  first.rescale = {rescale[1], rescale[0]};
+  first.position = {origin[0], origin[1], origin[2]};
+  gdcm::Attribute<0x0008, 0x0060> modality;
+  if (header.GetDataSet().FindDataElement(modality.GetTag())) {
+    modality.SetFromDataElement(header.GetDataSet().GetDataElement(modality.GetTag()));
+    first.modality = modality.GetValue().Trim();
+  }
   glm::dmat3 axes = directions(name, {c[0], c[1], c[2]}, {c[3], c[4], c[5]});
   // GDCM gives frames that step against the normal a negative z spacing: the third axis points back.
-  const double z_spacing = std::abs(image.GetSpacing(2));
-  if (image.GetSpacing(2) < 0.0) axes[2] = -axes[2];
-  gdcm::Scanner scanner;
-  scanner.AddTag(kModality);
-  if (scanner.Scan({file.string()}) && scanner.GetValue(file.c_str(), kModality))
-    first.modality = scanner.GetValue(file.c_str(), kModality);
+  if (spacing[2] < 0.0) axes[2] = -axes[2];
   VolumeFileInfo info;
   info.file = file;
-  describe(info, name, first, frames, z_spacing, axes);
+  describe(info, name, first, frames, std::abs(spacing[2]), axes);
   info.data.slices = {file};
   info.data.file = file;
   return info;

@@ -501,7 +501,7 @@ void camera_from_patient_space(const Reader& r, Scene& scene, CameraSpace space,
   scene.volume.right_handed = true;
   const VolumeFileInfo info = volume_file_info(single_file_source(scene.volume));
   scene.camera = camera_in_volume_frame(scene.camera, space, info, origin);
-  if (std::string problem = camera_problem(scene.camera); !problem.empty()) r.fail("", problem);
+  check_camera_geometry(r, scene.camera);
 }
 
 void check_top_level(const Reader& r, const json& json) {
